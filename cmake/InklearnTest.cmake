@@ -1,0 +1,15 @@
+# inklearn_add_test(<target> SOURCES ... [LIBS ...] [LABEL label])
+# One Catch2 v2 executable per package; each TEST_CASE becomes a CTest test.
+function(inklearn_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    INKLEARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    INKLEARN_TEST_PLUGIN_DIR="${INKLEARN_PLUGIN_DIR}")
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS ${ARG_LABEL})
+endfunction()

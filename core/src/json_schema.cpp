@@ -1,0 +1,88 @@
+#include "inklearn/core/json_schema.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+
+#include "inklearn/core/errors.hpp"
+
+namespace inklearn {
+namespace {
+
+// valijson reports a path as {"<root>", "[key]", "[0]", ...}; turn it into an RFC 6901 pointer.
+std::string to_pointer(const std::vector<std::string>& context) {
+  std::string out;
+  for (const auto& part : context) {
+    if (part == "<root>") continue;
+    std::string token = part;
+    if (token.size() >= 2 && token.front() == '[' && token.back() == ']') token = token.substr(1, token.size() - 2);
+    if (token.size() >= 2 && token.front() == '"' && token.back() == '"') token = token.substr(1, token.size() - 2);
+    std::string escaped;
+    for (char ch : token) {
+      if (ch == '~') escaped += "~0";
+      else if (ch == '/') escaped += "~1";
+      else escaped += ch;
+    }
+    out += "/" + escaped;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schema_json,
+                                                     const nlohmann::json& document) {
+  valijson::Schema schema;
+  valijson::SchemaParser parser;
+  valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_json);
+  try {
+    parser.populateSchema(schema_adapter, schema);
+  } catch (const std::exception& e) {
+    throw ConfigError(std::string("invalid JSON Schema: ") + e.what());
+  }
+  valijson::Validator validator;
+  valijson::ValidationResults results;
+  valijson::adapters::NlohmannJsonAdapter doc_adapter(document);
+  std::vector<SchemaViolation> out;
+  if (!validator.validate(schema, doc_adapter, &results)) {
+    valijson::ValidationResults::Error error;
+    while (results.popError(error)) out.push_back({to_pointer(error.context), error.description});
+  }
+  // valijson reports the chain of enclosing failures too ("Failed to validate against schema
+  // associated with property name 'x'"): keep the most specific (deepest pointer) messages first.
+  std::stable_sort(out.begin(), out.end(), [](const SchemaViolation& a, const SchemaViolation& b) {
+    return a.pointer.size() > b.pointer.size();
+  });
+  return out;
+}
+
+void require_valid(const nlohmann::json& schema, const nlohmann::json& document, const std::string& what,
+                   const std::string& pointer_prefix) {
+  const auto violations = validate_against_schema(schema, document);
+  if (violations.empty()) return;
+  std::ostringstream msg;
+  msg << what << " is invalid:";
+  for (const auto& v : violations) {
+    const std::string ptr = pointer_prefix + v.pointer;
+    msg << "\n  " << (ptr.empty() ? "/" : ptr) << ": " << v.message;
+  }
+  throw ConfigError(msg.str());
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file (does it exist and is it readable?)");
+  try {
+    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/false);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace inklearn

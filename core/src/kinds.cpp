@@ -1,0 +1,137 @@
+// Non-virtual entry points of the plugin kinds: input checks, the exception firewall and result
+// checks live here, in core, so every plugin gets them and none can skip them.
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/kinds/mixture_model.hpp"
+#include "inklearn/core/kinds/movement_primitive.hpp"
+#include "inklearn/core/kinds/regressor.hpp"
+#include "inklearn/core/kinds/stroke_extractor.hpp"
+
+namespace inklearn {
+namespace {
+
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string& what) {
+  if (!m.allFinite()) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      for (Eigen::Index c = 0; c < m.cols(); ++c)
+        if (!std::isfinite(m(r, c)))
+          throw DataError(what + " has a non-finite value (NaN or inf) at row " + std::to_string(r) +
+                          ", column " + std::to_string(c));
+  }
+}
+
+}  // namespace
+
+MixtureModel::~MixtureModel() = default;
+Regressor::~Regressor() = default;
+MovementPrimitive::~MovementPrimitive() = default;
+StrokeExtractor::~StrokeExtractor() = default;
+
+FitResult MixtureModel::fit(const Eigen::Ref<const Eigen::MatrixXd>& samples, const RunContext& ctx) {
+  if (samples.rows() == 0 || samples.cols() == 0)
+    throw DataError("mixture fit: the sample set is empty (" + std::to_string(samples.rows()) + " x " +
+                    std::to_string(samples.cols()) + ")");
+  require_finite(samples, "mixture fit: the sample set");
+  const auto t0 = std::chrono::steady_clock::now();
+  FitResult result = plugin_firewall(*this, "fit", [&] { return do_fit(samples, ctx); });
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (result.mixture.dim() != samples.cols())
+    throw AlgorithmError("plugin '" + label() + "' fit: returned a mixture of dimension " +
+                         std::to_string(result.mixture.dim()) + " for " +
+                         std::to_string(samples.cols()) + "-D samples");
+  try {
+    result.mixture.validate();
+  } catch (const AlgorithmError& e) {
+    throw AlgorithmError("plugin '" + label() + "' fit: invalid result: " + e.what());
+  }
+  if (result.axes.component.size() != samples.rows()) result.axes = result.mixture.axis_coordinates(samples);
+  return result;
+}
+
+RegressionResult Regressor::predict(const RegressionQuery& q) const {
+  if (q.model == nullptr) throw ConfigError("regression: no model given");
+  const int d = q.model->dim();
+  if (q.input_dims.empty() || q.output_dims.empty())
+    throw ConfigError("regression: input_dims and output_dims must both be non-empty");
+  std::set<int> seen;
+  for (int i : q.input_dims) {
+    if (i < 0 || i >= d) throw ConfigError("regression: input dimension " + std::to_string(i) +
+                                           " is outside the model's 0.." + std::to_string(d - 1));
+    if (!seen.insert(i).second) throw ConfigError("regression: dimension " + std::to_string(i) + " given twice");
+  }
+  for (int o : q.output_dims) {
+    if (o < 0 || o >= d) throw ConfigError("regression: output dimension " + std::to_string(o) +
+                                           " is outside the model's 0.." + std::to_string(d - 1));
+    if (!seen.insert(o).second)
+      throw ConfigError("regression: dimension " + std::to_string(o) + " is both input and output or repeated");
+  }
+  if (q.inputs.cols() != static_cast<Eigen::Index>(q.input_dims.size()))
+    throw DataError("regression: queries have " + std::to_string(q.inputs.cols()) + " columns, expected " +
+                    std::to_string(q.input_dims.size()));
+  require_finite(q.inputs, "regression: the query inputs");
+  RegressionResult r = plugin_firewall(*this, "predict", [&] { return do_predict(q); });
+  if (r.mean.rows() != q.inputs.rows() || r.mean.cols() != static_cast<Eigen::Index>(q.output_dims.size()) ||
+      r.covariance.size() != static_cast<std::size_t>(q.inputs.rows()))
+    throw AlgorithmError("plugin '" + label() + "' predict: result has the wrong shape");
+  if (!r.mean.allFinite()) throw AlgorithmError("plugin '" + label() + "' predict: non-finite mean");
+  for (const auto& c : r.covariance)
+    if (!c.allFinite()) throw AlgorithmError("plugin '" + label() + "' predict: non-finite covariance");
+  return r;
+}
+
+void MovementPrimitive::learn(const Trajectory& demo, const RunContext& ctx) {
+  if (demo.steps() < 3) throw DataError("movement primitive: the demonstration has " +
+                                        std::to_string(demo.steps()) + " steps; at least 3 are needed");
+  if (demo.time.size() != demo.steps())
+    throw DataError("movement primitive: " + std::to_string(demo.time.size()) + " time stamps for " +
+                    std::to_string(demo.steps()) + " positions");
+  require_finite(demo.position, "movement primitive: the demonstration");
+  require_finite(demo.time, "movement primitive: the demonstration's time");
+  for (Eigen::Index i = 1; i < demo.time.size(); ++i)
+    if (!(demo.time[i] > demo.time[i - 1]))
+      throw DataError("movement primitive: time is not strictly increasing at step " + std::to_string(i));
+  learnt_ = false;
+  plugin_firewall(*this, "learn", [&] { do_learn(demo, ctx); });
+  learnt_ = true;
+}
+
+Trajectory MovementPrimitive::rollout(const RolloutSpec& spec) const {
+  if (!learnt_) throw AlgorithmError("plugin '" + label() + "' rollout: called before learn()");
+  if (!(spec.time_scale > 0) || !std::isfinite(spec.time_scale))
+    throw ConfigError("rollout: time_scale must be a finite number > 0");
+  require_finite(spec.start, "rollout: the start point");
+  require_finite(spec.goal, "rollout: the goal point");
+  Trajectory t = plugin_firewall(*this, "rollout", [&] { return do_rollout(spec); });
+  require_finite(t.position, "plugin '" + label() + "' rollout: the result");
+  return t;
+}
+
+nlohmann::json MovementPrimitive::parameters() const {
+  if (!learnt_) throw AlgorithmError("plugin '" + label() + "' parameters: called before learn()");
+  return plugin_firewall(*this, "parameters", [&] { return do_parameters(); });
+}
+
+StrokeSet StrokeExtractor::extract(const StrokeInput& input, const RunContext& ctx) {
+  const auto& im = input.image;
+  if (im.width <= 0 || im.height <= 0)
+    throw DataError(input.source + ": the image is empty (" + std::to_string(im.width) + "x" +
+                    std::to_string(im.height) + ")");
+  if (im.pixels.size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height))
+    throw DataError(input.source + ": pixel buffer does not match the image size");
+  StrokeSet s = plugin_firewall(*this, "extract", [&] { return do_extract(input, ctx); });
+  if (s.strokes.empty()) throw DataError(input.source + ": no strokes were found (no ink?)");
+  for (std::size_t i = 0; i < s.strokes.size(); ++i) {
+    const auto& st = s.strokes[i];
+    const std::string name = input.source + ": stroke " + std::to_string(i + 1);
+    if (st.samples.rows() == 0 || st.samples.cols() != 2) throw DataError(name + " has no ink samples");
+    if (st.median.rows() < 2 || st.median.cols() != 2) throw DataError(name + " has no direction (median < 2 points)");
+    require_finite(st.samples, name + " samples");
+    require_finite(st.median, name + " median");
+  }
+  return s;
+}
+
+}  // namespace inklearn

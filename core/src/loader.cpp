@@ -1,0 +1,175 @@
+// The only translation unit that includes Boost.DLL.
+#include "inklearn/core/loader.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+
+#include "inklearn/core/errors.hpp"
+
+namespace inklearn {
+
+namespace dll = boost::dll;
+
+struct PluginRegistry::Library {
+  dll::shared_library lib;
+};
+
+// Lets the registry set the descriptor of a freshly created instance.
+struct PluginAccess {
+  static void set(Plugin& p, const PluginDescriptor* d) { p.descriptor_ = d; }
+};
+
+PluginRegistry::PluginRegistry() = default;
+PluginRegistry::~PluginRegistry() = default;
+
+std::vector<std::filesystem::path> PluginRegistry::default_search_path() {
+  std::vector<std::filesystem::path> out;
+  try {
+    const std::filesystem::path exe = dll::program_location().string();
+    out.push_back(exe.parent_path().parent_path() / "lib" / "inklearn" / "plugins");
+  } catch (const std::exception&) {
+    // program_location() cannot fail on Linux with /proc mounted; without it only the env path remains.
+  }
+  if (const char* env = std::getenv("INKLEARN_PLUGIN_PATH")) {
+    std::string s = env, item;
+    std::istringstream in(s);
+    while (std::getline(in, item, ':'))
+      if (!item.empty()) out.emplace_back(item);
+  }
+  return out;
+}
+
+void PluginRegistry::add_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    rejected_.push_back({dir.string(), "plugin folder does not exist or is not a folder"});
+    return;
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("inklearn_plugin_", 0) == 0 && e.path().extension() == ".so") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    try {
+      load_file(f);
+    } catch (const PluginLoadError& e) {
+      rejected_.push_back({f.string(), e.what()});
+    }
+  }
+}
+
+const PluginInfo& PluginRegistry::load_file(const std::filesystem::path& file) {
+  const std::string path = std::filesystem::absolute(file).lexically_normal().string();
+  for (const auto& p : plugins_)
+    if (p.path == path) return p;  // already loaded from an overlapping search path
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw PluginLoadError(path + ": no such plugin file; check the path or INKLEARN_PLUGIN_PATH");
+  auto library = std::make_shared<Library>();
+  try {
+    // The throwing overload: its message carries dlerror() (the error_code one does not, 1.74).
+    library->lib.load(path, dll::load_mode::rtld_now | dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginLoadError(path + ": cannot load the library: " + e.what() +
+                          "; rebuild the plugin against this inklearn, with the same compiler");
+  }
+  if (!library->lib.has(kDescriptorSymbol))
+    throw PluginLoadError(path + ": not an inklearn plugin (no '" + std::string(kDescriptorSymbol) +
+                          "' symbol); plugins export it with INKLEARN_PLUGIN(descriptor)");
+  const PluginDescriptor* d = nullptr;
+  try {
+    d = library->lib.get<DescriptorFunction>(kDescriptorSymbol)();
+  } catch (const std::exception& e) {
+    throw PluginLoadError(path + ": reading the descriptor failed: " + e.what());
+  }
+  if (d == nullptr) throw PluginLoadError(path + ": the descriptor function returned null");
+  // abi_version is the first field: read it before anything else of the descriptor.
+  if (d->abi_version != kAbiVersion)
+    throw PluginLoadError(path + ": ABI version " + std::to_string(d->abi_version) + ", this host expects " +
+                          std::to_string(kAbiVersion) + "; rebuild the plugin against this inklearn");
+  if (d->id == nullptr || *d->id == '\0' || d->version == nullptr || d->create == nullptr || d->build_id == nullptr ||
+      (d->n_params > 0 && d->params == nullptr))
+    throw PluginLoadError(path + ": incomplete descriptor (id, version, build id, params or factory missing)");
+  if (std::string(d->build_id) != core_build_id())
+    throw PluginLoadError(path + ": built with '" + d->build_id + "' but this inklearn core with '" + core_build_id() +
+                          "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
+  switch (d->kind) {
+    case PluginKind::kMixtureModel:
+    case PluginKind::kRegressor:
+    case PluginKind::kMovementPrimitive:
+    case PluginKind::kStrokeExtractor: break;
+    default:
+      throw PluginLoadError(path + ": plugin '" + d->id + "' declares unknown kind " +
+                            std::to_string(static_cast<std::uint32_t>(d->kind)));
+  }
+  for (const auto& p : plugins_)
+    if (std::string(p.descriptor->id) == d->id)
+      throw PluginLoadError(path + ": duplicate plugin id '" + d->id + "', already loaded from " + p.path +
+                            "; remove one of the two files or give one another id");
+  try {
+    (void)params_schema(ParamTable{d->params, d->n_params});  // defaults must be JSON
+  } catch (const Error& e) {
+    throw PluginLoadError(path + ": " + e.what());
+  }
+  libraries_.push_back(library);
+  plugins_.push_back({path, d});
+  return plugins_.back();
+}
+
+bool PluginRegistry::contains(const std::string& id) const {
+  return std::any_of(plugins_.begin(), plugins_.end(), [&](const PluginInfo& p) { return id == p.descriptor->id; });
+}
+
+const PluginInfo& PluginRegistry::get(const std::string& id) const {
+  for (const auto& p : plugins_)
+    if (id == p.descriptor->id) return p;
+  std::ostringstream msg;
+  msg << "unknown plugin '" << id << "'; loaded plugins:";
+  for (const auto& p : plugins_) msg << " " << p.descriptor->id;
+  if (plugins_.empty()) msg << " (none)";
+  if (!rejected_.empty()) {
+    msg << "; rejected files:";
+    for (const auto& r : rejected_) msg << "\n  " << r.path << ": " << r.reason;
+  }
+  msg << "\n(search path: the build's plugin folder, $INKLEARN_PLUGIN_PATH and the config's plugin_paths)";
+  throw PluginLoadError(msg.str());
+}
+
+std::shared_ptr<Plugin> PluginRegistry::create(const std::string& id, PluginKind kind, const nlohmann::json& params,
+                                               const std::string& where) const {
+  const PluginInfo& info = get(id);
+  const PluginDescriptor* d = info.descriptor;
+  if (d->kind != kind)
+    throw PluginLoadError((where.empty() ? std::string() : where + ": ") + "plugin '" + id + "' is a " +
+                          kind_name(d->kind) + ", but this slot needs a " + kind_name(kind));
+  const Params resolved = Params::resolve(ParamTable{d->params, d->n_params}, params, where);
+  std::shared_ptr<Library> keep;
+  for (std::size_t i = 0; i < plugins_.size(); ++i)
+    if (plugins_[i].descriptor == d) keep = libraries_[i];
+  Plugin* raw = nullptr;
+  try {
+    raw = d->create(resolved);
+  } catch (const ConfigError& e) {
+    throw ConfigError((where.empty() ? std::string() : where + ": ") + "plugin '" + id + "': " + e.what());
+  } catch (const std::exception& e) {
+    throw PluginLoadError(info.path + ": plugin '" + id + "' failed to create an instance: " + e.what());
+  } catch (...) {
+    throw PluginLoadError(info.path + ": plugin '" + id + "' threw a non-standard exception from its factory");
+  }
+  if (raw == nullptr) throw PluginLoadError(info.path + ": plugin '" + id + "' factory returned null");
+  // The deleter owns the library: code stays mapped until the last instance is gone.
+  std::shared_ptr<Plugin> instance(raw, [keep](Plugin* p) { delete p; });
+  if (instance->kind() != d->kind)
+    throw PluginLoadError(info.path + ": plugin '" + id + "' created an instance of kind " +
+                          kind_name(instance->kind()) + " but declares " + kind_name(d->kind));
+  PluginAccess::set(*instance, d);
+  return instance;
+}
+
+}  // namespace inklearn

@@ -1,0 +1,72 @@
+#include <catch2/catch.hpp>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/json_schema.hpp"
+#include "inklearn/core/params.hpp"
+
+using inklearn::ParamSpec;
+using inklearn::ParamType;
+
+namespace {
+const ParamSpec kSpecs[] = {
+    {"components", ParamType::kInteger, "3", 1, 100, nullptr, true, "number of components"},
+    {"tol", ParamType::kNumber, "1e-6", 0, 1, nullptr, false, "relative tolerance"},
+    {"init", ParamType::kEnum, "\"kmeans++\"", 0, 0, "kmeans++|random", false, "initialisation"},
+    {"verbose", ParamType::kBoolean, "false", 0, 0, nullptr, false, "log"},
+};
+const inklearn::ParamTable kTable{kSpecs, 4};
+}  // namespace
+
+TEST_CASE("defaults are filled and typed getters read them") {
+  const auto p = inklearn::Params::resolve(kTable, nullptr);
+  CHECK(p.integer("components") == 3);
+  CHECK(p.number("tol") == Approx(1e-6));
+  CHECK(p.string("init") == "kmeans++");
+  CHECK_FALSE(p.boolean("verbose"));
+  CHECK_THROWS_AS(p.number("nope"), inklearn::ConfigError);
+}
+
+TEST_CASE("given values override defaults; auto is accepted where declared") {
+  const auto p = inklearn::Params::resolve(kTable, {{"components", "auto"}, {"tol", 0.5}});
+  CHECK(p.is_auto("components"));
+  CHECK(p.number("tol") == 0.5);
+}
+
+TEST_CASE("unknown keys, wrong types and out-of-range values name the JSON pointer") {
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(inklearn::Params::resolve(kTable, {{"tolx", 1}}, "/mixture/params"),
+                    Contains("/mixture/params/tolx") && Contains("unknown parameter"));
+  CHECK_THROWS_WITH(inklearn::Params::resolve(kTable, {{"tol", "small"}}, "/mixture/params"),
+                    Contains("/mixture/params/tol"));
+  CHECK_THROWS_WITH(inklearn::Params::resolve(kTable, {{"components", 0}}, "/m"), Contains("/m/components"));
+  CHECK_THROWS_WITH(inklearn::Params::resolve(kTable, {{"init", "best"}}, "/m"), Contains("/m/init"));
+  CHECK_THROWS_AS(inklearn::Params::resolve(kTable, nlohmann::json::array()), inklearn::ConfigError);
+}
+
+TEST_CASE("the generated schema rejects additional properties and carries defaults and docs") {
+  const auto s = inklearn::params_schema(kTable);
+  CHECK(s["additionalProperties"] == false);
+  CHECK(s["properties"]["tol"]["default"] == 1e-6);
+  CHECK(s["properties"]["init"]["enum"].size() == 2);
+  CHECK(inklearn::validate_against_schema(s, {{"components", 4}}).empty());
+  CHECK_FALSE(inklearn::validate_against_schema(s, {{"bogus", 4}}).empty());
+}
+
+TEST_CASE("key=value assignments parse JSON values and fall back to strings") {
+  nlohmann::json j = nlohmann::json::object();
+  inklearn::parse_param_assignment("components=8", j);
+  inklearn::parse_param_assignment("init=kmeans++", j);
+  inklearn::parse_param_assignment("tol=1e-3", j);
+  CHECK(j["components"] == 8);
+  CHECK(j["init"] == "kmeans++");
+  CHECK(j["tol"] == 1e-3);
+  CHECK_THROWS_AS(inklearn::parse_param_assignment("novalue", j), inklearn::ConfigError);
+}
+
+TEST_CASE("schema violations report nested JSON pointers") {
+  const nlohmann::json schema = {{"type", "object"},
+                                 {"properties", {{"a", {{"type", "array"}, {"items", {{"type", "number"}}}}}}}};
+  const auto v = inklearn::validate_against_schema(schema, {{"a", {1, "x"}}});
+  REQUIRE_FALSE(v.empty());
+  CHECK(v.front().pointer == "/a/1");
+}
