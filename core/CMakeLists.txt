@@ -1,8 +1,7 @@
 # Package "core": interfaces, value types, parameters, config validation and the plugin loader.
 # Public headers use only Eigen and nlohmann-json; Boost.DLL and valijson stay in src/.
-add_library(inklearn_core SHARED
-  src/errors.cpp src/plugin.cpp src/kinds.cpp src/params.cpp src/json_schema.cpp
-  src/mixture.cpp src/curve_axis.cpp src/loader.cpp)
+file(GLOB INKLEARN_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(inklearn_core SHARED ${INKLEARN_CORE_SOURCES})
 add_library(inklearn::core ALIAS inklearn_core)
 include(GenerateExportHeader)
 generate_export_header(inklearn_core BASE_NAME inklearn_core

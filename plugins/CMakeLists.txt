@@ -1,1 +1,13 @@
-
+# One folder per plugin library; each can be switched off with -DINKLEARN_PLUGIN_<NAME>=OFF.
+file(GLOB plugin_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${plugin_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    get_filename_component(name ${dir} NAME)
+    string(TOUPPER ${name} upper)
+    string(REPLACE "-" "_" upper ${upper})
+    option(INKLEARN_PLUGIN_${upper} "Build the ${name} plugin" ON)
+    if(INKLEARN_PLUGIN_${upper})
+      add_subdirectory(${dir})
+    endif()
+  endif()
+endforeach()

@@ -5,9 +5,11 @@
 #include <set>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/core/kinds/metric.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
 #include "inklearn/core/kinds/movement_primitive.hpp"
 #include "inklearn/core/kinds/regressor.hpp"
+#include "inklearn/core/kinds/renderer.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 
 namespace inklearn {
@@ -29,6 +31,8 @@ MixtureModel::~MixtureModel() = default;
 Regressor::~Regressor() = default;
 MovementPrimitive::~MovementPrimitive() = default;
 StrokeExtractor::~StrokeExtractor() = default;
+Renderer::~Renderer() = default;
+Metric::~Metric() = default;
 
 FitResult MixtureModel::fit(const Eigen::Ref<const Eigen::MatrixXd>& samples, const RunContext& ctx) {
   if (samples.rows() == 0 || samples.cols() == 0)
@@ -132,6 +136,45 @@ StrokeSet StrokeExtractor::extract(const StrokeInput& input, const RunContext& c
     require_finite(st.median, name + " median");
   }
   return s;
+}
+
+GrayImage Renderer::render(const RenderRequest& request) const {
+  if (request.width <= 0 || request.height <= 0)
+    throw ConfigError("render: canvas size " + std::to_string(request.width) + "x" + std::to_string(request.height) +
+                      " must be positive");
+  for (std::size_t i = 0; i < request.strokes.size(); ++i) {
+    const Trajectory& t = request.strokes[i];
+    const std::string name = "render: stroke " + std::to_string(i + 1);
+    if (t.position.cols() != 2) throw DataError(name + " positions must have 2 columns (u, v)");
+    if (t.covariance.size() != static_cast<std::size_t>(t.steps()))
+      throw DataError(name + " has " + std::to_string(t.covariance.size()) + " covariances for " +
+                      std::to_string(t.steps()) + " steps");
+    require_finite(t.position, name + " positions");
+    for (const auto& c : t.covariance) {
+      if (c.rows() != 2 || c.cols() != 2) throw DataError(name + " covariances must be 2 x 2");
+      require_finite(c, name + " covariance");
+    }
+  }
+  GrayImage out = plugin_firewall(*this, "render", [&] { return do_render(request); });
+  if (out.width != request.width || out.height != request.height ||
+      out.pixels.size() != static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height))
+    throw AlgorithmError("plugin '" + label() + "' render: result has the wrong size");
+  return out;
+}
+
+MetricValue Metric::evaluate(const GrayImage& reference, const GrayImage& test) const {
+  auto check = [](const GrayImage& im, const char* which) {
+    if (im.width <= 0 || im.height <= 0 ||
+        im.pixels.size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height))
+      throw DataError(std::string("metric: the ") + which + " image is empty or malformed");
+  };
+  check(reference, "reference");
+  check(test, "test");
+  if (reference.width != test.width || reference.height != test.height)
+    throw DataError("metric: image sizes differ (" + std::to_string(reference.width) + "x" +
+                    std::to_string(reference.height) + " vs " + std::to_string(test.width) + "x" +
+                    std::to_string(test.height) + ")");
+  return plugin_firewall(*this, "evaluate", [&] { return do_evaluate(reference, test); });
 }
 
 }  // namespace inklearn

@@ -64,10 +64,10 @@ void PluginRegistry::add_directory(const std::filesystem::path& dir) {
   }
 }
 
-const PluginInfo& PluginRegistry::load_file(const std::filesystem::path& file) {
+void PluginRegistry::load_file(const std::filesystem::path& file) {
   const std::string path = std::filesystem::absolute(file).lexically_normal().string();
   for (const auto& p : plugins_)
-    if (p.path == path) return p;  // already loaded from an overlapping search path
+    if (p.path == path) return;  // already loaded from an overlapping search path
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw PluginLoadError(path + ": no such plugin file; check the path or INKLEARN_PLUGIN_PATH");
@@ -79,47 +79,56 @@ const PluginInfo& PluginRegistry::load_file(const std::filesystem::path& file) {
     throw PluginLoadError(path + ": cannot load the library: " + e.what() +
                           "; rebuild the plugin against this inklearn, with the same compiler");
   }
-  if (!library->lib.has(kDescriptorSymbol))
-    throw PluginLoadError(path + ": not an inklearn plugin (no '" + std::string(kDescriptorSymbol) +
+  if (!library->lib.has(kManifestSymbol))
+    throw PluginLoadError(path + ": not an inklearn plugin (no '" + std::string(kManifestSymbol) +
                           "' symbol); plugins export it with INKLEARN_PLUGIN(descriptor)");
-  const PluginDescriptor* d = nullptr;
+  const PluginManifest* m = nullptr;
   try {
-    d = library->lib.get<DescriptorFunction>(kDescriptorSymbol)();
+    m = library->lib.get<ManifestFunction>(kManifestSymbol)();
   } catch (const std::exception& e) {
-    throw PluginLoadError(path + ": reading the descriptor failed: " + e.what());
+    throw PluginLoadError(path + ": reading the plugin manifest failed: " + e.what());
   }
-  if (d == nullptr) throw PluginLoadError(path + ": the descriptor function returned null");
-  // abi_version is the first field: read it before anything else of the descriptor.
-  if (d->abi_version != kAbiVersion)
-    throw PluginLoadError(path + ": ABI version " + std::to_string(d->abi_version) + ", this host expects " +
+  if (m == nullptr) throw PluginLoadError(path + ": the manifest function returned null");
+  // abi_version is the first field: read it before anything else.
+  if (m->abi_version != kAbiVersion)
+    throw PluginLoadError(path + ": ABI version " + std::to_string(m->abi_version) + ", this host expects " +
                           std::to_string(kAbiVersion) + "; rebuild the plugin against this inklearn");
-  if (d->id == nullptr || *d->id == '\0' || d->version == nullptr || d->create == nullptr || d->build_id == nullptr ||
-      (d->n_params > 0 && d->params == nullptr))
-    throw PluginLoadError(path + ": incomplete descriptor (id, version, build id, params or factory missing)");
-  if (std::string(d->build_id) != core_build_id())
-    throw PluginLoadError(path + ": built with '" + d->build_id + "' but this inklearn core with '" + core_build_id() +
-                          "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
-  switch (d->kind) {
-    case PluginKind::kMixtureModel:
-    case PluginKind::kRegressor:
-    case PluginKind::kMovementPrimitive:
-    case PluginKind::kStrokeExtractor: break;
-    default:
+  if (m->count == 0 || m->plugins == nullptr) throw PluginLoadError(path + ": the manifest lists no plugins");
+  std::vector<PluginInfo> found;
+  for (std::uint32_t i = 0; i < m->count; ++i) {
+    const PluginDescriptor* d = m->plugins[i];
+    if (d == nullptr) throw PluginLoadError(path + ": manifest entry " + std::to_string(i) + " is null");
+    if (d->abi_version != kAbiVersion)
+      throw PluginLoadError(path + ": plugin " + std::to_string(i) + " has ABI version " +
+                            std::to_string(d->abi_version) + ", this host expects " + std::to_string(kAbiVersion));
+    if (d->id == nullptr || *d->id == '\0' || d->version == nullptr || d->summary == nullptr ||
+        d->create == nullptr || d->build_id == nullptr || (d->n_params > 0 && d->params == nullptr))
+      throw PluginLoadError(path + ": incomplete descriptor (id, version, summary, build id, params or factory missing)");
+    if (std::string(d->build_id) != core_build_id())
+      throw PluginLoadError(path + ": built with '" + d->build_id + "' but this inklearn core with '" +
+                            core_build_id() + "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
+    if (std::string(kind_name(d->kind)) == "unknown")
       throw PluginLoadError(path + ": plugin '" + d->id + "' declares unknown kind " +
                             std::to_string(static_cast<std::uint32_t>(d->kind)));
-  }
-  for (const auto& p : plugins_)
-    if (std::string(p.descriptor->id) == d->id)
-      throw PluginLoadError(path + ": duplicate plugin id '" + d->id + "', already loaded from " + p.path +
+    auto duplicate = [&](const std::vector<PluginInfo>& list) -> const PluginInfo* {
+      for (const auto& p : list)
+        if (std::string(p.descriptor->id) == d->id) return &p;
+      return nullptr;
+    };
+    if (const PluginInfo* other = duplicate(plugins_) ? duplicate(plugins_) : duplicate(found))
+      throw PluginLoadError(path + ": duplicate plugin id '" + d->id + "', already loaded from " + other->path +
                             "; remove one of the two files or give one another id");
-  try {
-    (void)params_schema(ParamTable{d->params, d->n_params});  // defaults must be JSON
-  } catch (const Error& e) {
-    throw PluginLoadError(path + ": " + e.what());
+    try {
+      (void)params_schema(ParamTable{d->params, d->n_params});  // defaults must be JSON
+    } catch (const Error& e) {
+      throw PluginLoadError(path + ": plugin '" + d->id + "': " + e.what());
+    }
+    found.push_back({path, d});
   }
-  libraries_.push_back(library);
-  plugins_.push_back({path, d});
-  return plugins_.back();
+  for (auto& f : found) {
+    plugins_.push_back(f);
+    libraries_.push_back(library);  // parallel to plugins_
+  }
 }
 
 bool PluginRegistry::contains(const std::string& id) const {
@@ -151,7 +160,7 @@ std::shared_ptr<Plugin> PluginRegistry::create(const std::string& id, PluginKind
   const Params resolved = Params::resolve(ParamTable{d->params, d->n_params}, params, where);
   std::shared_ptr<Library> keep;
   for (std::size_t i = 0; i < plugins_.size(); ++i)
-    if (plugins_[i].descriptor == d) keep = libraries_[i];
+    if (plugins_[i].descriptor == d) keep = libraries_[i];  // libraries_ is parallel to plugins_
   Plugin* raw = nullptr;
   try {
     raw = d->create(resolved);

@@ -15,6 +15,8 @@ const char* kind_name(PluginKind kind) {
     case PluginKind::kRegressor: return "regressor";
     case PluginKind::kMovementPrimitive: return "movement-primitive";
     case PluginKind::kStrokeExtractor: return "stroke-extractor";
+    case PluginKind::kRenderer: return "renderer";
+    case PluginKind::kMetric: return "metric";
   }
   return "unknown";
 }

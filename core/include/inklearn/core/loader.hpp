@@ -16,7 +16,7 @@ namespace inklearn {
 
 /// A plugin library that loaded and passed the checks.
 struct PluginInfo {
-  std::string path;                         ///< file it came from
+  std::string path;                         ///< library file it came from
   const PluginDescriptor* descriptor = nullptr;  ///< valid while the registry lives
 };
 
@@ -43,8 +43,9 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
   /// rejected() and do not stop the scan. A missing folder is recorded as rejected too.
   /// A second plugin with an id already loaded is rejected, naming both files.
   void add_directory(const std::filesystem::path& dir);
-  /// Loads one plugin file. \throws PluginLoadError naming the file, the reason and a fix.
-  const PluginInfo& load_file(const std::filesystem::path& file);
+  /// Loads one plugin library (all the plugins it holds).
+  /// \throws PluginLoadError naming the file, the reason and a fix.
+  void load_file(const std::filesystem::path& file);
 
   const std::vector<PluginInfo>& plugins() const { return plugins_; }
   const std::vector<RejectedPlugin>& rejected() const { return rejected_; }
@@ -76,9 +77,11 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
 
 }  // namespace inklearn
 
+#include "inklearn/core/kinds/metric.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
 #include "inklearn/core/kinds/movement_primitive.hpp"
 #include "inklearn/core/kinds/regressor.hpp"
+#include "inklearn/core/kinds/renderer.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 
 template <class T>
@@ -87,5 +90,7 @@ inklearn::PluginKind inklearn::PluginRegistry::kind_of() {
   else if constexpr (std::is_same_v<T, Regressor>) return PluginKind::kRegressor;
   else if constexpr (std::is_same_v<T, MovementPrimitive>) return PluginKind::kMovementPrimitive;
   else if constexpr (std::is_same_v<T, StrokeExtractor>) return PluginKind::kStrokeExtractor;
+  else if constexpr (std::is_same_v<T, Renderer>) return PluginKind::kRenderer;
+  else if constexpr (std::is_same_v<T, Metric>) return PluginKind::kMetric;
   else static_assert(sizeof(T) == 0, "not a plugin kind");
 }

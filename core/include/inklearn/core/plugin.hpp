@@ -17,7 +17,7 @@
 namespace inklearn {
 
 inline constexpr std::uint32_t kAbiVersion = 1;
-inline constexpr const char* kDescriptorSymbol = "inklearn_plugin_descriptor_v1";
+inline constexpr const char* kManifestSymbol = "inklearn_plugin_manifest_v1";
 
 /// The kinds of plugin slot a pipeline has.
 enum class PluginKind : std::uint32_t {
@@ -25,9 +25,12 @@ enum class PluginKind : std::uint32_t {
   kRegressor = 2,
   kMovementPrimitive = 3,
   kStrokeExtractor = 4,
+  kRenderer = 5,
+  kMetric = 6,
 };
 
-/// "mixture-model", "regressor", "movement-primitive", "stroke-extractor" (or "unknown").
+/// "mixture-model", "regressor", "movement-primitive", "stroke-extractor", "renderer", "metric"
+/// (or "unknown").
 INKLEARN_CORE_EXPORT const char* kind_name(PluginKind kind);
 
 /// Compiler, language level and Eigen layout settings the code was built with. Plugins embed
@@ -59,7 +62,15 @@ struct PluginDescriptor {
   Plugin* (*create)(const Params& params);
 };
 
-using DescriptorFunction = const PluginDescriptor*();
+/// What a plugin library exports: one or more descriptors (a library may hold several related
+/// plugins, e.g. a family of image metrics sharing code). Read before any C++ call.
+struct PluginManifest {
+  std::uint32_t abi_version;                 ///< must equal kAbiVersion; checked first
+  std::uint32_t count;                       ///< number of descriptors
+  const PluginDescriptor* const* plugins;    ///< `count` descriptors
+};
+
+using ManifestFunction = const PluginManifest*();
 
 /// Base of every plugin instance. Instances are created by the loader and handed out as
 /// shared_ptr whose deleter keeps the plugin library mapped.
@@ -99,10 +110,16 @@ decltype(auto) plugin_firewall(const Plugin& plugin, const char* entry, F&& body
 
 }  // namespace inklearn
 
-/// Exports a plugin: `INKLEARN_PLUGIN(descriptor)` where `descriptor` is a
-/// `const inklearn::PluginDescriptor` with static storage. Use once per plugin library.
-#define INKLEARN_PLUGIN(descriptor_object)                                                \
-  extern "C" __attribute__((visibility("default"))) const ::inklearn::PluginDescriptor* \
-  inklearn_plugin_descriptor_v1() {                                                     \
-    return &(descriptor_object);                                                        \
+/// Exports the plugins of a library: `INKLEARN_PLUGINS(&descriptor_a, &descriptor_b)`, each a
+/// `const inklearn::PluginDescriptor` with static storage. Use exactly once per plugin library.
+#define INKLEARN_PLUGINS(...)                                                                 \
+  extern "C" __attribute__((visibility("default"))) const ::inklearn::PluginManifest*         \
+  inklearn_plugin_manifest_v1() {                                                             \
+    static const ::inklearn::PluginDescriptor* const inklearn_list[] = {__VA_ARGS__};         \
+    static const ::inklearn::PluginManifest inklearn_manifest{                                \
+        ::inklearn::kAbiVersion, static_cast<std::uint32_t>(sizeof(inklearn_list) / sizeof(inklearn_list[0])), \
+        inklearn_list};                                                                       \
+    return &inklearn_manifest;                                                                \
   }
+/// Exports a library holding a single plugin.
+#define INKLEARN_PLUGIN(descriptor_object) INKLEARN_PLUGINS(&(descriptor_object))

@@ -1,0 +1,50 @@
+#pragma once
+// Shared timing helper for bench/ programs: runs a callable `reps` times (after `warmup` runs) and
+// prints one JSON line {task, impl, ..., reps, min_s, median_s, max_s} to stdout. Header-only,
+// bench-only: no project code depends on it.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace inklearn::bench {
+
+struct Timing {
+  double min_s = 0, median_s = 0, max_s = 0;
+  int reps = 0;
+};
+
+template <class F>
+Timing time_it(F&& body, int reps, int warmup = 1) {
+  for (int i = 0; i < warmup; ++i) body();
+  std::vector<double> t;
+  t.reserve(static_cast<std::size_t>(reps));
+  for (int i = 0; i < reps; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    body();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  Timing r;
+  r.reps = reps;
+  r.min_s = t.front();
+  r.max_s = t.back();
+  const std::size_t n = t.size();
+  r.median_s = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+  return r;
+}
+
+/// Prints `fields` plus the timing as one JSON line and flushes.
+inline void emit(nlohmann::json fields, const Timing& t) {
+  fields["reps"] = t.reps;
+  fields["min_s"] = t.min_s;
+  fields["median_s"] = t.median_s;
+  fields["max_s"] = t.max_s;
+  std::printf("%s\n", fields.dump().c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace inklearn::bench
