@@ -1,0 +1,33 @@
+# Loader tests: every way a plugin file can be wrong, each with a clear error.
+set(fixture_root ${CMAKE_BINARY_DIR}/test-plugins)
+
+# fixture(<target> <subdir> [definitions...]): the single-Gaussian fixture into test-plugins/<subdir>.
+function(loader_fixture target subdir)
+  inklearn_add_plugin(${target} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/single_gaussian.cpp)
+  set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${fixture_root}/${subdir})
+  target_compile_definitions(${target} PRIVATE ${ARGN})
+  set_property(TARGET ${target} PROPERTY EXCLUDE_FROM_ALL ON)
+  add_dependencies(loader_tests ${target})
+endfunction()
+
+inklearn_add_test(loader_tests SOURCES loader_test.cpp LIBS inklearn_core LABEL unit)
+target_compile_definitions(loader_tests PRIVATE INKLEARN_FIXTURE_DIR="${fixture_root}")
+
+loader_fixture(fixture_good good)
+loader_fixture(fixture_good_copy dup)
+loader_fixture(fixture_dup dup [[FIXTURE_ID="single-gaussian"]])
+set_target_properties(fixture_dup PROPERTIES OUTPUT_NAME fixture_zdup)
+loader_fixture(fixture_abi abi FIXTURE_ABI=999)
+loader_fixture(fixture_build build [[FIXTURE_BUILD_ID="gcc 0.0 (another toolchain)"]])
+
+add_library(fixture_not_a_plugin MODULE fixtures/not_a_plugin.cpp)
+set_target_properties(fixture_not_a_plugin PROPERTIES PREFIX "inklearn_plugin_" OUTPUT_NAME not_a_plugin
+  LIBRARY_OUTPUT_DIRECTORY ${fixture_root}/notplugin EXCLUDE_FROM_ALL ON)
+add_dependencies(loader_tests fixture_not_a_plugin)
+file(MAKE_DIRECTORY ${fixture_root}/garbage)
+file(WRITE ${fixture_root}/garbage/inklearn_plugin_garbage.so "this is not an ELF file\n")
+
+# Every shipped plugin exports exactly one dynamic symbol: the manifest (version script).
+add_test(NAME loader.plugins_export_only_the_manifest
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${INKLEARN_PLUGIN_DIR})
+set_tests_properties(loader.plugins_export_only_the_manifest PROPERTIES LABELS unit)
