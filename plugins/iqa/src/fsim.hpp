@@ -1,0 +1,31 @@
+#pragma once
+/// \file fsim.hpp
+/// FSIM of Zhang, Zhang, Mou & Zhang (2011), grayscale (not FSIMc), as piq's fsim(chromatic=False)
+/// in float64: phase congruency from log-Gabor filters (4 scales, 4 orientations, minimum
+/// wavelength 6, multiplier 2, sigma_f 0.55, delta_theta 1.2, k = 2; Kovesi's PC_2 with the
+/// noise threshold divided by 1.7), Scharr gradient magnitude, T1 = 0.85, T2 = 160, PC_max
+/// pooling, after f x f average pooling with f = max(1, round(min(H, W) / 256)).
+#include <memory>
+#include <mutex>
+
+#include <opencv2/core.hpp>
+
+namespace inklearn::iqa {
+
+struct LogGaborBank;
+
+/// Computes FSIM; keeps the filter bank of the last image size (thread-safe).
+class Fsim {
+ public:
+  Fsim();
+  ~Fsim();
+  /// FSIM of two CV_64F images (0..255) of equal size; symmetric in its arguments.
+  double operator()(const cv::Mat& ref, const cv::Mat& dist) const;
+
+ private:
+  std::shared_ptr<const LogGaborBank> bank_for(int rows, int cols) const;
+  mutable std::mutex mutex_;
+  mutable std::shared_ptr<const LogGaborBank> bank_;
+};
+
+}  // namespace inklearn::iqa
