@@ -1,0 +1,321 @@
+// Plugin "dmp" (kind movement-primitive): the discrete dynamical movement primitive of Ijspeert
+// et al. 2013, as specified in method.md §6 with the §10 fixes as defaults (paper Eqs. 30-35).
+//
+// Per dimension j, with phase x and time-normalised velocity z:
+//   tau z' = alpha_z (beta_z (g - y) - z) + f(x),   tau y' = z,   tau x' = -alpha_x x,  x(0) = 1
+//   f(x)   = (sum_i psi_i(x) w_i / sum_i psi_i(x)) x a_j,   psi_i(x) = exp(-h_i (x - c_i)^2)
+// where a_j is the amplitude: g_j - y0_j ("per-dimension"), the scalar |g - y0| ("uniform") or 1
+// ("none"); an amplitude below 1e-6 of the demonstration's extent is replaced by 1 (the guard of
+// method.md §6: that dimension then does not scale spatially).
+//
+// Learning (vectorised: a T x N activation matrix and two matrix products, no per-sample work):
+// velocities and accelerations of the demo are the derivatives of the quadratic through each sample
+// and its two neighbours (the first and last three samples at the ends: velocity second-order
+// accurate everywhere, the end accelerations equal their neighbours'); f_target = tau^2 y'' -
+// alpha_z (beta_z (g - y) - tau y'); LWR per basis: w_i = sum_t s_t psi_i f_t / sum_t s_t^2 psi_i with
+// s_t = x_t a_j.
+//
+// Rollout: the canonical system is solved in closed form, x(t) = exp(-alpha_x t / tau), so the
+// forcing term of every integration point is one matrix product; the linear transformation system
+// is then integrated per dimension by semi-implicit Euler or RK4.
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/kinds/movement_primitive.hpp"
+#include "inklearn/core/params.hpp"
+#include "inklearn/core/plugin.hpp"
+
+namespace {
+
+using inklearn::ParamSpec;
+using inklearn::ParamType;
+
+constexpr double kGuardRelative = 1e-6;     // amplitude guard, relative to the demo's extent
+constexpr double kMaxRolloutSteps = 1e7;    // refuses rollouts that would not fit in memory
+
+constexpr ParamSpec kParams[] = {
+    {"n_basis", ParamType::kInteger, "80", 2, 10000, nullptr, false,
+     "Number of Gaussian basis functions per dimension; more reproduces the demonstration more "
+     "closely (method.md §10: 80 gives < 0.5 % error, 150 < 0.25 %)."},
+    {"alpha_z", ParamType::kNumber, "25", 1e-3, 1e4, nullptr, false,
+     "Damping gain of the transformation system (per unit of normalised time t / tau); larger "
+     "pulls harder towards the goal."},
+    {"beta_z", ParamType::kNumber, "0", 0, 1e4, nullptr, false,
+     "Spring gain of the transformation system; 0 means alpha_z / 4 (critical damping)."},
+    {"alpha_x", ParamType::kNumber, "0", 0, 1e4, nullptr, false,
+     "Decay rate of the canonical system tau x' = -alpha_x x; 0 means alpha_z / 3."},
+    {"width_scale", ParamType::kNumber, "1", 1e-3, 1e3, nullptr, false,
+     "Basis widths are h_i = width_scale / (c_{i+1} - c_i)^2 (h_N = h_{N-1}); larger gives narrower, "
+     "less overlapping basis functions."},
+    {"amplitude", ParamType::kEnum, "\"uniform\"", 0, 0, "per-dimension|uniform|none", false,
+     "Scaling of the forcing term: 'uniform' by the scalar |g - y0| so a new start/goal scales the shape "
+     "uniformly (method.md §10), 'per-dimension' by g_j - y0_j (Ijspeert 2013), 'none' by 1."},
+    {"initial_velocity", ParamType::kEnum, "\"demo\"", 0, 0, "demo|rest", false,
+     "Initial state z(0): 'demo' starts at the demonstration's velocity, z(0) = tau y_d'(0) (method.md "
+     "§10), 'rest' starts at z(0) = 0."},
+    {"integrator", ParamType::kEnum, "\"euler\"", 0, 0, "euler|rk4", false,
+     "Integration of the transformation system: semi-implicit Euler or classic fourth-order Runge-Kutta "
+     "(the canonical system is solved in closed form)."},
+    {"substeps", ParamType::kInteger, "1", 1, 1000, nullptr, false,
+     "Integration steps per output step (each step is dt / substeps); more is more accurate and slower."},
+};
+
+enum class Amplitude { kPerDimension, kUniform, kNone };
+enum class Integrator { kEuler, kRk4 };
+
+Amplitude parse_amplitude(const std::string& s) {
+  if (s == "per-dimension") return Amplitude::kPerDimension;
+  if (s == "uniform") return Amplitude::kUniform;
+  return Amplitude::kNone;
+}
+
+const char* amplitude_name(Amplitude a) {
+  switch (a) {
+    case Amplitude::kPerDimension: return "per-dimension";
+    case Amplitude::kUniform: return "uniform";
+    case Amplitude::kNone: return "none";
+  }
+  return "none";
+}
+
+std::vector<double> to_vector(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+/// Derivatives of the quadratic through each sample and its neighbours (rows of y are samples).
+void three_point_derivatives(const Eigen::VectorXd& t, const Eigen::MatrixXd& y, Eigen::MatrixXd& vel,
+                             Eigen::MatrixXd& acc) {
+  const Eigen::Index n = y.rows(), m = n - 2;
+  // Spacing before (h1) and after (h2) each interior sample 1..n-2.
+  const Eigen::ArrayXd h1 = t.segment(1, m) - t.head(m);
+  const Eigen::ArrayXd h2 = t.tail(m) - t.segment(1, m);
+  const Eigen::ArrayXd h12 = h1 + h2;
+  const auto ya = y.topRows(m).array(), yb = y.middleRows(1, m).array(), yc = y.bottomRows(m).array();
+  vel.resize(n, y.cols());
+  acc.resize(n, y.cols());
+  vel.middleRows(1, m) = (ya.colwise() * (-h2 / (h1 * h12)) + yb.colwise() * ((h2 - h1) / (h1 * h2)) +
+                          yc.colwise() * (h1 / (h2 * h12))).matrix();
+  acc.middleRows(1, m) = (ya.colwise() * (2.0 / (h1 * h12)) - yb.colwise() * (2.0 / (h1 * h2)) +
+                          yc.colwise() * (2.0 / (h2 * h12))).matrix();
+  // Ends: the quadratics of the first and last interior samples, differentiated at the end points.
+  {
+    const double a = h1[0], b = h2[0], ab = a + b;
+    vel.row(0) = -(2 * a + b) / (a * ab) * y.row(0) + ab / (a * b) * y.row(1) - a / (b * ab) * y.row(2);
+    acc.row(0) = acc.row(1);
+  }
+  {
+    const double a = h1[m - 1], b = h2[m - 1], ab = a + b;
+    vel.row(n - 1) = b / (a * ab) * y.row(n - 3) - ab / (a * b) * y.row(n - 2) + (a + 2 * b) / (b * ab) * y.row(n - 1);
+    acc.row(n - 1) = acc.row(n - 2);
+  }
+}
+
+class Dmp final : public inklearn::MovementPrimitive {
+ public:
+  explicit Dmp(const inklearn::Params& p)
+      : n_basis_(static_cast<int>(p.integer("n_basis"))),
+        alpha_z_(p.number("alpha_z")),
+        beta_z_(p.number("beta_z") > 0 ? p.number("beta_z") : alpha_z_ / 4.0),
+        alpha_x_(p.number("alpha_x") > 0 ? p.number("alpha_x") : alpha_z_ / 3.0),
+        amplitude_(parse_amplitude(p.string("amplitude"))),
+        demo_velocity_(p.string("initial_velocity") == "demo"),
+        integrator_(p.string("integrator") == "rk4" ? Integrator::kRk4 : Integrator::kEuler),
+        substeps_(static_cast<int>(p.integer("substeps"))) {
+    // Centres equally spaced in time, c_i = exp(-alpha_x (i-1)/(N-1)); h_i = s / (c_{i+1} - c_i)^2.
+    centres_ = (-alpha_x_ * Eigen::ArrayXd::LinSpaced(n_basis_, 0.0, 1.0)).exp();
+    widths_.resize(n_basis_);
+    widths_.head(n_basis_ - 1) =
+        p.number("width_scale") / (centres_.tail(n_basis_ - 1) - centres_.head(n_basis_ - 1)).square();
+    widths_[n_basis_ - 1] = widths_[n_basis_ - 2];
+  }
+
+ protected:
+  void do_learn(const inklearn::Trajectory& demo, const inklearn::RunContext&) override {
+    const Eigen::Index n = demo.steps(), d = demo.dim();
+    t0_ = demo.time[0];
+    const Eigen::VectorXd t = demo.time.array() - t0_;
+    tau_ = t[n - 1];
+    dt_ = tau_ / static_cast<double>(n - 1);
+    const Eigen::MatrixXd& y = demo.position;
+    y0_ = y.row(0).transpose();
+    goal_ = y.row(n - 1).transpose();
+    extent_ = (y.colwise().maxCoeff() - y.colwise().minCoeff()).maxCoeff();
+
+    Eigen::MatrixXd vel, acc;
+    three_point_derivatives(t, y, vel, acc);
+    // f_target = tau^2 y'' - alpha_z (beta_z (g - y) - tau y')   (Eq. 35, with tau)
+    const Eigen::MatrixXd f_target =
+        (tau_ * tau_) * acc - alpha_z_ * (beta_z_ * ((-y).rowwise() + goal_.transpose()) - tau_ * vel);
+
+    // The guard: an amplitude below 1e-6 of the extent (start == goal in that dimension, or a
+    // closed curve for 'uniform') is replaced by 1, and that dimension no longer scales spatially.
+    amplitude_value_ = raw_amplitude(y0_, goal_);
+    guarded_.assign(static_cast<std::size_t>(d), false);
+    for (Eigen::Index j = 0; j < d; ++j)
+      if (std::abs(amplitude_value_[j]) <= kGuardRelative * extent_) {
+        amplitude_value_[j] = 1.0;
+        guarded_[static_cast<std::size_t>(j)] = true;
+      }
+    const Eigen::ArrayXd x = (-alpha_x_ / tau_ * t.array()).exp();
+    const Eigen::MatrixXd psi = activations(x);
+    // LWR with s_t = x_t a_j: w_ij = sum_t x psi f / (a_j sum_t x^2 psi).
+    const Eigen::MatrixXd num = psi.transpose() * (f_target.array().colwise() * x).matrix();
+    const Eigen::ArrayXd den = psi.transpose() * x.square().matrix();
+    weights_ = (num.array().colwise() / den).rowwise() / amplitude_value_.transpose().array();
+    // A basis that no sample activates (many more bases than samples) gets weight 0, not 0/0.
+    for (int i = 0; i < n_basis_; ++i)
+      if (!(den[i] > 0)) weights_.row(i).setZero();
+    z0_ = demo_velocity_ ? Eigen::VectorXd(tau_ * vel.row(0).transpose()) : Eigen::VectorXd::Zero(d);
+  }
+
+  inklearn::Trajectory do_rollout(const inklearn::RolloutSpec& spec) const override {
+    const Eigen::Index d = y0_.size();
+    const Eigen::VectorXd start = spec.start.size() == 0 ? y0_ : spec.start;
+    const Eigen::VectorXd goal = spec.goal.size() == 0 ? goal_ : spec.goal;
+    if (start.size() != d || goal.size() != d)
+      throw inklearn::ConfigError("dmp rollout: start has " + std::to_string(start.size()) + " and goal " +
+                                  std::to_string(goal.size()) + " values, but the demonstration has " +
+                                  std::to_string(d) + " dimensions");
+    if (!std::isfinite(spec.dt))
+      throw inklearn::ConfigError("dmp rollout: dt must be a finite number (<= 0 for the demonstration's step)");
+    const double tau = tau_ * spec.time_scale;
+    const double dt = spec.dt > 0 ? spec.dt : dt_;
+    const double steps = std::round(tau / dt);
+    if (!(steps * substeps_ < kMaxRolloutSteps))
+      throw inklearn::ConfigError("dmp rollout: dt = " + std::to_string(dt) + " over a duration of " +
+                                  std::to_string(tau) + " needs more than 1e7 integration steps; use a larger dt");
+    const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(steps) + 1);
+    const Eigen::Index m = (n - 1) * substeps_;  // integration steps
+    const double h = dt / substeps_;
+
+    // The new amplitude; dimensions guarded at learning keep amplitude 1 (no spatial scaling).
+    Eigen::VectorXd amp = raw_amplitude(start, goal);
+    for (Eigen::Index j = 0; j < d; ++j)
+      if (guarded_[static_cast<std::size_t>(j)]) amp[j] = 1.0;
+
+    // Forcing at every time the integrator evaluates it: step starts (Euler) or starts, midpoints
+    // and ends (RK4).
+    const bool rk4 = integrator_ == Integrator::kRk4;
+    const Eigen::Index n_eval = rk4 ? 2 * m + 1 : m;
+    const double eval_step = rk4 ? 0.5 * h : h;
+    const Eigen::ArrayXd x =
+        (-alpha_x_ / tau * eval_step * Eigen::ArrayXd::LinSpaced(n_eval, 0.0, static_cast<double>(n_eval - 1))).exp();
+    const Eigen::MatrixXd psi = activations(x);
+    const Eigen::ArrayXXd forcing = ((psi * weights_).array().colwise() * (x / psi.rowwise().sum().array()))
+                                        .rowwise() * amp.transpose().array();
+
+    inklearn::Trajectory out;
+    out.time = t0_ + dt * Eigen::ArrayXd::LinSpaced(n, 0.0, static_cast<double>(n - 1));
+    out.position.resize(n, d);
+    const double az = alpha_z_, bz = beta_z_, inv_tau = 1.0 / tau;
+    for (Eigen::Index j = 0; j < d; ++j) {
+      const double g = goal[j];
+      const auto zdot = [&](double yy, double zz, double ff) {
+        return (az * (bz * (g - yy) - zz) + ff) * inv_tau;
+      };
+      const double ratio = amp[j] / amplitude_value_[j];
+      double yv = start[j], zv = z0_[j] * ratio;
+      const double* f = &forcing(0, j);
+      out.position(0, j) = yv;
+      for (Eigen::Index s = 0; s < m; ++s) {
+        if (rk4) {
+          // y' = z / tau, z' = zdot(y, z, f); the forcing is tabulated at t, t + h/2 and t + h.
+          const double k1y = zv * inv_tau;
+          const double k1z = zdot(yv, zv, f[2 * s]);
+          const double k2y = (zv + 0.5 * h * k1z) * inv_tau;
+          const double k2z = zdot(yv + 0.5 * h * k1y, zv + 0.5 * h * k1z, f[2 * s + 1]);
+          const double k3y = (zv + 0.5 * h * k2z) * inv_tau;
+          const double k3z = zdot(yv + 0.5 * h * k2y, zv + 0.5 * h * k2z, f[2 * s + 1]);
+          const double k4y = (zv + h * k3z) * inv_tau;
+          const double k4z = zdot(yv + h * k3y, zv + h * k3z, f[2 * s + 2]);
+          yv += h / 6.0 * (k1y + 2 * k2y + 2 * k3y + k4y);
+          zv += h / 6.0 * (k1z + 2 * k2z + 2 * k3z + k4z);
+        } else {  // semi-implicit Euler: z first, then y with the new z
+          zv += h * zdot(yv, zv, f[s]);
+          yv += h * zv * inv_tau;
+        }
+        if ((s + 1) % substeps_ == 0) out.position((s + 1) / substeps_, j) = yv;
+      }
+    }
+    return out;
+  }
+
+  nlohmann::json do_parameters() const override {
+    nlohmann::json weights = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < weights_.cols(); ++j) weights.push_back(to_vector(weights_.col(j)));
+    return {{"n_basis", n_basis_},
+            {"centres", to_vector(centres_.matrix())},
+            {"widths", to_vector(widths_.matrix())},
+            {"weights", weights},
+            {"gains", {{"alpha_z", alpha_z_}, {"beta_z", beta_z_}, {"alpha_x", alpha_x_}}},
+            {"y0", to_vector(y0_)},
+            {"g", to_vector(goal_)},
+            {"tau", tau_},
+            {"t0", t0_},
+            {"dt", dt_},
+            {"z0", to_vector(z0_)},
+            {"amplitude", {{"mode", amplitude_name(amplitude_)},
+                           {"value", to_vector(amplitude_value_)},
+                           {"guarded", guarded_}}},
+            {"integrator", integrator_ == Integrator::kRk4 ? "rk4" : "euler"},
+            {"substeps", substeps_}};
+  }
+
+ private:
+  /// Activations psi_i(x_t) (rows: samples, columns: basis functions).
+  Eigen::MatrixXd activations(const Eigen::ArrayXd& x) const {
+    return ((x.replicate(1, n_basis_).rowwise() - centres_.transpose()).square().rowwise() *
+            (-widths_.transpose()))
+        .exp()
+        .matrix();
+  }
+
+  /// Raw forcing amplitude per dimension for a start and goal (before the guard).
+  Eigen::VectorXd raw_amplitude(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const {
+    switch (amplitude_) {
+      case Amplitude::kPerDimension: return goal - start;
+      case Amplitude::kUniform: return Eigen::VectorXd::Constant(start.size(), (goal - start).norm());
+      case Amplitude::kNone: break;
+    }
+    return Eigen::VectorXd::Ones(start.size());
+  }
+
+  // Configuration.
+  int n_basis_;
+  double alpha_z_, beta_z_, alpha_x_;
+  Amplitude amplitude_;
+  bool demo_velocity_;
+  Integrator integrator_;
+  int substeps_;
+  Eigen::ArrayXd centres_, widths_;
+  // Learnt from the demonstration.
+  double t0_ = 0, tau_ = 1, dt_ = 0, extent_ = 0;
+  Eigen::VectorXd y0_, goal_, z0_, amplitude_value_;
+  std::vector<bool> guarded_;
+  Eigen::MatrixXd weights_;  ///< N x D
+};
+
+inklearn::Plugin* create(const inklearn::Params& params) { return new Dmp(params); }
+
+const inklearn::PluginDescriptor kDescriptor{
+    inklearn::kAbiVersion,
+    inklearn::PluginKind::kMovementPrimitive,
+    "dmp",
+    "1.0.0",
+    "Discrete dynamical movement primitive (Ijspeert et al. 2013): LWR forcing term, new start, goal and duration",
+    INKLEARN_BUILD_ID,
+    kParams,
+    std::size(kParams),
+    &create,
+};
+
+}  // namespace
+
+INKLEARN_PLUGIN(kDescriptor)
