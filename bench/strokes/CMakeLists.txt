@@ -1,0 +1,10 @@
+# Stroke benchmarks (JSON lines on stdout, a Markdown summary with --summary):
+#   render_check     the glyph renderer against reference PNGs (ink IoU), or over a whole data set
+#   skeleton_bench   the skeleton extractor against the true medians of the hanzi data
+# They read PNGs with OpenCV's codecs; the code under test (core's glyph module and the plugins)
+# is the same as in the pipeline.
+add_executable(render_check render_check.cpp char_files.cpp)
+target_link_libraries(render_check PRIVATE inklearn_core opencv_core opencv_imgcodecs)
+target_include_directories(render_check PRIVATE ${PROJECT_SOURCE_DIR}/bench/common)
+target_link_libraries(render_check PRIVATE CLI11::CLI11)
+target_compile_definitions(render_check PRIVATE INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
