@@ -1,0 +1,109 @@
+// The command line of `inklearn` (CLI11): parses arguments and dispatches to commands.hpp.
+#include <CLI/CLI.hpp>
+
+#include <ostream>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/host/commands.hpp"
+#include "inklearn/host/progress.hpp"
+#include "inklearn/host/version.hpp"
+
+namespace inklearn::host {
+namespace {
+
+struct Args {
+  PathList plugin_paths;
+  bool json = false;
+  bool force = false;
+  bool quiet = false;
+  std::string id;
+  std::string schema = "config";
+  std::filesystem::path file;
+  std::filesystem::path out;
+  std::vector<std::string> params;
+  FitOptions fit;
+};
+
+void add_plugin_path(CLI::App* cmd, Args& a) {
+  cmd->add_option("--plugin-path", a.plugin_paths, "Extra folder with inklearn_plugin_*.so (repeatable); searched "
+                                                   "before the default path (<exe>/../lib/inklearn/plugins, "
+                                                   "$INKLEARN_PLUGIN_PATH)");
+}
+
+std::string one_paragraph(std::string message) {
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+  return message;
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"inklearn: learn robot handwriting from demonstrations with interchangeable plugins.", "inklearn"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("inklearn ") + version() +
+                                        (*git_revision() != '\0' ? std::string(" (") + git_revision() + ")" : ""));
+  Args a;
+
+  CLI::App* plugins = app.add_subcommand("plugins", "List the plugins found (id, kind, version, summary, file) and rejected files");
+  plugins->add_flag("--json", a.json, "Print JSON instead of text");
+  add_plugin_path(plugins, a);
+
+  CLI::App* describe = app.add_subcommand("describe", "Show a plugin: kind, version, file, summary, every parameter");
+  describe->add_option("id", a.id, "Plugin id")->required();
+  describe->add_flag("--json", a.json, "Print JSON instead of text");
+  add_plugin_path(describe, a);
+
+  CLI::App* schema = app.add_subcommand("schema", "Print a JSON Schema: a plugin's parameters, or a document format "
+                                                  "(config, fit-result, lasa-metrics, lasa-summary, resolved-config)");
+  schema->add_option("name", a.id, "Plugin id or document format")->required();
+  add_plugin_path(schema, a);
+
+  CLI::App* validate = app.add_subcommand("validate", "Check a config (schema, plugins, parameters) without running it");
+  validate->add_option("file", a.file, "Config file (or a document, with --schema)")->required();
+  validate->add_option("--schema", a.schema, "Validate against this document schema instead of as a config")
+      ->capture_default_str();
+  add_plugin_path(validate, a);
+
+  CLI::App* run = app.add_subcommand("run", "Validate a config and run its pipeline into a results folder");
+  run->add_option("config", a.file, "Config file")->required();
+  run->add_option("--out", a.out, "Results folder (written atomically)")->required();
+  run->add_flag("--force", a.force, "Replace an existing results folder");
+  run->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
+  add_plugin_path(run, a);
+
+  CLI::App* fit = app.add_subcommand("fit", "Fit a mixture-model plugin on a CSV point set; writes DIR/mixture.json");
+  fit->add_option("--plugin", a.fit.plugin_id, "Mixture-model plugin id")->required();
+  fit->add_option("--data", a.fit.data, "Points: comma-separated numbers, one point per row, optional header")->required();
+  fit->add_option("--param", a.params, "Plugin parameter key=value (value as JSON, else a string); repeatable");
+  fit->add_option("--out", a.fit.out, "Output folder")->required();
+  fit->add_option("--seed", a.fit.seed, "Run seed")->capture_default_str();
+  fit->add_flag("--force", a.fit.force, "Replace an existing output folder");
+  fit->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
+  add_plugin_path(fit, a);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e, out, err) == 0 ? 0 : 2;
+  }
+  try {
+    StreamProgress progress(err, a.quiet);
+    if (plugins->parsed()) list_plugins(a.plugin_paths, a.json, out);
+    else if (describe->parsed()) describe_plugin(a.id, a.plugin_paths, a.json, out);
+    else if (schema->parsed()) print_schema(a.id, a.plugin_paths, out);
+    else if (validate->parsed()) validate_file(a.file, a.schema, a.plugin_paths, out);
+    else if (run->parsed()) run_config(a.file, a.out, a.force, a.plugin_paths, progress, out);
+    else if (fit->parsed()) {
+      for (const auto& p : a.params) parse_param_assignment(p, a.fit.params);
+      fit_points(a.fit, a.plugin_paths, progress, out);
+    }
+    return 0;
+  } catch (const Error& e) {
+    err << "inklearn: error: " << one_paragraph(e.what()) << std::endl;
+  } catch (const std::exception& e) {
+    err << "inklearn: error: unexpected failure: " << one_paragraph(e.what()) << std::endl;
+  }
+  return 1;
+}
+
+}  // namespace inklearn::host

@@ -1,0 +1,320 @@
+// Rendering of plot::Figure with OpenCV: a white canvas, grid, data elements clipped to the
+// plot area, then axes, ticks, labels, title and a legend in the emptiest corner.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/host/plot.hpp"
+
+namespace inklearn::host::plot {
+namespace {
+
+constexpr int kShift = 4;  // sub-pixel bits for OpenCV drawing
+constexpr int kSubInt = 1 << kShift;
+constexpr double kSub = kSubInt;
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kFontScale = 0.45;
+const cv::Scalar kBlack(0, 0, 0), kGrid(225, 225, 225), kFrame(90, 90, 90);
+
+cv::Scalar bgr(Color c) { return {static_cast<double>(c.b), static_cast<double>(c.g), static_cast<double>(c.r)}; }
+
+// Data bounds -> pixel mapping of the plot rectangle.
+struct Mapping {
+  cv::Rect area;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  cv::Point2d px(double x, double y) const {
+    return {area.x + (x - x0) / (x1 - x0) * area.width, area.y + area.height - (y - y0) / (y1 - y0) * area.height};
+  }
+  cv::Point fixed(double x, double y) const {
+    const cv::Point2d p = px(x, y);
+    return {static_cast<int>(std::lround(p.x * kSub)), static_cast<int>(std::lround(p.y * kSub))};
+  }
+};
+
+struct Bounds {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  void add(double x, double y) {
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
+    x0 = std::min(x0, x); x1 = std::max(x1, x); y0 = std::min(y0, y); y1 = std::max(y1, y);
+  }
+  void add_rows(const Eigen::MatrixXd& xy) {
+    for (Eigen::Index i = 0; i < xy.rows(); ++i) add(xy(i, 0), xy(i, 1));
+  }
+};
+
+Bounds data_bounds(const std::vector<Figure::Element>& elements) {
+  Bounds b;
+  for (const auto& e : elements) {
+    b.add_rows(e.xy);
+    b.add_rows(e.upper);
+    for (std::size_t i = 0; i < e.covariances.size(); ++i) {
+      const auto& c = e.covariances[i];
+      const Eigen::Index r = static_cast<Eigen::Index>(i);
+      const double dx = e.n_sigma * std::sqrt(std::max(c(0, 0), 0.0)), dy = e.n_sigma * std::sqrt(std::max(c(1, 1), 0.0));
+      b.add(e.xy(r, 0) - dx, e.xy(r, 1) - dy);
+      b.add(e.xy(r, 0) + dx, e.xy(r, 1) + dy);
+    }
+  }
+  if (!(b.x0 <= b.x1)) b = Bounds{0, 1, 0, 1};
+  return b;
+}
+
+Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect) {
+  Mapping m;
+  m.area = area;
+  double w = std::max(b.x1 - b.x0, 1e-12), h = std::max(b.y1 - b.y0, 1e-12);
+  if (equal_aspect) {  // grow the tighter axis so one data unit is as long on both
+    const double scale = std::max(w / area.width, h / area.height);
+    w = scale * area.width;
+    h = scale * area.height;
+  }
+  const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
+  m.x0 = cx - 0.53 * w; m.x1 = cx + 0.53 * w;  // 3% padding on each side
+  m.y0 = cy - 0.53 * h; m.y1 = cy + 0.53 * h;
+  return m;
+}
+
+// Blends `color` into `img` wherever `mask` is set, with opacity alpha (union, no accumulation).
+void blend(cv::Mat& img, const cv::Mat& mask, Color color, double alpha) {
+  const double c[3] = {static_cast<double>(color.b), static_cast<double>(color.g), static_cast<double>(color.r)};
+  for (int r = 0; r < img.rows; ++r) {
+    auto* px = img.ptr<cv::Vec3b>(r);
+    const auto* m = mask.ptr<std::uint8_t>(r);
+    for (int col = 0; col < img.cols; ++col) {
+      if (m[col] == 0) continue;
+      const double a = alpha * m[col] / 255.0;
+      for (int k = 0; k < 3; ++k) px[col][k] = cv::saturate_cast<std::uint8_t>((1.0 - a) * px[col][k] + a * c[k]);
+    }
+  }
+}
+
+void draw_polyline(cv::Mat& img, const std::vector<cv::Point>& pts, cv::Scalar color, int thickness, LineStyle style) {
+  if (pts.size() < 2) return;
+  if (style == LineStyle::kSolid) {
+    cv::polylines(img, pts, false, color, thickness, cv::LINE_AA, kShift);
+    return;
+  }
+  const double on = 9.0 * kSub, off = 6.0 * kSub;  // dash pattern in fixed-point pixels
+  double phase = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const cv::Point2d a(pts[i - 1]), b(pts[i]);
+    const double len = cv::norm(b - a);
+    double s = 0.0;
+    while (s < len) {
+      const bool drawing = phase < on;
+      const double step = std::min(len - s, drawing ? on - phase : on + off - phase);
+      if (drawing) {
+        const cv::Point2d p = a + (b - a) * (s / len), q = a + (b - a) * ((s + step) / len);
+        cv::line(img, cv::Point(cvRound(p.x), cvRound(p.y)), cv::Point(cvRound(q.x), cvRound(q.y)), color, thickness,
+                 cv::LINE_AA, kShift);
+      }
+      s += step;
+      phase = std::fmod(phase + step, on + off);
+    }
+  }
+}
+
+void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
+  std::vector<cv::Point> pts;
+  for (Eigen::Index i = 0; i < e.xy.rows(); ++i) pts.push_back(m.fixed(e.xy(i, 0), e.xy(i, 1)));
+  const int thickness = std::max(1, static_cast<int>(std::lround(e.size)));
+  switch (e.kind) {
+    case Figure::Kind::kLine: draw_polyline(img, pts, bgr(e.color), thickness, e.style); break;
+    case Figure::Kind::kPoint:
+      for (const auto& p : pts)
+        cv::circle(img, p, static_cast<int>(std::lround(e.size * kSub)), bgr(e.color), cv::FILLED, cv::LINE_AA, kShift);
+      break;
+    case Figure::Kind::kEllipses: {
+      cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
+      const double sx = m.area.width / (m.x1 - m.x0), sy = m.area.height / (m.y1 - m.y0);
+      for (std::size_t i = 0; i < e.covariances.size(); ++i) {
+        Eigen::Matrix2d c = e.covariances[i].topLeftCorner<2, 2>();
+        c(0, 0) *= sx * sx; c(1, 1) *= sy * sy; c(0, 1) *= -sx * sy; c(1, 0) = c(0, 1);  // pixel frame (y down)
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c);
+        const Eigen::Vector2d major = es.eigenvectors().col(1);
+        const double a = e.n_sigma * std::sqrt(std::max(es.eigenvalues()[1], 0.0));
+        const double b = e.n_sigma * std::sqrt(std::max(es.eigenvalues()[0], 0.0));
+        const double angle = std::atan2(major.y(), major.x()) * 180.0 / M_PI;
+        cv::ellipse(mask, pts[i], cv::Size(cvRound(a * kSub), cvRound(b * kSub)), angle, 0, 360, 255, cv::FILLED,
+                    cv::LINE_AA, kShift);
+      }
+      blend(img, mask, e.color, e.alpha);
+      break;
+    }
+    case Figure::Kind::kBand: {
+      for (Eigen::Index i = e.upper.rows() - 1; i >= 0; --i) pts.push_back(m.fixed(e.upper(i, 0), e.upper(i, 1)));
+      cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
+      cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{pts}, 255, cv::LINE_AA, kShift);
+      blend(img, mask, e.color, e.alpha);
+      break;
+    }
+  }
+}
+
+std::string tick_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
+void put_text(cv::Mat& img, const std::string& text, cv::Point origin, double scale = kFontScale) {
+  cv::putText(img, text, origin, kFont, scale, kBlack, 1, cv::LINE_AA);
+}
+
+cv::Size text_size(const std::string& text, double scale = kFontScale) {
+  int baseline = 0;
+  return cv::getTextSize(text, kFont, scale, 1, &baseline);
+}
+
+void draw_axes(cv::Mat& img, const Mapping& m, const std::string& x_label, const std::string& y_label) {
+  const cv::Rect& a = m.area;
+  for (const double t : nice_ticks(m.x0, m.x1)) {
+    const int x = cvRound(m.px(t, m.y0).x);
+    cv::line(img, {x, a.y + a.height}, {x, a.y + a.height + 5}, kFrame, 1);
+    const std::string s = tick_label(t);
+    put_text(img, s, {x - text_size(s).width / 2, a.y + a.height + 20});
+  }
+  for (const double t : nice_ticks(m.y0, m.y1)) {
+    const int y = cvRound(m.px(m.x0, t).y);
+    cv::line(img, {a.x - 5, y}, {a.x, y}, kFrame, 1);
+    const std::string s = tick_label(t);
+    put_text(img, s, {a.x - 9 - text_size(s).width, y + text_size(s).height / 2});
+  }
+  cv::rectangle(img, a, kFrame, 1);
+  if (!x_label.empty()) put_text(img, x_label, {a.x + a.width / 2 - text_size(x_label).width / 2, a.y + a.height + 42});
+  if (!y_label.empty()) {  // rotated by 90 degrees: draw on a strip, rotate, paste
+    const cv::Size s = text_size(y_label);
+    cv::Mat strip(s.height + 8, s.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    put_text(strip, y_label, {2, s.height + 2});
+    cv::Mat rotated;
+    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int x = std::max(0, a.x - 70), y = std::max(0, a.y + a.height / 2 - rotated.rows / 2);
+    if (x + rotated.cols <= img.cols && y + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(x, y, rotated.cols, rotated.rows)));
+  }
+}
+
+void draw_grid(cv::Mat& img, const Mapping& m) {
+  for (const double t : nice_ticks(m.x0, m.x1)) {
+    const int x = cvRound(m.px(t, m.y0).x);
+    cv::line(img, {x, m.area.y}, {x, m.area.y + m.area.height}, kGrid, 1);
+  }
+  for (const double t : nice_ticks(m.y0, m.y1)) {
+    const int y = cvRound(m.px(m.x0, t).y);
+    cv::line(img, {m.area.x, y}, {m.area.x + m.area.width, y}, kGrid, 1);
+  }
+}
+
+// The legend goes into the plot corner that covers the fewest drawn points.
+void draw_legend(cv::Mat& img, const std::vector<Figure::Element>& elements, const Mapping& m) {
+  std::vector<const Figure::Element*> entries;
+  int text_w = 0;
+  for (const auto& e : elements)
+    if (!e.label.empty()) {
+      entries.push_back(&e);
+      text_w = std::max(text_w, text_size(e.label).width);
+    }
+  if (entries.empty()) return;
+  const int row_h = 18, sample_w = 28, pad = 8;
+  const cv::Size box(pad * 3 + sample_w + text_w, pad * 2 + row_h * static_cast<int>(entries.size()));
+  const cv::Rect& a = m.area;
+  const cv::Point corners[] = {{a.x + a.width - box.width - 8, a.y + 8}, {a.x + 8, a.y + 8},
+                               {a.x + a.width - box.width - 8, a.y + a.height - box.height - 8},
+                               {a.x + 8, a.y + a.height - box.height - 8}};
+  cv::Rect best;
+  long best_count = std::numeric_limits<long>::max();
+  for (const auto& c : corners) {
+    const cv::Rect r(c, box);
+    long count = 0;
+    for (const auto& e : elements)
+      for (Eigen::Index i = 0; i < e.xy.rows(); ++i) count += r.contains(cv::Point(m.px(e.xy(i, 0), e.xy(i, 1))));
+    if (count < best_count) {
+      best_count = count;
+      best = r;
+    }
+  }
+  cv::rectangle(img, best, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, best, kFrame, 1);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto& e = *entries[i];
+    const int y = best.y + pad + row_h * static_cast<int>(i) + row_h / 2;
+    const int x = best.x + pad;
+    if (e.kind == Figure::Kind::kLine) {
+      draw_polyline(img, {cv::Point(x * kSubInt, y * kSubInt), cv::Point((x + sample_w) * kSubInt, y * kSubInt)}, bgr(e.color),
+                    std::max(1, static_cast<int>(std::lround(e.size))), e.style);
+    } else if (e.kind == Figure::Kind::kPoint) {
+      cv::circle(img, {x + sample_w / 2, y}, std::max(2, static_cast<int>(e.size)), bgr(e.color), cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
+      cv::rectangle(mask, cv::Rect(x, y - 6, sample_w, 12), 255, cv::FILLED);
+      blend(img, mask, e.color, e.alpha);
+    }
+    put_text(img, e.label, {x + sample_w + pad, y + 5});
+  }
+}
+
+}  // namespace
+
+Figure::Figure(int width, int height) : width_(width), height_(height) {
+  if (width < 200 || height < 150) throw DataError("figure: size " + std::to_string(width) + " x " +
+                                                   std::to_string(height) + " is too small (minimum 200 x 150)");
+}
+
+void Figure::set_labels(std::string x_label, std::string y_label) {
+  x_label_ = std::move(x_label);
+  y_label_ = std::move(y_label);
+}
+
+void Figure::add_line(const Eigen::MatrixXd& xy, Color color, double thickness, std::string label, LineStyle style) {
+  elements_.push_back({Kind::kLine, color, thickness, 1.0, 1.0, style, std::move(label), xy.leftCols(2), {}, {}});
+}
+
+void Figure::add_point(const Eigen::Vector2d& xy, Color color, double radius, std::string label) {
+  elements_.push_back({Kind::kPoint, color, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.transpose(), {}, {}});
+}
+
+void Figure::add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<Eigen::MatrixXd>& covariances,
+                              double n_sigma, Color color, double alpha, std::string label) {
+  if (static_cast<Eigen::Index>(covariances.size()) != centres.rows())
+    throw DataError("figure: " + std::to_string(covariances.size()) + " covariances for " +
+                    std::to_string(centres.rows()) + " band centres");
+  elements_.push_back({Kind::kEllipses, color, 1.0, alpha, n_sigma, LineStyle::kSolid, std::move(label),
+                       centres.leftCols(2), {}, covariances});
+}
+
+void Figure::add_band(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& upper, Color color, double alpha,
+                      std::string label) {
+  elements_.push_back({Kind::kBand, color, 1.0, alpha, 1.0, LineStyle::kSolid, std::move(label), lower.leftCols(2),
+                       upper.leftCols(2), {}});
+}
+
+void Figure::save_png(const std::filesystem::path& file) const {
+  cv::Mat img(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Rect area(84, title_.empty() ? 16 : 40, width_ - 84 - 20, height_ - (title_.empty() ? 16 : 40) - 60);
+  const Mapping m = make_mapping(data_bounds(elements_), area, equal_aspect_);
+  draw_grid(img, m);
+  for (const auto& e : elements_) draw_element(img, e, m);
+  // Clip: clear everything drawn outside the plot area, then draw the frame and text.
+  const cv::Scalar white(255, 255, 255);
+  cv::rectangle(img, cv::Rect(0, 0, width_, area.y), white, cv::FILLED);
+  cv::rectangle(img, cv::Rect(0, area.y + area.height, width_, height_ - area.y - area.height), white, cv::FILLED);
+  cv::rectangle(img, cv::Rect(0, 0, area.x, height_), white, cv::FILLED);
+  cv::rectangle(img, cv::Rect(area.x + area.width, 0, width_ - area.x - area.width, height_), white, cv::FILLED);
+  draw_axes(img, m, x_label_, y_label_);
+  if (!title_.empty()) put_text(img, title_, {width_ / 2 - text_size(title_, 0.6).width / 2, 26}, 0.6);
+  draw_legend(img, elements_, m);
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.string(), img);
+  } catch (const cv::Exception& e) {
+    throw DataError(file.string() + ": cannot write the PNG: " + e.what());
+  }
+  if (!ok) throw DataError(file.string() + ": cannot write the PNG");
+}
+
+}  // namespace inklearn::host::plot

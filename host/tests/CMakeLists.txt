@@ -1,0 +1,1 @@
+# Host unit tests (added with the next commit).
