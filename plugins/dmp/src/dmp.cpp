@@ -8,7 +8,8 @@
 // ("none"); an amplitude below 1e-6 of the demonstration's extent is replaced by 1 (the guard of
 // method.md §6: that dimension then does not scale spatially).
 //
-// Learning (vectorised: a T x N activation matrix and two matrix products, no per-sample work):
+// Learning (vectorised, no per-sample work: the products Psi^T (x . F) and Psi^T x^2 of the T x N
+// activations, accumulated one basis column at a time so Psi is never stored):
 // velocities and accelerations of the demo are the derivatives of the quadratic through each sample
 // and its two neighbours (the first and last three samples at the ends: velocity second-order
 // accurate everywhere, the end accelerations equal their neighbours'); f_target = tau^2 y'' -
@@ -16,8 +17,8 @@
 // s_t = x_t a_j.
 //
 // Rollout: the canonical system is solved in closed form, x(t) = exp(-alpha_x t / tau), so the
-// forcing term of every integration point is one matrix product; the linear transformation system
-// is then integrated per dimension by semi-implicit Euler or RK4.
+// forcing term of every integration point is tabulated the same way before integrating; the linear
+// transformation system is then integrated per dimension by semi-implicit Euler or RK4.
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -39,6 +40,7 @@ using inklearn::ParamType;
 
 constexpr double kGuardRelative = 1e-6;     // amplitude guard, relative to the demo's extent
 constexpr double kMaxRolloutSteps = 1e7;    // refuses rollouts that would not fit in memory
+constexpr double kMinLogActivation = -500;  // floor of log psi_i (see Dmp::activation)
 
 constexpr ParamSpec kParams[] = {
     {"n_basis", ParamType::kInteger, "80", 2, 10000, nullptr, false,
@@ -164,14 +166,21 @@ class Dmp final : public inklearn::MovementPrimitive {
         guarded_[static_cast<std::size_t>(j)] = true;
       }
     const Eigen::ArrayXd x = (-alpha_x_ / tau_ * t.array()).exp();
-    const Eigen::MatrixXd psi = activations(x);
-    // LWR with s_t = x_t a_j: w_ij = sum_t x psi f / (a_j sum_t x^2 psi).
-    const Eigen::MatrixXd num = psi.transpose() * (f_target.array().colwise() * x).matrix();
-    const Eigen::ArrayXd den = psi.transpose() * x.square().matrix();
+    // LWR with s_t = x_t a_j: w_ij = sum_t x psi_i f / (a_j sum_t x^2 psi_i), i.e. the products
+    // Psi^T (x . F) and Psi^T x^2, accumulated one basis column at a time (Psi is never stored).
+    const Eigen::MatrixXd xf = (f_target.array().colwise() * x).matrix();
+    const Eigen::VectorXd x2 = x.square().matrix();
+    Eigen::MatrixXd num(n_basis_, d);
+    Eigen::ArrayXd den(n_basis_);
+    Eigen::VectorXd psi(n);
+    for (int i = 0; i < n_basis_; ++i) {
+      activation(x, i, psi);
+      num.row(i).noalias() = psi.transpose() * xf;
+      den[i] = psi.dot(x2);
+    }
+    // den > 0: every activation is at least e^-500. A basis far from every sample (many more
+    // bases than samples) thus gets the unweighted least-squares weight, not 0/0.
     weights_ = (num.array().colwise() / den).rowwise() / amplitude_value_.transpose().array();
-    // A basis that no sample activates (many more bases than samples) gets weight 0, not 0/0.
-    for (int i = 0; i < n_basis_; ++i)
-      if (!(den[i] > 0)) weights_.row(i).setZero();
     z0_ = demo_velocity_ ? Eigen::VectorXd(tau_ * vel.row(0).transpose()) : Eigen::VectorXd::Zero(d);
   }
 
@@ -207,9 +216,17 @@ class Dmp final : public inklearn::MovementPrimitive {
     const double eval_step = rk4 ? 0.5 * h : h;
     const Eigen::ArrayXd x =
         (-alpha_x_ / tau * eval_step * Eigen::ArrayXd::LinSpaced(n_eval, 0.0, static_cast<double>(n_eval - 1))).exp();
-    const Eigen::MatrixXd psi = activations(x);
-    const Eigen::ArrayXXd forcing = ((psi * weights_).array().colwise() * (x / psi.rowwise().sum().array()))
-                                        .rowwise() * amp.transpose().array();
+    // f = (Psi w / Psi 1) x a, accumulated one basis column at a time.
+    Eigen::MatrixXd weighted = Eigen::MatrixXd::Zero(n_eval, d);
+    Eigen::VectorXd total = Eigen::VectorXd::Zero(n_eval);
+    Eigen::VectorXd psi(n_eval);
+    for (int i = 0; i < n_basis_; ++i) {
+      activation(x, i, psi);
+      weighted.noalias() += psi * weights_.row(i);
+      total += psi;
+    }
+    const Eigen::ArrayXXd forcing =
+        (weighted.array().colwise() * (x / total.array())).rowwise() * amp.transpose().array();
 
     inklearn::Trajectory out;
     out.time = t0_ + dt * Eigen::ArrayXd::LinSpaced(n, 0.0, static_cast<double>(n - 1));
@@ -269,12 +286,12 @@ class Dmp final : public inklearn::MovementPrimitive {
   }
 
  private:
-  /// Activations psi_i(x_t) (rows: samples, columns: basis functions).
-  Eigen::MatrixXd activations(const Eigen::ArrayXd& x) const {
-    return ((x.replicate(1, n_basis_).rowwise() - centres_.transpose()).square().rowwise() *
-            (-widths_.transpose()))
-        .exp()
-        .matrix();
+  /// Activation of basis i at the phases x: exp(-h_i (x - c_i)^2), vectorised. The exponent is
+  /// clamped at kMinLogActivation: far-away bases then weigh e^-500 instead of underflowing (libm's
+  /// slow path), which changes no sum (the nearest basis always weighs at least
+  /// e^(-width_scale/4) >= e^-250).
+  void activation(const Eigen::ArrayXd& x, int i, Eigen::VectorXd& psi) const {
+    psi = (-widths_[i] * (x - centres_[i]).square()).max(kMinLogActivation).exp().matrix();
   }
 
   /// Raw forcing amplitude per dimension for a start and goal (before the guard).

@@ -255,6 +255,16 @@ TEST_CASE("a dimension with start == goal is guarded instead of producing NaN") 
   CHECK(uniform->parameters()["amplitude"]["guarded"] == nlohmann::json::array({true, true}));
 }
 
+TEST_CASE("many more basis functions than samples still give finite weights and rollouts") {
+  const Trajectory demo = sample(5, 1.0, [](double t) { return Eigen::Vector2d(t, t * t); });
+  const auto dmp = make_dmp({{"n_basis", 500}});
+  dmp->learn(demo, {});
+  CHECK(json_vector(dmp->parameters()["weights"][1]).allFinite());
+  const Trajectory r = dmp->rollout({});
+  CHECK(r.position.allFinite());
+  CHECK(r.steps() == 5);
+}
+
 TEST_CASE("rollout and parameters before learn, and a start of the wrong size, are clear errors") {
   using Catch::Matchers::Contains;
   const auto dmp = make_dmp();
