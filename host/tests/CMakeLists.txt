@@ -1,1 +1,11 @@
-# Host unit tests (added with the next commit).
+# Host unit tests. support/ writes small LASA-format .mat files with matio (also used by the
+# end-to-end fixtures in tests/e2e).
+add_library(inklearn_host_test_support STATIC support/lasa_fixtures.cpp)
+target_include_directories(inklearn_host_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support
+  PRIVATE ${MATIO_INCLUDE_DIR})
+target_link_libraries(inklearn_host_test_support PUBLIC inklearn_host_lib PRIVATE ${MATIO_LIBRARY})
+
+inklearn_add_test(host_tests
+  SOURCES csv_test.cpp config_test.cpp lasa_data_test.cpp trajectory_metrics_test.cpp
+          results_dir_test.cpp plot_test.cpp fit_test.cpp cli_test.cpp
+  LIBS inklearn_host_lib inklearn_host_test_support)

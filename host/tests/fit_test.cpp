@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/json_schema.hpp"
+#include "inklearn/core/rng.hpp"
+#include "inklearn/host/fit.hpp"
+#include "inklearn/host/pipeline.hpp"
+#include "inklearn/host/progress.hpp"
+#include "inklearn/host/schemas.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using namespace inklearn::host;
+
+namespace {
+// Two well-separated 2-D clusters of 200 points each, with a header line.
+fs::path two_clusters() {
+  const fs::path p = fs::temp_directory_path() / "inklearn_fit_test_points.csv";
+  std::ofstream out(p);
+  out << "x,y\n";
+  inklearn::Rng rng(3);
+  for (int i = 0; i < 400; ++i) {
+    const double cx = i % 2 == 0 ? -5.0 : 5.0;
+    out << cx + 0.5 * rng.normal() << "," << 0.5 * rng.normal() << "\n";
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("fit: mixture.json holds the fitted mixture and validates against its schema") {
+  const auto registry = make_registry({});
+  if (!registry->contains("gmm")) {
+    WARN("SKIPPED: the gmm plugin is not built");
+    return;
+  }
+  FitOptions o;
+  o.plugin_id = "gmm";
+  o.data = two_clusters();
+  o.params = {{"components", 2}};
+  o.out = fs::temp_directory_path() / "inklearn_fit_test_out";
+  o.force = true;
+  o.seed = 5;
+  std::ostringstream log;
+  StreamProgress progress(log);
+  const nlohmann::json doc = run_fit(o, *registry, progress);
+  const nlohmann::json written = nlohmann::json::parse(std::ifstream(o.out / "mixture.json"));
+  CHECK(written == doc);
+  CHECK(inklearn::validate_against_schema(schema("fit-result"), written).empty());
+  CHECK(written["plugin"]["id"] == "gmm");
+  CHECK(written["seed"] == 5);
+  CHECK(written["data"]["samples"] == 400);
+  CHECK(written["params"]["components"] == 2);
+  REQUIRE(written["mixture"]["components"].size() == 2);
+  const auto& m0 = written["mixture"]["components"][0]["mean"];
+  CHECK(std::abs(std::abs(m0[0].get<double>()) - 5.0) < 0.2);  // one cluster centre recovered
+  CHECK(written["log_likelihood_trace"].size() == static_cast<std::size_t>(written["iterations"].get<int>()));
+  CHECK_THAT(log.str(), Contains("[fit]"));
+  const inklearn::Mixture back = inklearn::Mixture::from_json(written["mixture"]);
+  CHECK(back.size() == 2);
+}
+
+TEST_CASE("fit: unknown plugins, bad params and bad data fail before anything is written") {
+  const auto registry = make_registry({});
+  std::ostringstream log;
+  StreamProgress progress(log, true);
+  FitOptions o;
+  o.plugin_id = "gmx";
+  o.data = two_clusters();
+  o.out = fs::temp_directory_path() / "inklearn_fit_test_never";
+  fs::remove_all(o.out);
+  CHECK_THROWS_WITH(run_fit(o, *registry, progress), Contains("--plugin: unknown plugin 'gmx'"));
+  CHECK_FALSE(fs::exists(o.out));
+  o.plugin_id = "gmm";
+  o.data = "/nonexistent/points.csv";
+  CHECK_THROWS_WITH(run_fit(o, *registry, progress), Contains("/nonexistent/points.csv"));
+  CHECK_FALSE(fs::exists(o.out));
+  if (!registry->contains("gmm")) return;
+  o.data = two_clusters();
+  o.params = {{"tolx", 1}};
+  CHECK_THROWS_WITH(run_fit(o, *registry, progress), Contains("--param/tolx: unknown parameter"));
+  CHECK_FALSE(fs::exists(o.out));
+}

@@ -1,0 +1,23 @@
+#pragma once
+// Test fixtures: synthetic LASA-like demonstrations and .mat files in the LASA layout (a 1 x n
+// cell `demos` of structs {pos 2 x T, t 1 x T} plus a scalar `dt`), written with matio.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "inklearn/host/lasa_data.hpp"
+
+namespace inklearn::test {
+
+/// `n` noisy copies of a smooth S-like curve ending at (0, 0), `samples` points each, over 2 s.
+std::vector<host::LasaDemo> synthetic_demos(int n, int samples, std::uint64_t seed = 7);
+
+/// Writes `demos` as a LASA .mat file. With `include_demos` false the file holds only `dt`.
+void write_lasa_mat(const std::filesystem::path& file, const std::vector<host::LasaDemo>& demos,
+                    bool include_demos = true);
+
+/// Writes the bad-data set into `dir`: NoDemos.mat, NanDemo.mat, OneDemo.mat, NotMat.mat (text),
+/// and a good shape Synthetic.mat (7 demos of 200 samples).
+void write_fixture_set(const std::filesystem::path& dir);
+
+}  // namespace inklearn::test
