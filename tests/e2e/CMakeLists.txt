@@ -1,0 +1,15 @@
+# End-to-end tests: CTest runs the real `inklearn` binary through driver.cmake, which then checks
+# the outputs (files, JSON against the embedded schemas, metric bounds, exit codes, stderr).
+# Label "e2e". Tests that need the LASA data print "E2E-SKIP: ..." and are reported as skipped
+# when neither $INKLEARN_LASA_DIR nor ../shared/data/lasa/mat beside the checkout has it.
+add_executable(inklearn_lasa_fixtures lasa_fixtures_main.cpp)
+target_link_libraries(inklearn_lasa_fixtures PRIVATE inklearn_host_test_support)
+
+set(INKLEARN_E2E_CASES lasa_cshape lasa_sshape lasa_synthetic bad_data fit_csv validate_configs plugins_json)
+foreach(case ${INKLEARN_E2E_CASES})
+  add_test(NAME e2e.${case}
+    COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
+            -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/driver.cmake)
+  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+endforeach()
