@@ -1,0 +1,1070 @@
+// The curved-axis EM engine (method.md §2). Sections: geometry building blocks, the working
+// component state, the pruned E-step, the M-step, initialisation, the EM loop, BIC selection and
+// the plugin parameter glue. Hot loops are allocation-free and single-threaded.
+#include "inklearn/core/curved_em.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/rng.hpp"
+
+namespace inklearn::curved {
+namespace {
+
+constexpr double kLog2Pi = 1.8378770664093454836;
+constexpr double kLogFloor = -700.0;  // method.md §2.3.6, as in Mixture
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+int max_roots(curve::ProjectionRule rule) {
+  switch (rule) {
+    case curve::ProjectionRule::kNearest: return 1;
+    case curve::ProjectionRule::kMinima: return 2;
+    case curve::ProjectionRule::kAllRoots: return 3;
+  }
+  return 3;
+}
+
+// log(sum_j exp(a_j)) of up to three values.
+double log_sum_exp(const double* a, int n) {
+  double top = a[0];
+  for (int j = 1; j < n; ++j) top = std::max(top, a[j]);
+  double s = 0.0;
+  for (int j = 0; j < n; ++j) s += std::exp(a[j] - top);
+  return top + std::log(s);
+}
+
+}  // namespace
+
+// ---- Geometry building blocks ------------------------------------------------------------------
+
+WeightedMoments weighted_moments(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                 const Eigen::Ref<const Eigen::VectorXd>& w) {
+  WeightedMoments m;
+  double sx = 0, sy = 0;
+  for (Eigen::Index n = 0; n < X.rows(); ++n) {
+    m.total += w[n];
+    sx += w[n] * X(n, 0);
+    sy += w[n] * X(n, 1);
+  }
+  if (!(m.total > 0.0)) return m;
+  m.mean = Eigen::Vector2d(sx / m.total, sy / m.total);
+  double cxx = 0, cxy = 0, cyy = 0;
+  for (Eigen::Index n = 0; n < X.rows(); ++n) {
+    const double dx = X(n, 0) - m.mean[0], dy = X(n, 1) - m.mean[1];
+    cxx += w[n] * dx * dx;
+    cxy += w[n] * dx * dy;
+    cyy += w[n] * dy * dy;
+  }
+  m.covariance << cxx / m.total, cxy / m.total, cxy / m.total, cyy / m.total;
+  return m;
+}
+
+Frame principal_frame(const Eigen::Matrix2d& covariance, const Eigen::Vector2d* previous) {
+  // Closed-form symmetric 2x2 eigen-decomposition (stable for equal eigenvalues).
+  const double a = covariance(0, 0), b = 0.5 * (covariance(0, 1) + covariance(1, 0)), d = covariance(1, 1);
+  const double half_trace = 0.5 * (a + d), r = std::hypot(0.5 * (a - d), b);
+  Frame f;
+  f.lambda_major = half_trace + r;
+  f.lambda_minor = half_trace - r;
+  Eigen::Vector2d major;
+  if (r == 0.0) {
+    major = Eigen::Vector2d(1.0, 0.0);
+  } else {
+    const double angle = 0.5 * std::atan2(2.0 * b, a - d);
+    major = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  }
+  const bool flip = previous != nullptr
+                        ? major.dot(*previous) < 0.0
+                        : (std::abs(major[0]) >= std::abs(major[1]) ? major[0] < 0.0 : major[1] < 0.0);
+  if (flip) major = -major;
+  f.rotation << major[0], major[1], -major[1], major[0];
+  return f;
+}
+
+Parabola fit_parabola(const Eigen::Ref<const Eigen::VectorXd>& y1, const Eigen::Ref<const Eigen::VectorXd>& y2,
+                      const Eigen::Ref<const Eigen::VectorXd>& w) {
+  double s40 = 0, s20 = 0, s00 = 0, s21 = 0, s01 = 0;
+  for (Eigen::Index n = 0; n < y1.size(); ++n) {
+    const double q = y1[n] * y1[n];
+    s40 += w[n] * q * q;
+    s20 += w[n] * q;
+    s00 += w[n];
+    s21 += w[n] * q * y2[n];
+    s01 += w[n] * y2[n];
+  }
+  Eigen::Matrix2d A;
+  A << s40, s20, s20, s00;
+  const Eigen::Vector2d rhs(s21, s01);
+  const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(rhs);
+  return {cb[0], cb[1]};
+}
+
+RootSet project_roots(double c, double b, double y1, double y2, curve::ProjectionRule rule) {
+  const curve::Projection p = curve::project(c, b, y1, y2, rule);
+  RootSet r;
+  r.count = p.count;
+  for (int j = 0; j < p.count; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    r.l1[u] = curve::arc_length(c, p.z[u]);
+    r.l2[u] = p.distance[u];
+  }
+  return r;
+}
+
+namespace {
+
+// Accumulates one sample's contribution to the second moments (method.md §2.4.6).
+void add_second_moments(const RootSet& g, double w, double prev_s1, double prev_s2, RootWeights rw, double& a1,
+                        double& a2) {
+  if (g.count == 1) {
+    a1 += w * g.l1[0] * g.l1[0];
+    a2 += w * g.l2[0] * g.l2[0];
+    return;
+  }
+  double t1[3] = {0, 0, 0}, t2[3] = {0, 0, 0}, tj[3] = {0, 0, 0};
+  for (int j = 0; j < g.count; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    t1[j] = -0.5 * g.l1[u] * g.l1[u] / prev_s1;
+    t2[j] = -0.5 * g.l2[u] * g.l2[u] / prev_s2;
+    tj[j] = t1[j] + t2[j];
+  }
+  const double n1 = log_sum_exp(rw == RootWeights::kJoint ? tj : t1, g.count);
+  const double n2 = log_sum_exp(rw == RootWeights::kJoint ? tj : t2, g.count);
+  for (int j = 0; j < g.count; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const double r1 = std::exp((rw == RootWeights::kJoint ? tj[j] : t1[j]) - n1);
+    const double r2 = std::exp((rw == RootWeights::kJoint ? tj[j] : t2[j]) - n2);
+    a1 += w * r1 * g.l1[u] * g.l1[u];
+    a2 += w * r2 * g.l2[u] * g.l2[u];
+  }
+}
+
+}  // namespace
+
+AxisVariances axis_second_moments(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::VectorXd>& w,
+                                  const Component& axis, double previous_sigma1, double previous_sigma2,
+                                  curve::ProjectionRule rule, RootWeights root_weights, double sigma_min2) {
+  double a1 = 0, a2 = 0, total = 0;
+  for (Eigen::Index n = 0; n < X.rows(); ++n) {
+    if (!(w[n] > 0.0)) continue;
+    const Eigen::Vector2d y = axis.rotation * (Eigen::Vector2d(X(n, 0), X(n, 1)) - axis.translation);
+    add_second_moments(project_roots(axis.curvature, axis.offset, y[0], y[1], rule), w[n], previous_sigma1,
+                       previous_sigma2, root_weights, a1, a2);
+    total += w[n];
+  }
+  if (!(total > 0.0)) return {sigma_min2, sigma_min2};
+  return {std::max(a1 / total, sigma_min2), std::max(a2 / total, sigma_min2)};
+}
+
+void complete_curved(Component& k) {
+  k.type = AxisType::kCurved;
+  k.mean = k.translation + k.rotation.transpose() * Eigen::Vector2d(0.0, k.offset);
+  k.covariance = k.rotation.transpose() * Eigen::Vector2d(k.sigma1, k.sigma2).asDiagonal() * k.rotation;
+}
+
+// ---- Working state ----------------------------------------------------------------------------
+
+namespace {
+
+/// One component as the engine iterates it.
+struct Work {
+  AxisType type = AxisType::kLinear;
+  double alpha = 0.0;
+  Eigen::Vector2d T = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();
+  double c = 0.0, b = 0.0, s1 = 1.0, s2 = 1.0;
+  Eigen::Matrix2d S = Eigen::Matrix2d::Identity();  // LINEAR covariance
+  double lambda_major = 1.0;
+  int disagree = 0;            // hysteresis counter of the degenerate rule
+  std::uint32_t version = 0;   // curve version: keys the projection cache
+  // Derived by prepare():
+  double log_norm = 0.0;       // log alpha + log of the density's normaliser
+  double inv_s1 = 1.0, inv_s2 = 1.0;
+  double p00 = 1.0, p01 = 0.0, p11 = 1.0;  // LINEAR precision
+};
+
+void prepare(Work& k) {
+  const double log_alpha = k.alpha > 0.0 ? std::log(k.alpha) : kNegInf;
+  if (k.type == AxisType::kCurved) {
+    k.inv_s1 = 1.0 / k.s1;
+    k.inv_s2 = 1.0 / k.s2;
+    k.log_norm = log_alpha - kLog2Pi - 0.5 * std::log(k.s1 * k.s2);
+  } else {
+    const double det = k.S.determinant();
+    k.p00 = k.S(1, 1) / det;
+    k.p11 = k.S(0, 0) / det;
+    k.p01 = -0.5 * (k.S(0, 1) + k.S(1, 0)) / det;
+    k.log_norm = log_alpha - kLog2Pi - 0.5 * std::log(det);
+  }
+}
+
+Component to_component(const Work& k) {
+  Component out;
+  out.weight = k.alpha;
+  out.translation = k.T;
+  out.rotation = k.Q;  // for LINEAR too: the rows are the eigenvectors of S (S = Q^T diag Q + reg I)
+  out.sigma1 = k.s1;
+  out.sigma2 = k.s2;
+  if (k.type == AxisType::kCurved) {
+    out.curvature = k.c;
+    out.offset = k.b;
+    complete_curved(out);
+  } else {
+    out.type = AxisType::kLinear;
+    out.mean = k.T;
+    out.covariance = k.S;
+  }
+  return out;
+}
+
+Work from_component(const Component& c) {
+  Work k;
+  k.type = c.type;
+  k.alpha = c.weight;
+  if (c.type == AxisType::kCurved) {
+    k.T = c.translation;
+    k.Q = c.rotation;
+    k.c = c.curvature;
+    k.b = c.offset;
+    k.s1 = c.sigma1;
+    k.s2 = c.sigma2;
+  } else {
+    k.T = c.mean.head<2>();
+    k.Q = c.rotation;
+    k.S = c.covariance.topLeftCorner<2, 2>();
+    k.s1 = c.sigma1;
+    k.s2 = c.sigma2;
+  }
+  prepare(k);
+  return k;
+}
+
+// Projection results of (component, sample) pairs for the current curve version of each component:
+// computed once per curve, used by the variance pass of the M-step and by the next E-step.
+class ProjectionCache {
+ public:
+  void reset(int k, Eigen::Index n) {
+    n_ = n;
+    roots_.assign(static_cast<std::size_t>(k) * static_cast<std::size_t>(n), RootSet{});
+    stamp_.assign(roots_.size(), 0u);
+  }
+  const RootSet& get(int i, Eigen::Index n, const Work& k, double y1, double y2, curve::ProjectionRule rule) {
+    const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(n);
+    if (stamp_[at] != k.version) {
+      roots_[at] = project_roots(k.c, k.b, y1, y2, rule);
+      stamp_[at] = k.version;
+    }
+    return roots_[at];
+  }
+
+ private:
+  Eigen::Index n_ = 0;
+  std::vector<RootSet> roots_;
+  std::vector<std::uint32_t> stamp_;
+};
+
+// ---- E-step ------------------------------------------------------------------------------------
+
+// Upper bound of log(alpha p) of a CURVED component at local point y (see docs/curved-mixtures.md):
+// every root has |l1| >= |z| and l2^2 = (y1 - z)^2 + (y2 - b - c z^2)^2, so its exponent is at
+// least max(y1^2 / (S1 + S2), min_{u >= 0} u / S1 + (e0 - c u)^2 / S2) with e0 = y2 - b.
+double curved_bound(const Work& k, double y1, double y2, double log_roots) {
+  const double a = y1 * y1 / (k.s1 + k.s2);
+  const double e0 = y2 - k.b;
+  double h = e0 * e0 * k.inv_s2;
+  if (k.c != 0.0) {
+    const double u = (e0 - 0.5 * k.s2 * k.inv_s1 / k.c) / k.c;
+    if (u > 0.0) {
+      const double r = e0 - k.c * u;
+      h = u * k.inv_s1 + r * r * k.inv_s2;
+    }
+  }
+  return k.log_norm + log_roots - 0.5 * std::max(a, h);
+}
+
+/// Evaluates log(alpha_i p_i(x_n)) for all pairs with pruning; fills lw (K x N, -inf = pruned),
+/// the posteriors (K x N) and log p(x_n); returns the log-likelihood.
+class EStep {
+ public:
+  EStep(curve::ProjectionRule rule, double prune) : rule_(rule), prune_(prune), log_roots_(std::log(max_roots(rule))) {}
+
+  double run(const Eigen::Ref<const Eigen::MatrixXd>& X, const std::vector<Work>& comps, ProjectionCache& cache,
+             Eigen::MatrixXd& lw, Eigen::MatrixXd& post, Eigen::VectorXd& logp) {
+    const int K = static_cast<int>(comps.size());
+    const Eigen::Index N = X.rows();
+    lw.resize(K, N);
+    post.resize(K, N);
+    logp.resize(N);
+    bound_.resize(static_cast<std::size_t>(K));
+    y1_.resize(static_cast<std::size_t>(K));
+    y2_.resize(static_cast<std::size_t>(K));
+    double total = 0.0;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double x0 = X(n, 0), x1 = X(n, 1);
+      double best = kNegInf;
+      int first = -1;
+      for (int i = 0; i < K; ++i) {
+        const Work& k = comps[static_cast<std::size_t>(i)];
+        const auto u = static_cast<std::size_t>(i);
+        const double d0 = x0 - k.T[0], d1 = x1 - k.T[1];
+        if (k.type == AxisType::kLinear) {
+          const double maha = k.p00 * d0 * d0 + 2.0 * k.p01 * d0 * d1 + k.p11 * d1 * d1;
+          lw(i, n) = k.log_norm + std::max(-0.5 * maha, kLogFloor);
+          best = std::max(best, lw(i, n));
+          bound_[u] = kNegInf;
+          continue;
+        }
+        y1_[u] = k.Q(0, 0) * d0 + k.Q(0, 1) * d1;
+        y2_[u] = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
+        bound_[u] = curved_bound(k, y1_[u], y2_[u], log_roots_);
+        if (first < 0 || bound_[u] > bound_[static_cast<std::size_t>(first)]) first = i;
+      }
+      if (first >= 0) {
+        const auto f = static_cast<std::size_t>(first);
+        lw(first, n) = bound_[f] < best - prune_ ? kNegInf : exact(first, n, comps, cache);
+        best = std::max(best, lw(first, n));
+        for (int i = 0; i < K; ++i) {
+          const auto u = static_cast<std::size_t>(i);
+          if (i == first || comps[u].type == AxisType::kLinear) continue;
+          if (bound_[u] < best - prune_) {
+            lw(i, n) = kNegInf;
+            continue;
+          }
+          lw(i, n) = exact(i, n, comps, cache);
+          best = std::max(best, lw(i, n));
+        }
+      }
+      double s = 0.0;
+      for (int i = 0; i < K; ++i) {
+        const double e = std::exp(lw(i, n) - best);
+        post(i, n) = e;
+        s += e;
+      }
+      const double inv = 1.0 / s;
+      for (int i = 0; i < K; ++i) post(i, n) *= inv;
+      logp[n] = best + std::log(s);
+      total += logp[n];
+    }
+    return total;
+  }
+
+ private:
+  double exact(int i, Eigen::Index n, const std::vector<Work>& comps, ProjectionCache& cache) {
+    const auto u = static_cast<std::size_t>(i);
+    const Work& k = comps[u];
+    const RootSet& g = cache.get(i, n, k, y1_[u], y2_[u], rule_);
+    double t[3] = {0.0, 0.0, 0.0};
+    for (int j = 0; j < g.count; ++j) {
+      const auto v = static_cast<std::size_t>(j);
+      t[j] = -0.5 * (g.l1[v] * g.l1[v] * k.inv_s1 + g.l2[v] * g.l2[v] * k.inv_s2);
+    }
+    return k.log_norm + std::max(g.count == 1 ? t[0] : log_sum_exp(t, g.count), kLogFloor);
+  }
+
+  curve::ProjectionRule rule_;
+  double prune_;
+  double log_roots_;
+  std::vector<double> bound_, y1_, y2_;
+};
+
+// ---- M-step ------------------------------------------------------------------------------------
+
+struct MStepInput {
+  const Eigen::MatrixXd* omega = nullptr;   // K x N M-step weights (posteriors or u^m)
+  const Eigen::VectorXd* mixing = nullptr;  // K unnormalised mixing masses
+  bool first = false;                       // first M-step: types from the test, no hysteresis
+};
+
+class MStep {
+ public:
+  explicit MStep(const Options& o) : o_(o) {}
+
+  /// A curve version never handed out before (keys the projection cache).
+  std::uint32_t fresh_version() { return ++versions_; }
+
+  /// Updates every component in place (weights, frame, parabola, type, variances).
+  void run(const Eigen::Ref<const Eigen::MatrixXd>& X, std::vector<Work>& comps, ProjectionCache& cache,
+           const MStepInput& in) {
+    const int K = static_cast<int>(comps.size());
+    const double mass = in.mixing->sum();
+    if (o_.lsfm_assignment == LsfmAssignment::kHard) {
+      hard_.resize(X.rows());
+      for (Eigen::Index n = 0; n < X.rows(); ++n) in.omega->col(n).maxCoeff(&hard_[n]);
+    }
+    for (int i = 0; i < K; ++i) {
+      Work& k = comps[static_cast<std::size_t>(i)];
+      k.alpha = (*in.mixing)[i] / mass;
+      update(X, i, k, cache, in);
+      prepare(k);
+    }
+  }
+
+ private:
+  double frame_weight(const MStepInput& in, int i, Eigen::Index n) const {
+    if (o_.lsfm_assignment == LsfmAssignment::kHard) return hard_[n] == i ? 1.0 : 0.0;
+    return (*in.omega)(i, n);
+  }
+
+  void update(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, Work& k, ProjectionCache& cache,
+              const MStepInput& in) {
+    const Eigen::Index N = X.rows();
+    // Steps 2-3: weighted mean, covariance and PCA frame.
+    double w0 = 0, sx = 0, sy = 0;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double w = frame_weight(in, i, n);
+      if (w <= 0.0) continue;
+      w0 += w;
+      sx += w * X(n, 0);
+      sy += w * X(n, 1);
+    }
+    if (!(w0 > 0.0)) return;  // an empty component: handled by the caller's empty policy
+    k.T = Eigen::Vector2d(sx / w0, sy / w0);
+    double cxx = 0, cxy = 0, cyy = 0;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double w = frame_weight(in, i, n);
+      if (w <= 0.0) continue;
+      const double dx = X(n, 0) - k.T[0], dy = X(n, 1) - k.T[1];
+      cxx += w * dx * dx;
+      cxy += w * dx * dy;
+      cyy += w * dy * dy;
+    }
+    Eigen::Matrix2d C;
+    C << cxx / w0, cxy / w0, cxy / w0, cyy / w0;
+    const Eigen::Vector2d previous = k.Q.row(0).transpose();
+    const Frame f = principal_frame(C, in.first ? nullptr : &previous);
+    k.Q = f.rotation;
+    k.lambda_major = f.lambda_major;
+    // Step 4: parabola least squares in the new frame.
+    double s40 = 0, s20 = 0, s21 = 0, s01 = 0;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double w = frame_weight(in, i, n);
+      if (w <= 0.0) continue;
+      const double d0 = X(n, 0) - k.T[0], d1 = X(n, 1) - k.T[1];
+      const double y1 = k.Q(0, 0) * d0 + k.Q(0, 1) * d1, y2 = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
+      const double q = y1 * y1;
+      s40 += w * q * q;
+      s20 += w * q;
+      s21 += w * q * y2;
+      s01 += w * y2;
+    }
+    Eigen::Matrix2d A;
+    A << s40, s20, s20, w0;
+    const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(Eigen::Vector2d(s21, s01));
+    // §2.5: degenerate rule with hysteresis.
+    const bool test_curved = o_.curved && curvature_test(cb[0], f.lambda_major);
+    const bool is_curved = k.type == AxisType::kCurved;
+    if (in.first) {
+      k.type = test_curved ? AxisType::kCurved : AxisType::kLinear;
+      k.disagree = 0;
+    } else if (test_curved != is_curved) {
+      if (++k.disagree >= o_.hysteresis) {
+        k.type = test_curved ? AxisType::kCurved : AxisType::kLinear;
+        k.disagree = 0;
+      }
+    } else {
+      k.disagree = 0;
+    }
+    const double floor = o_.sigma_min2;
+    if (k.type == AxisType::kLinear) {
+      k.c = k.b = 0.0;
+      k.s1 = std::max(f.lambda_major, floor) + o_.reg_covar;
+      k.s2 = std::max(f.lambda_minor, floor) + o_.reg_covar;
+      k.S = k.Q.transpose() * Eigen::Vector2d(k.s1, k.s2).asDiagonal() * k.Q;
+      return;
+    }
+    // Steps 5-6: second moments on the updated axis, root weights from the previous variances.
+    const double prev1 = in.first || !(k.s1 > 0.0) ? std::max(f.lambda_major, floor) : k.s1;
+    const double prev2 = in.first || !(k.s2 > 0.0) ? std::max(f.lambda_minor, floor) : k.s2;
+    k.c = cb[0];
+    k.b = cb[1];
+    k.version = fresh_version();
+    double a1 = 0, a2 = 0, wt = 0;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double w = (*in.omega)(i, n);
+      if (w <= 0.0) continue;
+      const double d0 = X(n, 0) - k.T[0], d1 = X(n, 1) - k.T[1];
+      const double y1 = k.Q(0, 0) * d0 + k.Q(0, 1) * d1, y2 = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
+      add_second_moments(cache.get(i, n, k, y1, y2, o_.projection), w, prev1, prev2, o_.root_weights, a1, a2);
+      wt += w;
+    }
+    k.s1 = std::max(a1 / wt, floor) + o_.reg_covar;
+    k.s2 = std::max(a2 / wt, floor) + o_.reg_covar;
+  }
+
+  bool curvature_test(double c, double lambda_major) const {
+    if (o_.curvature_test == CurvatureTest::kAbsolute) return std::abs(c) >= o_.epsilon;
+    return std::abs(c) * 2.0 * std::sqrt(std::max(lambda_major, 0.0)) >= o_.kappa_min;
+  }
+
+  const Options& o_;
+  Eigen::VectorXi hard_;
+  std::uint32_t versions_ = 0;
+};
+
+// ---- Initialisation ----------------------------------------------------------------------------
+
+double squared_distance(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Index n, const Eigen::Vector2d& c) {
+  const double dx = X(n, 0) - c[0], dy = X(n, 1) - c[1];
+  return dx * dx + dy * dy;
+}
+
+// k-means++ seeds (D^2 sampling).
+std::vector<Eigen::Vector2d> kmeanspp_seeds(const Eigen::Ref<const Eigen::MatrixXd>& X, int K, Rng& rng) {
+  const Eigen::Index N = X.rows();
+  std::vector<Eigen::Vector2d> centres;
+  centres.reserve(static_cast<std::size_t>(K));
+  const auto first = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(N)));
+  centres.emplace_back(X(first, 0), X(first, 1));
+  Eigen::VectorXd d2(N);
+  for (Eigen::Index n = 0; n < N; ++n) d2[n] = squared_distance(X, n, centres[0]);
+  while (static_cast<int>(centres.size()) < K) {
+    const double total = d2.sum();
+    Eigen::Index pick = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(N)));
+    if (total > 0.0) {
+      double target = rng.uniform() * total;
+      for (pick = 0; pick < N - 1; ++pick) {
+        target -= d2[pick];
+        if (target < 0.0) break;
+      }
+    }
+    centres.emplace_back(X(pick, 0), X(pick, 1));
+    for (Eigen::Index n = 0; n < N; ++n) d2[n] = std::min(d2[n], squared_distance(X, n, centres.back()));
+  }
+  return centres;
+}
+
+// Lloyd iterations from seeds; returns the SSE and fills labels.
+double lloyd(const Eigen::Ref<const Eigen::MatrixXd>& X, std::vector<Eigen::Vector2d>& centres, Eigen::VectorXi& labels) {
+  const Eigen::Index N = X.rows();
+  const int K = static_cast<int>(centres.size());
+  labels.setConstant(N, -1);
+  std::vector<Eigen::Vector2d> sums(static_cast<std::size_t>(K));
+  std::vector<double> counts(static_cast<std::size_t>(K));
+  double sse = 0.0;
+  for (int iter = 0; iter < 100; ++iter) {
+    bool changed = false;
+    sse = 0.0;
+    std::fill(sums.begin(), sums.end(), Eigen::Vector2d::Zero());
+    std::fill(counts.begin(), counts.end(), 0.0);
+    for (Eigen::Index n = 0; n < N; ++n) {
+      int arg = 0;
+      double best = squared_distance(X, n, centres[0]);
+      for (int i = 1; i < K; ++i) {
+        const double d = squared_distance(X, n, centres[static_cast<std::size_t>(i)]);
+        if (d < best) { best = d; arg = i; }
+      }
+      sse += best;
+      if (labels[n] != arg) { labels[n] = arg; changed = true; }
+      sums[static_cast<std::size_t>(arg)] += Eigen::Vector2d(X(n, 0), X(n, 1));
+      counts[static_cast<std::size_t>(arg)] += 1.0;
+    }
+    if (!changed) break;
+    for (int i = 0; i < K; ++i)
+      if (counts[static_cast<std::size_t>(i)] > 0) centres[static_cast<std::size_t>(i)] = sums[static_cast<std::size_t>(i)] / counts[static_cast<std::size_t>(i)];
+  }
+  return sse;
+}
+
+// Initial M-step weights (K x N) of the chosen init.
+Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng) {
+  const Eigen::Index N = X.rows();
+  const int K = o.components;
+  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(K, N);
+  if (o.init == Init::kChunks) {
+    const WeightedMoments m = weighted_moments(X, Eigen::VectorXd::Ones(N));
+    const Frame f = principal_frame(m.covariance);
+    Eigen::VectorXd t(N);
+    for (Eigen::Index n = 0; n < N; ++n) t[n] = f.rotation.row(0).dot(Eigen::Vector2d(X(n, 0), X(n, 1)) - m.mean);
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return t[a] < t[b]; });
+    for (Eigen::Index r = 0; r < N; ++r) w(static_cast<Eigen::Index>(r * K / N), order[static_cast<std::size_t>(r)]) = 1.0;
+    return w;
+  }
+  if (o.init == Init::kFcm) {
+    std::vector<Eigen::Vector2d> centres = kmeanspp_seeds(X, K, rng);
+    for (int iter = 0; iter < 100; ++iter) {
+      double moved = 0.0;
+      for (Eigen::Index n = 0; n < N; ++n) {  // m = 2: u_in proportional to 1 / d_in^2
+        double s = 0.0;
+        for (int i = 0; i < K; ++i) s += (w(i, n) = 1.0 / std::max(squared_distance(X, n, centres[static_cast<std::size_t>(i)]), 1e-12));
+        w.col(n) /= s;
+      }
+      for (int i = 0; i < K; ++i) {
+        const Eigen::VectorXd u2 = w.row(i).transpose().array().square();
+        const Eigen::Vector2d c = (X.transpose() * u2) / u2.sum();
+        moved = std::max(moved, (c - centres[static_cast<std::size_t>(i)]).norm());
+        centres[static_cast<std::size_t>(i)] = c;
+      }
+      if (moved < 1e-6) break;
+    }
+    return w.array().square().matrix();
+  }
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXi labels, best_labels;
+  for (int r = 0; r < o.kmeans_restarts; ++r) {
+    std::vector<Eigen::Vector2d> centres = kmeanspp_seeds(X, K, rng);
+    const double sse = lloyd(X, centres, labels);
+    if (sse < best) { best = sse; best_labels = labels; }
+  }
+  for (Eigen::Index n = 0; n < N; ++n) w(best_labels[n], n) = 1.0;
+  return w;
+}
+
+// ---- EM loop -----------------------------------------------------------------------------------
+
+// Fuzzy memberships (§2.6) from lw; writes u^m into omega and the mixing masses.
+void fuzzy_weights(const FuzzyOptions& f, const Eigen::MatrixXd& lw, const std::vector<Work>& comps,
+                   Eigen::MatrixXd& omega, Eigen::VectorXd& mixing) {
+  const Eigen::Index K = lw.rows(), N = lw.cols();
+  const double e = (f.exponent == FuzzyExponent::kInverse ? 1.0 : 2.0) / (f.m - 1.0);
+  omega.resize(K, N);
+  mixing.setZero(K);
+  for (Eigen::Index n = 0; n < N; ++n) {
+    // log of the unnormalised membership: -e log d_in
+    double top = kNegInf;
+    for (Eigen::Index i = 0; i < K; ++i) {
+      double v = kNegInf;
+      if (lw(i, n) > kNegInf) {
+        switch (f.dissimilarity) {
+          case Dissimilarity::kProbability: v = e * lw(i, n); break;
+          case Dissimilarity::kNegLog: v = -e * std::log(std::max(-lw(i, n), 1e-300)); break;
+          case Dissimilarity::kDistance: {
+            const double d = -2.0 * (lw(i, n) - comps[static_cast<std::size_t>(i)].log_norm);
+            v = -e * std::log(std::max(d, 1e-12));
+            break;
+          }
+        }
+      }
+      omega(i, n) = v;
+      top = std::max(top, v);
+    }
+    double s = 0.0;
+    for (Eigen::Index i = 0; i < K; ++i) s += (omega(i, n) = std::exp(omega(i, n) - top));
+    for (Eigen::Index i = 0; i < K; ++i) {
+      const double u = omega(i, n) / s;
+      const double um = std::pow(u, f.m);
+      omega(i, n) = um;
+      mixing[i] += f.mixing == FuzzyMixing::kPowered ? um : u;
+    }
+  }
+}
+
+class Engine {
+ public:
+  Engine(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o)
+      : X_(X), o_(o), estep_(o.projection, o.prune_log), mstep_(o) {}
+
+  Result run(std::uint64_t seed) {
+    Result res;
+    const auto t_init = Clock::now();
+    Rng rng(seed);
+    const int K = o_.components;
+    comps_.assign(static_cast<std::size_t>(K), Work{});
+    cache_.reset(K, X_.rows());
+    {
+      const Eigen::MatrixXd w = initial_weights(X_, o_, rng);
+      const Eigen::VectorXd mass = w.rowwise().sum();
+      mstep_.run(X_, comps_, cache_, {&w, &mass, true});
+      handle_empty(mass, nullptr, res);
+    }
+    res.init_seconds = seconds_since(t_init);
+    bool fuzzy = o_.fuzzy.enabled;
+    double best = kNegInf, prev = 0.0;
+    int decreases = 0;
+    std::vector<Work> best_comps = comps_;
+    for (int it = 0; it < o_.max_iter; ++it) {
+      const auto t0 = Clock::now();
+      const double L = estep_.run(X_, comps_, cache_, lw_, post_, logp_);
+      res.trace.push_back(L);
+      if (it == 0 || L > best) {
+        best = L;
+        best_comps = comps_;
+      }
+      const bool have_prev = it > 0;
+      const double rel = have_prev ? std::abs(L - prev) / std::max(std::abs(prev), 1e-300) : 1.0;
+      if (fuzzy && (o_.fuzzy.schedule == FuzzySchedule::kUntilTol ? have_prev && rel < o_.fuzzy.switch_tol
+                                                                  : res.fuzzy_iterations >= o_.fuzzy.iterations))
+        fuzzy = false;
+      if (!fuzzy) {
+        decreases = have_prev && L < prev ? decreases + 1 : 0;
+        res.converged = have_prev && rel < o_.tol;
+        if (res.converged || decreases >= o_.patience || it + 1 == o_.max_iter) {
+          res.iteration_seconds.push_back(seconds_since(t0));
+          break;
+        }
+      }
+      prev = L;
+      if (fuzzy) {
+        ++res.fuzzy_iterations;
+        fuzzy_weights(o_.fuzzy, lw_, comps_, omega_, mass_);
+        mstep_.run(X_, comps_, cache_, {&omega_, &mass_, false});
+      } else {
+        mass_ = post_.rowwise().sum();
+        mstep_.run(X_, comps_, cache_, {&post_, &mass_, false});
+      }
+      handle_empty(mass_, &logp_, res);
+      res.iteration_seconds.push_back(seconds_since(t0));
+    }
+    res.iterations = static_cast<int>(res.trace.size());
+    comps_ = best_comps;
+    res.log_likelihood = best;
+    finish(res);
+    return res;
+  }
+
+ private:
+  // Empty or collapsed components (§2.4.7): re-seed at the worst-explained samples, or drop.
+  void handle_empty(const Eigen::VectorXd& mass, const Eigen::VectorXd* logp, Result& res) {
+    const int K = static_cast<int>(comps_.size());
+    if (K == 1) return;
+    const Eigen::Index N = X_.rows();
+    const double total = mass.sum();
+    const double min_mass = std::min(3.0, 0.5 * static_cast<double>(N) / K);
+    std::vector<int> empty;
+    for (int i = 0; i < K; ++i)
+      if (!(mass[i] >= min_mass) || !(mass[i] / total >= 1e-4)) empty.push_back(i);
+    if (empty.empty() || static_cast<int>(empty.size()) == K) return;
+    if (o_.empty_policy == EmptyPolicy::kDrop) {
+      for (auto it = empty.rbegin(); it != empty.rend(); ++it) comps_.erase(comps_.begin() + *it);
+      renormalise();
+      cache_.reset(static_cast<int>(comps_.size()), N);
+      for (Work& k : comps_) k.version = mstep_.fresh_version();
+      return;
+    }
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    if (logp != nullptr) {
+      const std::size_t m = std::min(order.size(), empty.size());
+      std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(m), order.end(),
+                        [&](Eigen::Index a, Eigen::Index b) { return (*logp)[a] < (*logp)[b]; });
+    }
+    const WeightedMoments global = weighted_moments(X_, Eigen::VectorXd::Ones(N));
+    const Frame f = principal_frame(global.covariance);
+    for (std::size_t r = 0; r < empty.size(); ++r) {
+      Work& k = comps_[static_cast<std::size_t>(empty[r])];
+      const Eigen::Index n = order[r % order.size()];
+      k = Work{};
+      k.type = AxisType::kLinear;
+      k.alpha = 1.0 / K;
+      k.T = Eigen::Vector2d(X_(n, 0), X_(n, 1));
+      k.Q = f.rotation;
+      k.lambda_major = f.lambda_major / K;
+      k.s1 = std::max(f.lambda_major / K, o_.sigma_min2) + o_.reg_covar;
+      k.s2 = std::max(f.lambda_minor / K, o_.sigma_min2) + o_.reg_covar;
+      k.S = f.rotation.transpose() * Eigen::Vector2d(k.s1, k.s2).asDiagonal() * f.rotation;
+      ++res.reseeds;
+    }
+    renormalise();
+  }
+
+  void renormalise() {
+    double s = 0.0;
+    for (const Work& k : comps_) s += k.alpha;
+    for (Work& k : comps_) {
+      k.alpha /= s;
+      prepare(k);
+    }
+  }
+
+  void finish(Result& res) {
+    std::vector<Component> out;
+    out.reserve(comps_.size());
+    for (const Work& k : comps_) out.push_back(to_component(k));
+    res.mixture = Mixture(2, std::move(out));
+    // Axis coordinates at the returned parameters: one more pruned evaluation (cache entries
+    // stamped with their curve versions are still exact).
+    estep_.run(X_, comps_, cache_, lw_, post_, logp_);
+    res.axes = axes_from(post_);
+  }
+
+  AxisCoordinates axes_from(const Eigen::MatrixXd& post) {
+    const Eigen::Index N = X_.rows();
+    AxisCoordinates a;
+    a.component.resize(N);
+    a.l1.resize(N);
+    a.l2.resize(N);
+    for (Eigen::Index n = 0; n < N; ++n) {
+      int i = 0;
+      post.col(n).maxCoeff(&i);
+      a.component[n] = i;
+      const Work& k = comps_[static_cast<std::size_t>(i)];
+      const Eigen::Vector2d y = k.Q * (Eigen::Vector2d(X_(n, 0), X_(n, 1)) - k.T);
+      if (k.type == AxisType::kLinear) {
+        a.l1[n] = y[0];
+        a.l2[n] = std::abs(y[1]);
+        continue;
+      }
+      const RootSet& g = cache_.get(i, n, k, y[0], y[1], o_.projection);
+      double t[3] = {0.0, 0.0, 0.0};
+      for (int j = 0; j < g.count; ++j) {
+        const auto v = static_cast<std::size_t>(j);
+        t[j] = -0.5 * (g.l1[v] * g.l1[v] * k.inv_s1 + g.l2[v] * g.l2[v] * k.inv_s2);
+      }
+      const double norm = log_sum_exp(t, g.count);
+      double l1 = 0, l2 = 0;
+      for (int j = 0; j < g.count; ++j) {
+        const double r = std::exp(t[j] - norm);
+        l1 += r * g.l1[static_cast<std::size_t>(j)];
+        l2 += r * g.l2[static_cast<std::size_t>(j)];
+      }
+      a.l1[n] = l1;
+      a.l2[n] = l2;
+    }
+    return a;
+  }
+
+  const Eigen::Ref<const Eigen::MatrixXd>& X_;
+  const Options& o_;
+  EStep estep_;
+  MStep mstep_;
+  ProjectionCache cache_;
+  std::vector<Work> comps_;
+  Eigen::MatrixXd lw_, post_, omega_;
+  Eigen::VectorXd logp_, mass_;
+};
+
+void check_input(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o) {
+  if (X.cols() != 2)
+    throw DataError("curved-axis mixture: samples must be N x 2 (u, v); got " + std::to_string(X.cols()) +
+                    " columns (use the gmm plugin for other dimensions)");
+  if (X.rows() == 0) throw DataError("curved-axis mixture: the sample set is empty");
+  if (!X.allFinite()) throw DataError("curved-axis mixture: the sample set has a non-finite value (NaN or inf)");
+  if (o.components < 1) throw ConfigError("curved-axis mixture: components must be >= 1");
+  if (o.components > X.rows())
+    throw DataError("curved-axis mixture: " + std::to_string(o.components) + " components for " +
+                    std::to_string(X.rows()) + " samples; components must not exceed the number of samples");
+  if (o.max_iter < 1) throw ConfigError("curved-axis mixture: max_iter must be >= 1");
+  if (!(o.sigma_min2 > 0.0)) throw ConfigError("curved-axis mixture: sigma_min2 must be > 0");
+  if (o.fuzzy.enabled && !(o.fuzzy.m > 1.0)) throw ConfigError("curved-axis mixture: fuzzy_m must be > 1");
+  if (o.kmeans_restarts < 1 || o.hysteresis < 1 || o.patience < 1)
+    throw ConfigError("curved-axis mixture: kmeans_restarts, hysteresis and patience must be >= 1");
+}
+
+}  // namespace
+
+int Result::curved_components() const {
+  int n = 0;
+  for (const auto& c : mixture.components()) n += c.type == AxisType::kCurved ? 1 : 0;
+  return n;
+}
+
+nlohmann::json Result::details() const {
+  return {{"iterations", iterations},
+          {"fuzzy_iterations", fuzzy_iterations},
+          {"em_iterations", iterations - fuzzy_iterations},
+          {"converged", converged},
+          {"log_likelihood", log_likelihood},
+          {"components", mixture.size()},
+          {"curved_components", curved_components()},
+          {"reseeds", reseeds},
+          {"init_seconds", init_seconds},
+          {"iteration_seconds", iteration_seconds}};
+}
+
+Result fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& options) {
+  check_input(X, options);
+  return Engine(X, options).run(options.seed);
+}
+
+Selection select_components(const Eigen::Ref<const Eigen::MatrixXd>& X, Options options, int k_min, int k_max) {
+  if (k_min < 1 || k_min > k_max)
+    throw ConfigError("components \"auto\": need 1 <= components_min <= components_max (got " +
+                      std::to_string(k_min) + ", " + std::to_string(k_max) + ")");
+  k_max = static_cast<int>(std::min<Eigen::Index>(k_max, X.rows()));
+  k_min = std::min(k_min, k_max);
+  Selection sel;
+  double best_bic = std::numeric_limits<double>::infinity();
+  const double log_n = std::log(static_cast<double>(X.rows()));
+  for (int k = k_min; k <= k_max; ++k) {
+    options.components = k;
+    Result r = fit(X, options);
+    const double bic = -2.0 * r.log_likelihood + r.mixture.free_parameters() * log_n;
+    sel.candidates.push_back({k, bic, r.log_likelihood, r.iterations, r.curved_components()});
+    if (bic < best_bic) {
+      best_bic = bic;
+      sel.best = std::move(r);
+    }
+  }
+  return sel;
+}
+
+nlohmann::json Selection::details() const {
+  nlohmann::json d = best.details();
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Candidate& c : candidates)
+    rows.push_back({{"components", c.components}, {"bic", c.bic}, {"log_likelihood", c.log_likelihood},
+                    {"iterations", c.iterations}, {"curved_components", c.curved}});
+  d["bic_per_k"] = rows;
+  return d;
+}
+
+double log_likelihood(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X, curve::ProjectionRule rule) {
+  std::vector<Work> comps;
+  for (const Component& c : m.components()) comps.push_back(from_component(c));
+  for (Work& k : comps) k.version = 1;
+  ProjectionCache cache;
+  cache.reset(m.size(), X.rows());
+  Eigen::MatrixXd lw, post;
+  Eigen::VectorXd logp;
+  return EStep(rule, std::numeric_limits<double>::infinity()).run(X, comps, cache, lw, post, logp);
+}
+
+AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X, curve::ProjectionRule rule) {
+  AxisCoordinates a = m.axis_coordinates(X);
+  for (Eigen::Index n = 0; n < X.rows(); ++n) {
+    const Component& k = m[a.component[n]];
+    if (k.type != AxisType::kCurved) continue;
+    const Eigen::Vector2d y = k.rotation * (X.row(n).transpose() - k.translation);
+    const RootSet g = project_roots(k.curvature, k.offset, y[0], y[1], rule);
+    double t[3] = {0.0, 0.0, 0.0};
+    for (int j = 0; j < g.count; ++j) {
+      const auto v = static_cast<std::size_t>(j);
+      t[j] = -0.5 * (g.l1[v] * g.l1[v] / k.sigma1 + g.l2[v] * g.l2[v] / k.sigma2);
+    }
+    const double norm = log_sum_exp(t, g.count);
+    a.l1[n] = a.l2[n] = 0.0;
+    for (int j = 0; j < g.count; ++j) {
+      const double r = std::exp(t[j] - norm);
+      a.l1[n] += r * g.l1[static_cast<std::size_t>(j)];
+      a.l2[n] += r * g.l2[static_cast<std::size_t>(j)];
+    }
+  }
+  return a;
+}
+
+// ---- Plugin parameters -------------------------------------------------------------------------
+
+namespace {
+constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: exact in JSON
+}  // namespace
+
+const ParamSpec kEmParams[20] = {
+    {"components", ParamType::kInteger, "\"auto\"", 1, 1000, nullptr, true,
+     "number of components K, or \"auto\": the lowest BIC over components_min..components_max"},
+    {"components_min", ParamType::kInteger, "1", 1, 1000, nullptr, false, "smallest K tried by components \"auto\""},
+    {"components_max", ParamType::kInteger, "20", 1, 1000, nullptr, false, "largest K tried by components \"auto\""},
+    {"max_iter", ParamType::kInteger, "300", 1, 100000, nullptr, false, "maximum EM iterations per run"},
+    {"tol", ParamType::kNumber, "1e-6", 0, 1, nullptr, false,
+     "EM stops when the relative log-likelihood change falls below this"},
+    {"seed", ParamType::kInteger, "0", 0, kMaxSeed, nullptr, false, "random seed of the initialisation; 0 = the run seed"},
+    {"reg_covar", ParamType::kNumber, "1e-6", 0, 1e6, nullptr, false,
+     "added to every covariance diagonal and to sigma1, sigma2 (px^2)"},
+    {"init", ParamType::kEnum, "\"kmeans++\"", 0, 0, "kmeans++|chunks|fcm", false,
+     "initial partition: k-means++ (best SSE of kmeans_restarts), equal chunks along the principal axis, or fuzzy C-means"},
+    {"n_init", ParamType::kInteger, "10", 1, 1000, nullptr, false,
+     "k-means++ restarts of init kmeans++; the partition with the lowest SSE starts EM"},
+    {"projection", ParamType::kEnum, "\"minima\"", 0, 0, "minima|all_roots|nearest", false,
+     "which roots of the projection cubic count: distance minima (1-2), every real root (1 or 3), or the nearest"},
+    {"lsfm_assignment", ParamType::kEnum, "\"soft\"", 0, 0, "soft|hard", false,
+     "weights of PCA and parabola fit: posteriors, or the paper's hard argmax classes"},
+    {"root_weights", ParamType::kEnum, "\"joint\"", 0, 0, "joint|per_coordinate", false,
+     "root weights of the variance update: joint term, or the paper's per-coordinate densities"},
+    {"curvature_test", ParamType::kEnum, "\"scale_free\"", 0, 0, "scale_free|absolute", false,
+     "degenerate rule: |c| 2 sqrt(lambda_major) >= kappa_min, or |c| >= epsilon"},
+    {"kappa_min", ParamType::kNumber, "0.05", 0, 100, nullptr, false,
+     "scale-free curvature threshold (sagitta / half-length over +-1 sigma); larger keeps more components straight"},
+    {"epsilon", ParamType::kNumber, "1e-3", 0, 100, nullptr, false, "absolute curvature threshold (1/px) of curvature_test absolute"},
+    {"hysteresis", ParamType::kInteger, "2", 1, 100, nullptr, false,
+     "consecutive M-steps the curvature test must disagree before a component changes type"},
+    {"sigma_min2", ParamType::kNumber, "0.25", 1e-12, 1e6, nullptr, false,
+     "floor of sigma1, sigma2 and of linear eigenvalues (px^2)"},
+    {"empty_components", ParamType::kEnum, "\"reseed\"", 0, 0, "reseed|drop", false,
+     "a component with weight mass < 3 or alpha < 1e-4 is re-seeded at the worst-explained sample, or dropped"},
+    {"patience", ParamType::kInteger, "5", 1, 1000, nullptr, false,
+     "stop after this many consecutive log-likelihood decreases (the best parameters are returned)"},
+    {"prune_log", ParamType::kNumber, "30", 5, 745, nullptr, false,
+     "skip a curved term whose upper bound lies this many nats below the sample's best term"},
+};
+
+const ParamSpec kFuzzyParams[7] = {
+    {"fuzzy_m", ParamType::kNumber, "1.5", 1.0001, 10, nullptr, false,
+     "degree of fuzziness m (> 1); smaller is harder, m = 2 gives the EM posterior as membership"},
+    {"fuzzy_exponent", ParamType::kEnum, "\"inverse\"", 0, 0, "inverse|double_inverse", false,
+     "membership exponent on the dissimilarity: 1/(m-1), or 2/(m-1)"},
+    {"fuzzy_dissimilarity", ParamType::kEnum, "\"probability\"", 0, 0, "probability|neg_log|distance", false,
+     "d = 1/(alpha p), d = -log(alpha p), or the squared axis Mahalanobis distance"},
+    {"fuzzy_schedule", ParamType::kEnum, "\"until_tol\"", 0, 0, "until_tol|fixed", false,
+     "fuzzy phase until the relative logL change < fuzzy_switch_tol, or for fuzzy_iterations; then EM"},
+    {"fuzzy_switch_tol", ParamType::kNumber, "1e-3", 0, 1, nullptr, false, "relative logL change that ends the fuzzy phase"},
+    {"fuzzy_iterations", ParamType::kInteger, "10", 0, 100000, nullptr, false, "length of the fuzzy phase of schedule fixed"},
+    {"fuzzy_mixing", ParamType::kEnum, "\"powered\"", 0, 0, "powered|plain", false,
+     "fuzzy-phase mixing weights from sum u^m, or from sum u"},
+};
+
+namespace {
+
+template <class E, std::size_t N>
+E choose(const Params& p, const char* name, const std::array<const char*, N>& names) {
+  const std::string v = p.string(name);
+  for (std::size_t i = 0; i < N; ++i)
+    if (v == names[i]) return static_cast<E>(i);
+  throw ConfigError(std::string("parameter '") + name + "': unknown value '" + v + "'");
+}
+
+}  // namespace
+
+Options options_from_params(const Params& p, bool fuzzy, std::uint64_t run_seed) {
+  Options o;
+  if (!p.is_auto("components")) o.components = static_cast<int>(p.integer("components"));
+  o.max_iter = static_cast<int>(p.integer("max_iter"));
+  o.tol = p.number("tol");
+  const auto seed = static_cast<std::uint64_t>(p.integer("seed"));
+  o.seed = seed == 0 ? run_seed : seed;
+  o.reg_covar = p.number("reg_covar");
+  o.init = choose<Init>(p, "init", std::array{"kmeans++", "chunks", "fcm"});
+  o.kmeans_restarts = static_cast<int>(p.integer("n_init"));
+  o.projection = choose<curve::ProjectionRule>(p, "projection", std::array{"minima", "all_roots", "nearest"});
+  o.lsfm_assignment = choose<LsfmAssignment>(p, "lsfm_assignment", std::array{"soft", "hard"});
+  o.root_weights = choose<RootWeights>(p, "root_weights", std::array{"joint", "per_coordinate"});
+  o.curvature_test = choose<CurvatureTest>(p, "curvature_test", std::array{"scale_free", "absolute"});
+  o.kappa_min = p.number("kappa_min");
+  o.epsilon = p.number("epsilon");
+  o.hysteresis = static_cast<int>(p.integer("hysteresis"));
+  o.sigma_min2 = p.number("sigma_min2");
+  o.empty_policy = choose<EmptyPolicy>(p, "empty_components", std::array{"reseed", "drop"});
+  o.patience = static_cast<int>(p.integer("patience"));
+  o.prune_log = p.number("prune_log");
+  if (fuzzy) {
+    FuzzyOptions& f = o.fuzzy;
+    f.enabled = true;
+    f.m = p.number("fuzzy_m");
+    f.exponent = choose<FuzzyExponent>(p, "fuzzy_exponent", std::array{"inverse", "double_inverse"});
+    f.dissimilarity = choose<Dissimilarity>(p, "fuzzy_dissimilarity", std::array{"probability", "neg_log", "distance"});
+    f.schedule = choose<FuzzySchedule>(p, "fuzzy_schedule", std::array{"until_tol", "fixed"});
+    f.switch_tol = p.number("fuzzy_switch_tol");
+    f.iterations = static_cast<int>(p.integer("fuzzy_iterations"));
+    f.mixing = choose<FuzzyMixing>(p, "fuzzy_mixing", std::array{"powered", "plain"});
+  }
+  if (p.integer("components_min") > p.integer("components_max"))
+    throw ConfigError("parameter 'components_min' (" + std::to_string(p.integer("components_min")) +
+                      ") must not exceed 'components_max' (" + std::to_string(p.integer("components_max")) + ")");
+  return o;
+}
+
+PluginFit fit_with_params(const Eigen::Ref<const Eigen::MatrixXd>& X, const Params& params, bool fuzzy,
+                          std::uint64_t run_seed) {
+  const Options o = options_from_params(params, fuzzy, run_seed);
+  if (!params.is_auto("components")) {
+    Result r = fit(X, o);
+    nlohmann::json d = r.details();
+    return {std::move(r), std::move(d)};
+  }
+  check_input(X, o);
+  Selection s = select_components(X, o, static_cast<int>(params.integer("components_min")),
+                                  static_cast<int>(params.integer("components_max")));
+  nlohmann::json d = s.details();
+  return {std::move(s.best), std::move(d)};
+}
+
+}  // namespace inklearn::curved
