@@ -6,6 +6,7 @@
 #include "inklearn/core/json_schema.hpp"
 #include "inklearn/host/commands.hpp"
 #include "inklearn/host/config.hpp"
+#include "inklearn/host/csv.hpp"
 #include "inklearn/host/pipeline.hpp"
 #include "inklearn/host/schemas.hpp"
 
@@ -17,7 +18,10 @@ nlohmann::json param_json(const ParamSpec& s) {
   const auto t = static_cast<std::uint32_t>(s.type);
   nlohmann::json j = {{"name", s.name}, {"type", t < 6 ? kTypes[t] : "?"}, {"default", nlohmann::json::parse(s.default_json)},
                       {"doc", s.doc != nullptr ? s.doc : ""}, {"allow_auto", s.allow_auto}};
-  if (s.type == ParamType::kInteger || s.type == ParamType::kNumber) j["range"] = {s.min, s.max};
+  if (s.type == ParamType::kInteger)
+    j["range"] = {static_cast<long long>(s.min), static_cast<long long>(s.max)};
+  else if (s.type == ParamType::kNumber)
+    j["range"] = {s.min, s.max};
   if (s.type == ParamType::kEnum && s.choices != nullptr) j["choices"] = s.choices;
   return j;
 }
@@ -26,7 +30,8 @@ std::string range_text(const nlohmann::json& p) {
   if (p.contains("choices")) return "one of " + p["choices"].get<std::string>();
   if (p.contains("range")) {
     std::ostringstream r;
-    r << "[" << p["range"][0].get<double>() << ", " << p["range"][1].get<double>() << "]";
+    const auto bound = [](const nlohmann::json& v) { return v.is_number_integer() ? v.dump() : format_number(v.get<double>()); };
+    r << "[" << bound(p["range"][0]) << ", " << bound(p["range"][1]) << "]";
     return r.str() + (p["allow_auto"].get<bool>() ? " or \"auto\"" : "");
   }
   return p["allow_auto"].get<bool>() ? "or \"auto\"" : "";

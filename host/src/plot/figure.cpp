@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgcodecs.hpp>
@@ -210,51 +211,60 @@ void draw_grid(cv::Mat& img, const Mapping& m) {
   }
 }
 
-// The legend goes into the plot corner that covers the fewest drawn points.
-void draw_legend(cv::Mat& img, const std::vector<Figure::Element>& elements, const Mapping& m) {
+constexpr int kRowH = 18, kSampleW = 28, kPad = 8;
+
+struct Legend {
   std::vector<const Figure::Element*> entries;
+  cv::Size box;
+};
+
+Legend legend_layout(const std::vector<Figure::Element>& elements) {
+  Legend l;
   int text_w = 0;
   for (const auto& e : elements)
     if (!e.label.empty()) {
-      entries.push_back(&e);
+      l.entries.push_back(&e);
       text_w = std::max(text_w, text_size(e.label).width);
     }
-  if (entries.empty()) return;
-  const int row_h = 18, sample_w = 28, pad = 8;
-  const cv::Size box(pad * 3 + sample_w + text_w, pad * 2 + row_h * static_cast<int>(entries.size()));
+  l.box = cv::Size(kPad * 3 + kSampleW + text_w, kPad * 2 + kRowH * static_cast<int>(l.entries.size()));
+  return l;
+}
+
+// A plot corner where the legend covers no drawn point, if there is one.
+std::optional<cv::Rect> free_corner(const Legend& legend, const std::vector<Figure::Element>& elements, const Mapping& m) {
   const cv::Rect& a = m.area;
-  const cv::Point corners[] = {{a.x + a.width - box.width - 8, a.y + 8}, {a.x + 8, a.y + 8},
-                               {a.x + a.width - box.width - 8, a.y + a.height - box.height - 8},
-                               {a.x + 8, a.y + a.height - box.height - 8}};
-  cv::Rect best;
-  long best_count = std::numeric_limits<long>::max();
+  const cv::Size& b = legend.box;
+  const cv::Point corners[] = {{a.x + a.width - b.width - 8, a.y + 8}, {a.x + 8, a.y + 8},
+                               {a.x + a.width - b.width - 8, a.y + a.height - b.height - 8},
+                               {a.x + 8, a.y + a.height - b.height - 8}};
   for (const auto& c : corners) {
-    const cv::Rect r(c, box);
-    long count = 0;
+    const cv::Rect r(c, b);
+    bool covers = false;
     for (const auto& e : elements)
-      for (Eigen::Index i = 0; i < e.xy.rows(); ++i) count += r.contains(cv::Point(m.px(e.xy(i, 0), e.xy(i, 1))));
-    if (count < best_count) {
-      best_count = count;
-      best = r;
-    }
+      for (Eigen::Index i = 0; i < e.xy.rows() && !covers; ++i) covers = r.contains(cv::Point(m.px(e.xy(i, 0), e.xy(i, 1))));
+    if (!covers) return r;
   }
-  cv::rectangle(img, best, cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::rectangle(img, best, kFrame, 1);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const auto& e = *entries[i];
-    const int y = best.y + pad + row_h * static_cast<int>(i) + row_h / 2;
-    const int x = best.x + pad;
+  return std::nullopt;
+}
+
+void draw_legend(cv::Mat& img, const Legend& legend, const cv::Rect& box) {
+  cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, box, kFrame, 1);
+  for (std::size_t i = 0; i < legend.entries.size(); ++i) {
+    const auto& e = *legend.entries[i];
+    const int y = box.y + kPad + kRowH * static_cast<int>(i) + kRowH / 2;
+    const int x = box.x + kPad;
     if (e.kind == Figure::Kind::kLine) {
-      draw_polyline(img, {cv::Point(x * kSubInt, y * kSubInt), cv::Point((x + sample_w) * kSubInt, y * kSubInt)}, bgr(e.color),
-                    std::max(1, static_cast<int>(std::lround(e.size))), e.style);
+      draw_polyline(img, {cv::Point(x * kSubInt, y * kSubInt), cv::Point((x + kSampleW) * kSubInt, y * kSubInt)},
+                    bgr(e.color), std::max(1, static_cast<int>(std::lround(e.size))), e.style);
     } else if (e.kind == Figure::Kind::kPoint) {
-      cv::circle(img, {x + sample_w / 2, y}, std::max(2, static_cast<int>(e.size)), bgr(e.color), cv::FILLED, cv::LINE_AA);
+      cv::circle(img, {x + kSampleW / 2, y}, std::max(2, static_cast<int>(e.size)), bgr(e.color), cv::FILLED, cv::LINE_AA);
     } else {
       cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
-      cv::rectangle(mask, cv::Rect(x, y - 6, sample_w, 12), 255, cv::FILLED);
+      cv::rectangle(mask, cv::Rect(x, y - 6, kSampleW, 12), 255, cv::FILLED);
       blend(img, mask, e.color, e.alpha);
     }
-    put_text(img, e.label, {x + sample_w + pad, y + 5});
+    put_text(img, e.label, {x + kSampleW + kPad, y + 5});
   }
 }
 
@@ -295,8 +305,22 @@ void Figure::add_band(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& upper
 
 void Figure::save_png(const std::filesystem::path& file) const {
   cv::Mat img(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Rect area(84, title_.empty() ? 16 : 40, width_ - 84 - 20, height_ - (title_.empty() ? 16 : 40) - 60);
-  const Mapping m = make_mapping(data_bounds(elements_), area, equal_aspect_);
+  cv::Rect area(84, title_.empty() ? 16 : 40, width_ - 84 - 20, height_ - (title_.empty() ? 16 : 40) - 60);
+  const Bounds bounds = data_bounds(elements_);
+  Mapping m = make_mapping(bounds, area, equal_aspect_);
+  // The legend sits in an empty plot corner, or else to the right of a narrowed plot area.
+  const Legend legend = legend_layout(elements_);
+  std::optional<cv::Rect> legend_box;
+  if (!legend.entries.empty()) {
+    legend_box = free_corner(legend, elements_, m);
+    if (!legend_box && area.width - legend.box.width - 12 >= 100) {
+      area.width -= legend.box.width + 12;
+      m = make_mapping(bounds, area, equal_aspect_);
+      legend_box = cv::Rect(cv::Point(area.x + area.width + 12, area.y), legend.box);
+    } else if (!legend_box) {
+      legend_box = cv::Rect(cv::Point(area.x + area.width - legend.box.width - 8, area.y + 8), legend.box);
+    }
+  }
   draw_grid(img, m);
   for (const auto& e : elements_) draw_element(img, e, m);
   // Clip: clear everything drawn outside the plot area, then draw the frame and text.
@@ -307,7 +331,7 @@ void Figure::save_png(const std::filesystem::path& file) const {
   cv::rectangle(img, cv::Rect(area.x + area.width, 0, width_ - area.x - area.width, height_), white, cv::FILLED);
   draw_axes(img, m, x_label_, y_label_);
   if (!title_.empty()) put_text(img, title_, {width_ / 2 - text_size(title_, 0.6).width / 2, 26}, 0.6);
-  draw_legend(img, elements_, m);
+  if (legend_box) draw_legend(img, legend, *legend_box);
   bool ok = false;
   try {
     ok = cv::imwrite(file.string(), img);
