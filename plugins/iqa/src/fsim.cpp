@@ -4,10 +4,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "fft.hpp"
 #include "image_ops.hpp"
+#include "simd.hpp"
 
 namespace inklearn::iqa {
 
@@ -23,11 +25,12 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 }  // namespace
 
-/// The frequency-domain filters of one image size (origin at [0, 0]) and the noise statistics
-/// that depend only on them. Filter index: orientation * kScales + scale.
+/// The frequency-domain filters of one image size, stored in the transposed layout of
+/// dft2_transposed (index j * rows + i for frequency (i, j); origin at 0), and the noise
+/// statistics that depend only on them. Filter index: orientation * kScales + scale.
 struct LogGaborBank {
   int rows = 0, cols = 0;
-  std::array<cv::Mat, kScales * kOrientations> filters;
+  std::array<std::vector<double>, kScales * kOrientations> filters;
   std::array<double, kOrientations> em_n{};       ///< sum of squared smallest-scale filter
   std::array<double, kOrientations> sum_an2{};    ///< sum over scales and pixels of f_s^2
   std::array<double, kOrientations> sum_ai_aj{};  ///< sum over s < t and pixels of f_s f_t
@@ -46,94 +49,129 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
   auto bank = std::make_shared<LogGaborBank>();
   bank->rows = rows;
   bank->cols = cols;
+  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   const double theta_sigma = kPi / (kOrientations * kDeltaTheta);
   const double log_sigma2 = 2.0 * std::log(kSigmaF) * std::log(kSigmaF);
-  cv::Mat radius(rows, cols, CV_64F), sin_t(rows, cols, CV_64F), cos_t(rows, cols, CV_64F), lowpass(rows, cols, CV_64F);
-  for (int i = 0; i < rows; ++i) {
-    const double fx = shifted_frequency(i, rows);
-    for (int j = 0; j < cols; ++j) {
-      const double fy = shifted_frequency(j, cols);
+  std::vector<double> radius(n), sin_t(n), cos_t(n), lowpass(n);
+  for (int j = 0; j < cols; ++j) {
+    const double fy = shifted_frequency(j, cols);
+    for (int i = 0; i < rows; ++i) {
+      const double fx = shifted_frequency(i, rows);
+      const std::size_t t = static_cast<std::size_t>(j) * rows + i;
       const double r = std::sqrt(fx * fx + fy * fy);
       const double theta = std::atan2(-fy, fx);
-      radius.at<double>(i, j) = r;
-      sin_t.at<double>(i, j) = std::sin(theta);
-      cos_t.at<double>(i, j) = std::cos(theta);
+      radius[t] = r;
+      sin_t[t] = std::sin(theta);
+      cos_t[t] = std::cos(theta);
       // Butterworth low-pass, cutoff 0.45, order 15: 1 / (1 + (r / 0.45)^30).
-      lowpass.at<double>(i, j) = 1.0 / (1.0 + std::pow(r / 0.45, 30.0));
+      lowpass[t] = 1.0 / (1.0 + std::pow(r / 0.45, 30.0));
     }
   }
-  radius.at<double>(0, 0) = 1.0;
+  radius[0] = 1.0;
   for (int o = 0; o < kOrientations; ++o) {
     const double angle = o * kPi / kOrientations;
     const double ca = std::cos(angle), sa = std::sin(angle);
+    std::vector<double> spread(n);
+    for (std::size_t t = 0; t < n; ++t) {
+      const double dtheta = std::abs(std::atan2(sin_t[t] * ca - cos_t[t] * sa, cos_t[t] * ca + sin_t[t] * sa));
+      spread[t] = std::exp(-dtheta * dtheta / (2.0 * theta_sigma * theta_sigma));
+    }
     for (int s = 0; s < kScales; ++s) {
       const double omega0 = 1.0 / (kMinWavelength * std::pow(kMult, s));
-      cv::Mat f(rows, cols, CV_64F);
-      for (int i = 0; i < rows; ++i)
-        for (int j = 0; j < cols; ++j) {
-          const double st = sin_t.at<double>(i, j), ct = cos_t.at<double>(i, j);
-          const double dtheta = std::abs(std::atan2(st * ca - ct * sa, ct * ca + st * sa));
-          const double spread = std::exp(-dtheta * dtheta / (2.0 * theta_sigma * theta_sigma));
-          const double lr = std::log(radius.at<double>(i, j) / omega0);
-          f.at<double>(i, j) = spread * std::exp(-lr * lr / log_sigma2) * lowpass.at<double>(i, j);
-        }
-      f.at<double>(0, 0) = 0.0;
-      bank->filters[static_cast<std::size_t>(o * kScales + s)] = f;
+      std::vector<double>& f = bank->filters[static_cast<std::size_t>(o * kScales + s)];
+      f.resize(n);
+      for (std::size_t t = 0; t < n; ++t) {
+        const double lr = std::log(radius[t] / omega0);
+        f[t] = spread[t] * std::exp(-lr * lr / log_sigma2) * lowpass[t];
+      }
+      f[0] = 0.0;
     }
   }
-  // Noise statistics: the spatial filters are real(ifft2(filter)) * sqrt(N), as in piq.
-  const double sqrt_n = std::sqrt(static_cast<double>(rows) * cols);
+  // Noise statistics: the spatial filters are real(ifft2(filter)) * sqrt(N), as in piq (the
+  // layout does not matter for these sums).
+  const double sqrt_n = std::sqrt(static_cast<double>(n));
   for (int o = 0; o < kOrientations; ++o) {
-    std::array<cv::Mat, kScales> spatial;
+    std::array<std::vector<double>, kScales> spatial;
     for (int s = 0; s < kScales; ++s) {
-      const cv::Mat& f = bank->filters[static_cast<std::size_t>(o * kScales + s)];
-      spatial[static_cast<std::size_t>(s)] = inverse_dft_real_part(f) * sqrt_n;
+      std::vector<double> re = bank->filters[static_cast<std::size_t>(o * kScales + s)], im(n, 0.0);
+      dft2_transposed(re, im, cols, rows, true);
+      for (double& v : re) v *= sqrt_n;
+      spatial[static_cast<std::size_t>(s)] = std::move(re);
     }
-    bank->em_n[static_cast<std::size_t>(o)] = cv::sum(bank->filters[static_cast<std::size_t>(o * kScales)].mul(
-        bank->filters[static_cast<std::size_t>(o * kScales)]))[0];
+    auto dot = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double sum = 0.0;
+      for (std::size_t k = 0; k < a.size(); ++k) sum += a[k] * b[k];
+      return sum;
+    };
+    const std::vector<double>& smallest = bank->filters[static_cast<std::size_t>(o * kScales)];
     double an2 = 0.0, aiaj = 0.0;
     for (int s = 0; s < kScales; ++s) {
-      an2 += spatial[static_cast<std::size_t>(s)].dot(spatial[static_cast<std::size_t>(s)]);
-      for (int t = s + 1; t < kScales; ++t) aiaj += spatial[static_cast<std::size_t>(s)].dot(spatial[static_cast<std::size_t>(t)]);
+      an2 += dot(spatial[static_cast<std::size_t>(s)], spatial[static_cast<std::size_t>(s)]);
+      for (int t = s + 1; t < kScales; ++t)
+        aiaj += dot(spatial[static_cast<std::size_t>(s)], spatial[static_cast<std::size_t>(t)]);
     }
-    bank->sum_an2[static_cast<std::size_t>(o)] = an2;
-    bank->sum_ai_aj[static_cast<std::size_t>(o)] = aiaj;
+    const std::size_t oi = static_cast<std::size_t>(o);
+    bank->em_n[oi] = dot(smallest, smallest);
+    bank->sum_an2[oi] = an2;
+    bank->sum_ai_aj[oi] = aiaj;
   }
   return bank;
 }
 
-/// Kovesi's phase congruency (PC_2) as piq computes it: sum over orientations of the
-/// noise-thresholded energy divided by the sum of all amplitudes.
-cv::Mat phase_congruency(const cv::Mat& img, const LogGaborBank& bank) {
-  const int rows = img.rows, cols = img.cols;
-  const std::size_t n = img.total();
-  const cv::Mat spectrum = forward_dft(img);
-  std::array<cv::Mat, kScales> eo;  // complex responses of one orientation, CV_64FC2
-  cv::Mat energy_total(rows, cols, CV_64F, cv::Scalar(0)), an_total(rows, cols, CV_64F, cv::Scalar(0));
-  cv::Mat sum_e(rows, cols, CV_64F), sum_o(rows, cols, CV_64F);
-  std::vector<double> e2n(n);
+}  // namespace
+
+// External linkage keeps the SIMD clones of phase_congruency dispatched (simd.hpp).
+namespace detail {
+
+/// Buffers of one phase-congruency evaluation, reused by the calling thread.
+struct Workspace {
+  std::vector<double> spec_re, spec_im;                    // the image spectrum (transposed)
+  std::array<std::vector<double>, kScales> even, odd;      // responses of one orientation
+  std::vector<double> sum_e, sum_o, energy, energy_total, an_total, e2n;
+};
+
+/// Kovesi's phase congruency (PC_2) as piq computes it, from the spectrum in `ws.spec_re/im`
+/// (transposed layout): sum over orientations of the noise-thresholded energy divided by the
+/// sum of all amplitudes. Writes the rows x cols map to `pc`.
+INKLEARN_IQA_CLONES
+void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
+  const int rows = bank.rows, cols = bank.cols;
+  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  for (auto* v : {&ws.sum_e, &ws.sum_o, &ws.energy, &ws.e2n}) v->resize(n);
+  ws.energy_total.assign(n, 0.0);
+  ws.an_total.assign(n, 0.0);
+  double* et = ws.energy_total.data();
+  double* an = ws.an_total.data();
   for (int o = 0; o < kOrientations; ++o) {
-    sum_e.setTo(0);
-    sum_o.setTo(0);
+    std::fill(ws.sum_e.begin(), ws.sum_e.end(), 0.0);
+    std::fill(ws.sum_o.begin(), ws.sum_o.end(), 0.0);
+    double* se = ws.sum_e.data();
+    double* so = ws.sum_o.data();
     for (int s = 0; s < kScales; ++s) {
-      cv::Mat& r = eo[static_cast<std::size_t>(s)];
-      inverse_dft_filtered(spectrum, bank.filters[static_cast<std::size_t>(o * kScales + s)], r);
-      const auto* c = r.ptr<cv::Vec2d>();
-      double* se = sum_e.ptr<double>();
-      double* so = sum_o.ptr<double>();
-      double* an = an_total.ptr<double>();
+      std::vector<double>& er = ws.even[static_cast<std::size_t>(s)];
+      std::vector<double>& ei = ws.odd[static_cast<std::size_t>(s)];
+      er.resize(n);
+      ei.resize(n);
+      const double* g = bank.filters[static_cast<std::size_t>(o * kScales + s)].data();
       for (std::size_t k = 0; k < n; ++k) {
-        const double e = c[k][0], od = c[k][1];
-        se[k] += e;
-        so[k] += od;
-        an[k] += std::sqrt(e * e + od * od);
-        if (s == 0) e2n[k] = e * e + od * od;
+        er[k] = ws.spec_re[k] * g[k];
+        ei[k] = ws.spec_im[k] * g[k];
       }
+      dft2_transposed(er, ei, cols, rows, true);  // back to the natural rows x cols layout
+      const double* e = er.data();
+      const double* od = ei.data();
+      for (std::size_t k = 0; k < n; ++k) {
+        se[k] += e[k];
+        so[k] += od[k];
+        an[k] += std::sqrt(e[k] * e[k] + od[k] * od[k]);
+      }
+      if (s == 0)
+        for (std::size_t k = 0; k < n; ++k) ws.e2n[k] = e[k] * e[k] + od[k] * od[k];
     }
     // Noise threshold from the median squared amplitude at the smallest scale (torch.median:
     // the lower middle value for an even count).
-    const auto mid = e2n.begin() + static_cast<std::ptrdiff_t>((n - 1) / 2);
-    std::nth_element(e2n.begin(), mid, e2n.end());
+    const auto mid = ws.e2n.begin() + static_cast<std::ptrdiff_t>((n - 1) / 2);
+    std::nth_element(ws.e2n.begin(), mid, ws.e2n.end());
     const double mean_e2n = -*mid / std::log(0.5);
     const std::size_t oi = static_cast<std::size_t>(o);
     const double noise_power = mean_e2n / bank.em_n[oi];
@@ -141,24 +179,59 @@ cv::Mat phase_congruency(const cv::Mat& img, const LogGaborBank& bank) {
     const double tau = std::sqrt(noise_energy2 / 2.0);
     const double threshold =
         (tau * std::sqrt(kPi / 2.0) + kNoiseK * std::sqrt((2.0 - kPi / 2.0) * tau * tau)) / 1.7;
-    const double* se = sum_e.ptr<double>();
-    const double* so = sum_o.ptr<double>();
-    double* et = energy_total.ptr<double>();
+    // Unit mean-phase vector (sum_e, sum_o) / |.|, kept in sum_e / sum_o.
     for (std::size_t k = 0; k < n; ++k) {
       const double x_energy = std::sqrt(se[k] * se[k] + so[k] * so[k]) + kEps;
-      const double me = se[k] / x_energy, mo = so[k] / x_energy;
-      double energy = 0.0;
-      for (int s = 0; s < kScales; ++s) {
-        const cv::Vec2d c = eo[static_cast<std::size_t>(s)].ptr<cv::Vec2d>()[k];
-        energy += c[0] * me + c[1] * mo - std::abs(c[0] * mo - c[1] * me);
-      }
-      et[k] += std::max(energy - threshold, 0.0);
+      se[k] /= x_energy;
+      so[k] /= x_energy;
     }
+    double* energy = ws.energy.data();
+    std::fill(ws.energy.begin(), ws.energy.end(), 0.0);
+    for (int s = 0; s < kScales; ++s) {
+      const double* e = ws.even[static_cast<std::size_t>(s)].data();
+      const double* od = ws.odd[static_cast<std::size_t>(s)].data();
+      for (std::size_t k = 0; k < n; ++k)
+        energy[k] += e[k] * se[k] + od[k] * so[k] - std::abs(e[k] * so[k] - od[k] * se[k]);
+    }
+    for (std::size_t k = 0; k < n; ++k) et[k] += std::max(energy[k] - threshold, 0.0);
   }
-  cv::Mat pc(rows, cols, CV_64F);
-  for (std::size_t k = 0; k < n; ++k)
-    pc.ptr<double>()[k] = (energy_total.ptr<double>()[k] + kEps) / (an_total.ptr<double>()[k] + kEps);
-  return pc;
+  pc.create(rows, cols, CV_64F);
+  double* out = pc.ptr<double>();
+  for (std::size_t k = 0; k < n; ++k) out[k] = (et[k] + kEps) / (an[k] + kEps);
+}
+
+}  // namespace detail
+
+namespace {
+
+/// Phase congruency of two images of one size: one packed FFT of x + i y gives both spectra.
+void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBank& bank, cv::Mat& pc_x,
+                           cv::Mat& pc_y) {
+  thread_local detail::Workspace ws;
+  thread_local std::vector<double> zr, zi;
+  const int rows = x.rows, cols = x.cols;
+  const std::size_t n = x.total();
+  zr.assign(x.ptr<double>(), x.ptr<double>() + n);
+  zi.assign(y.ptr<double>(), y.ptr<double>() + n);
+  dft2_transposed(zr, zi, rows, cols, false);
+  ws.spec_re.resize(n);
+  ws.spec_im.resize(n);
+  // Z = X + iY with X, Y real: X(k) = (Z(k) + conj Z(-k)) / 2, Y(k) = (Z(k) - conj Z(-k)) / 2i.
+  auto unpack = [&](bool second) {
+    for (int j = 0; j < cols; ++j) {
+      const int nj = (cols - j) % cols;
+      for (int i = 0; i < rows; ++i) {
+        const std::size_t t = static_cast<std::size_t>(j) * rows + i;
+        const std::size_t m = static_cast<std::size_t>(nj) * rows + static_cast<std::size_t>((rows - i) % rows);
+        ws.spec_re[t] = second ? 0.5 * (zi[t] + zi[m]) : 0.5 * (zr[t] + zr[m]);
+        ws.spec_im[t] = second ? 0.5 * (zr[m] - zr[t]) : 0.5 * (zi[t] - zi[m]);
+      }
+    }
+  };
+  unpack(false);
+  detail::phase_congruency(ws, bank, pc_x);
+  unpack(true);
+  detail::phase_congruency(ws, bank, pc_y);
 }
 
 }  // namespace
@@ -176,15 +249,19 @@ double Fsim::operator()(const cv::Mat& ref, const cv::Mat& dist) const {
   const int f = std::max(1, round_half_even(std::min(ref.rows, ref.cols) / 256.0));
   const cv::Mat x = average_pool(ref, f), y = average_pool(dist, f);
   const auto bank = bank_for(x.rows, x.cols);
-  const cv::Mat pc_x = phase_congruency(x, *bank), pc_y = phase_congruency(y, *bank);
-  const cv::Mat gm_x = scharr_magnitude(x), gm_y = scharr_magnitude(y);
-  cv::Mat pc_sim, gm_sim;
-  similarity_map(pc_x, pc_y, 0.85, pc_sim);
-  similarity_map(gm_x, gm_y, 160.0, gm_sim);
+  thread_local cv::Mat pc_x, pc_y, gm_x, gm_y;
+  phase_congruency_pair(x, y, *bank, pc_x, pc_y);
+  scharr_magnitude(x, gm_x);
+  scharr_magnitude(y, gm_y);
+  constexpr double t1 = 0.85, t2 = 160.0;
+  const double *px = pc_x.ptr<double>(), *py = pc_y.ptr<double>();
+  const double *gx = gm_x.ptr<double>(), *gy = gm_y.ptr<double>();
   double num = 0.0, den = 0.0;
   for (std::size_t k = 0; k < x.total(); ++k) {
-    const double pc_max = std::max(pc_x.ptr<double>()[k], pc_y.ptr<double>()[k]);
-    num += gm_sim.ptr<double>()[k] * pc_sim.ptr<double>()[k] * pc_max;
+    const double pc_sim = (2.0 * px[k] * py[k] + t1) / (px[k] * px[k] + py[k] * py[k] + t1);
+    const double gm_sim = (2.0 * gx[k] * gy[k] + t2) / (gx[k] * gx[k] + gy[k] * gy[k] + t2);
+    const double pc_max = std::max(px[k], py[k]);
+    num += gm_sim * pc_sim * pc_max;
     den += pc_max;
   }
   return num / den;

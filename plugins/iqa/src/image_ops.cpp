@@ -6,26 +6,28 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "simd.hpp"
+
 namespace inklearn::iqa {
 
 cv::Mat view_u8(const GrayImage& im) {
   return cv::Mat(im.height, im.width, CV_8U, const_cast<std::uint8_t*>(im.pixels.data()));
 }
 
-cv::Mat to_double(const GrayImage& im) {
-  cv::Mat out;
-  view_u8(im).convertTo(out, CV_64F);
-  return out;
-}
+void to_double(const GrayImage& im, cv::Mat& out) { view_u8(im).convertTo(out, CV_64F); }
 
-cv::Mat correlate_reflect(const cv::Mat& src, const cv::Mat& kernel, int step) {
+INKLEARN_IQA_CLONES
+void correlate_reflect(const cv::Mat& src, const cv::Mat& kernel, cv::Mat& out, int step) {
   CV_Assert(src.type() == CV_64F && kernel.type() == CV_64F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
+  CV_Assert(out.data != src.data);
   const int ry = kernel.rows / 2, rx = kernel.cols / 2;
-  cv::Mat padded;
+  thread_local cv::Mat padded;
+  thread_local std::vector<double> acc;
   cv::copyMakeBorder(src, padded, ry, ry, rx, rx, cv::BORDER_REFLECT_101);
   const int width = src.cols;
-  cv::Mat out((src.rows + step - 1) / step, (src.cols + step - 1) / step, CV_64F);
-  std::vector<double> acc(static_cast<std::size_t>(width));
+  out.create((src.rows + step - 1) / step, (src.cols + step - 1) / step, CV_64F);
+  acc.resize(static_cast<std::size_t>(width));
+  double* a = acc.data();
   for (int yo = 0; yo < out.rows; ++yo) {
     std::fill(acc.begin(), acc.end(), 0.0);
     for (int i = 0; i < kernel.rows; ++i) {
@@ -34,20 +36,19 @@ cv::Mat correlate_reflect(const cv::Mat& src, const cv::Mat& kernel, int step) {
       for (int j = 0; j < kernel.cols; ++j) {
         const double w = k[j];
         const double* p = in + j;
-        for (int x = 0; x < width; ++x) acc[static_cast<std::size_t>(x)] += w * p[x];
+        for (int x = 0; x < width; ++x) a[x] += w * p[x];
       }
     }
     double* o = out.ptr<double>(yo);
-    for (int xo = 0; xo < out.cols; ++xo) o[xo] = acc[static_cast<std::size_t>(xo * step)];
+    for (int xo = 0; xo < out.cols; ++xo) o[xo] = a[static_cast<std::size_t>(xo * step)];
   }
-  return out;
 }
 
-cv::Mat scharr_magnitude(const cv::Mat& src) {
+void scharr_magnitude(const cv::Mat& src, cv::Mat& out) {
   CV_Assert(src.type() == CV_64F);
-  cv::Mat p;
+  thread_local cv::Mat p;
   cv::copyMakeBorder(src, p, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::Mat out(src.size(), CV_64F);
+  out.create(src.size(), CV_64F);
   for (int y = 0; y < src.rows; ++y) {
     const double* a = p.ptr<double>(y);
     const double* b = p.ptr<double>(y + 1);
@@ -58,17 +59,6 @@ cv::Mat scharr_magnitude(const cv::Mat& src) {
       const double gy = (3.0 * (c[x] - a[x]) + 10.0 * (c[x + 1] - a[x + 1]) + 3.0 * (c[x + 2] - a[x + 2])) / 16.0;
       o[x] = std::sqrt(gx * gx + gy * gy);
     }
-  }
-  return out;
-}
-
-void similarity_map(const cv::Mat& a, const cv::Mat& b, double c, cv::Mat& out) {
-  out.create(a.size(), CV_64F);
-  for (int y = 0; y < a.rows; ++y) {
-    const double* pa = a.ptr<double>(y);
-    const double* pb = b.ptr<double>(y);
-    double* o = out.ptr<double>(y);
-    for (int x = 0; x < a.cols; ++x) o[x] = (2.0 * pa[x] * pb[x] + c) / (pa[x] * pa[x] + pb[x] * pb[x] + c);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
+#include "simd.hpp"
 #include "steerable_pyramid.hpp"
 
 namespace inklearn::iqa {
@@ -106,8 +107,14 @@ void estimate_channel(const cv::Mat& y, const cv::Mat& yn, int win, cv::Mat& g, 
   }
 }
 
+}  // namespace
+
+// External linkage keeps the SIMD clones of reference_gsm dispatched (simd.hpp).
+namespace detail {
+
 /// refparams_vecgsm: covariance of all (overlapping) M x M blocks of the reference subband, its
 /// eigenvalues, and the multiplier field s^2 = x' C^-1 x / M^2 on the non-overlapping blocks.
+INKLEARN_IQA_CLONES
 void reference_gsm(const cv::Mat& y, cv::Mat& ss, Vector9& lambda) {
   const int rows = y.rows - kM + 1, cols = y.cols - kM + 1;
   const double count = static_cast<double>(rows) * cols;
@@ -145,6 +152,10 @@ void reference_gsm(const cv::Mat& y, cv::Mat& ss, Vector9& lambda) {
   lambda = Eigen::SelfAdjointEigenSolver<Matrix9>(cu, Eigen::EigenvaluesOnly).eigenvalues();
 }
 
+}  // namespace detail
+
+namespace {
+
 /// Whether an image side survives the analysis: every level wider than the widest pyramid
 /// kernel radius (4), its cropped subband wider than the window radius, >= 1 valid block.
 bool analysable(int side) {
@@ -164,7 +175,9 @@ std::vector<SubbandStats> analyse(const cv::Mat& ref, const cv::Mat& dist) {
     throw DataError("VIF/IFC need images of at least " + std::to_string(min_side) + "x" +
                     std::to_string(min_side) + " pixels (4 pyramid levels), got " + std::to_string(ref.cols) +
                     "x" + std::to_string(ref.rows));
-  const std::vector<PyramidLevel> pr = steerable_pyramid_bands(ref), pd = steerable_pyramid_bands(dist);
+  thread_local std::vector<PyramidLevel> pr, pd;
+  steerable_pyramid_bands(ref, pr);
+  steerable_pyramid_bands(dist, pd);
   std::vector<SubbandStats> stats;
   stats.reserve(kSubbands.size());
   for (const SubbandRef& sub : kSubbands) {
@@ -173,11 +186,11 @@ std::vector<SubbandStats> analyse(const cv::Mat& ref, const cv::Mat& dist) {
     const cv::Mat& band_r = sub.band4 ? lr.band4 : lr.band1;
     const cv::Mat& band_d = sub.band4 ? ld.band4 : ld.band1;
     const cv::Rect crop(0, 0, band_r.cols / kM * kM, band_r.rows / kM * kM);
-    const cv::Mat y = band_r(crop).clone(), yn = band_d(crop).clone();
+    const cv::Mat y = band_r(crop), yn = band_d(crop);
     SubbandStats s;
     cv::Mat g, vv, ss;
     estimate_channel(y, yn, window_side(sub.level), g, vv);
-    reference_gsm(y, ss, s.lambda);
+    detail::reference_gsm(y, ss, s.lambda);
     const int off = border_blocks(sub.level);
     const cv::Rect valid(off, off, g.cols - 2 * off, g.rows - 2 * off);
     s.g = g(valid);

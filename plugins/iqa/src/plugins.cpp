@@ -54,10 +54,15 @@ class ImageMetric final : public Metric {
   std::string undefined_reason_;
 };
 
-/// Adapts a function of two CV_64F images.
+/// Adapts a function of two CV_64F images (conversion buffers reused by the calling thread).
 template <class F>
 ImageMetric::Compute on_doubles(F f) {
-  return [f](const GrayImage& r, const GrayImage& t) { return f(to_double(r), to_double(t)); };
+  return [f](const GrayImage& r, const GrayImage& t) {
+    thread_local cv::Mat ref, test;
+    to_double(r, ref);
+    to_double(t, test);
+    return f(ref, test);
+  };
 }
 
 /// Adapts a function of two CV_8U views.

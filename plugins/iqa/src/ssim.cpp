@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "inklearn/core/errors.hpp"
+#include "simd.hpp"
 
 namespace inklearn::iqa {
 namespace {
@@ -26,29 +27,41 @@ std::array<double, kTaps> gaussian_window() {
   return w;
 }
 
-/// Separable Gaussian filtering restricted to the valid region: (rows-10) x (cols-10).
-cv::Mat filter_valid(const cv::Mat& src, const std::array<double, kTaps>& w) {
+}  // namespace
+
+namespace detail {
+
+/// Separable Gaussian filtering restricted to the valid region: (rows-10) x (cols-10), into `out`.
+INKLEARN_IQA_CLONES
+void filter_valid(const cv::Mat& src, const std::array<double, kTaps>& w, cv::Mat& out) {
   const int hv = src.rows - 2 * kRadius, wv = src.cols - 2 * kRadius;
-  cv::Mat horizontal(src.rows, wv, CV_64F, cv::Scalar(0));
+  thread_local cv::Mat horizontal;
+  horizontal.create(src.rows, wv, CV_64F);
   for (int y = 0; y < src.rows; ++y) {
     const double* in = src.ptr<double>(y);
-    double* out = horizontal.ptr<double>(y);
-    for (int j = 0; j < kTaps; ++j) {
+    double* o = horizontal.ptr<double>(y);
+    for (int x = 0; x < wv; ++x) o[x] = w[0] * in[x];
+    for (int j = 1; j < kTaps; ++j) {
       const double k = w[static_cast<std::size_t>(j)];
-      for (int x = 0; x < wv; ++x) out[x] += k * in[x + j];
+      for (int x = 0; x < wv; ++x) o[x] += k * in[x + j];
     }
   }
-  cv::Mat out(hv, wv, CV_64F, cv::Scalar(0));
+  out.create(hv, wv, CV_64F);
   for (int y = 0; y < hv; ++y) {
     double* o = out.ptr<double>(y);
-    for (int i = 0; i < kTaps; ++i) {
+    const double* first = horizontal.ptr<double>(y);
+    for (int x = 0; x < wv; ++x) o[x] = w[0] * first[x];
+    for (int i = 1; i < kTaps; ++i) {
       const double k = w[static_cast<std::size_t>(i)];
       const double* in = horizontal.ptr<double>(y + i);
       for (int x = 0; x < wv; ++x) o[x] += k * in[x];
     }
   }
-  return out;
 }
+
+}  // namespace detail
+
+namespace {
 
 /// MATLAB ssim.m downsampling: f x f mean filter with 'symmetric' borders, anchor
 /// floor((f+1)/2) (1-based), then every f-th row and column from the first.
@@ -79,8 +92,15 @@ double ssim(const cv::Mat& ref_in, const cv::Mat& dist_in) {
                     std::to_string(kSsimMinSide) + " pixels (after downsampling), got " +
                     std::to_string(x.cols) + "x" + std::to_string(x.rows));
   static const std::array<double, kTaps> w = gaussian_window();
-  const cv::Mat ux = filter_valid(x, w), uy = filter_valid(y, w);
-  const cv::Mat uxx = filter_valid(x.mul(x), w), uyy = filter_valid(y.mul(y), w), uxy = filter_valid(x.mul(y), w);
+  thread_local cv::Mat ux, uy, uxx, uyy, uxy, product;
+  detail::filter_valid(x, w, ux);
+  detail::filter_valid(y, w, uy);
+  cv::multiply(x, x, product);
+  detail::filter_valid(product, w, uxx);
+  cv::multiply(y, y, product);
+  detail::filter_valid(product, w, uyy);
+  cv::multiply(x, y, product);
+  detail::filter_valid(product, w, uxy);
   constexpr double c1 = (0.01 * 255.0) * (0.01 * 255.0), c2 = (0.03 * 255.0) * (0.03 * 255.0);
   double sum = 0.0;
   for (int r = 0; r < ux.rows; ++r) {

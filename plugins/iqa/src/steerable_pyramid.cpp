@@ -1,5 +1,7 @@
 #include "steerable_pyramid.hpp"
 
+#include <utility>
+
 #include "image_ops.hpp"
 
 namespace inklearn::iqa {
@@ -56,16 +58,19 @@ const Sp5Kernels& kernels() {
 
 }  // namespace
 
-std::vector<PyramidLevel> steerable_pyramid_bands(const cv::Mat& image) {
+void steerable_pyramid_bands(const cv::Mat& image, std::vector<PyramidLevel>& levels) {
   const Sp5Kernels& k = kernels();
-  std::vector<PyramidLevel> levels;
-  levels.reserve(kPyramidLevels);
-  cv::Mat lo = correlate_reflect(image, k.lo0);
-  for (int level = 0; level < kPyramidLevels; ++level) {
-    levels.push_back({correlate_reflect(lo, k.band1), correlate_reflect(lo, k.band4)});
-    if (level + 1 < kPyramidLevels) lo = correlate_reflect(lo, k.lo, 2);
+  levels.resize(kPyramidLevels);
+  thread_local cv::Mat lo, next;
+  correlate_reflect(image, k.lo0, lo);
+  for (std::size_t level = 0; level < kPyramidLevels; ++level) {
+    correlate_reflect(lo, k.band1, levels[level].band1);
+    correlate_reflect(lo, k.band4, levels[level].band4);
+    if (level + 1 < kPyramidLevels) {
+      correlate_reflect(lo, k.lo, next, 2);
+      std::swap(lo, next);
+    }
   }
-  return levels;
 }
 
 }  // namespace inklearn::iqa

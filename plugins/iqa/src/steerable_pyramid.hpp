@@ -19,7 +19,8 @@ struct PyramidLevel {
 
 /// Builds levels 1..4 of the sp5 steerable pyramid of a CV_64F image: lo = lo0filt * image,
 /// then per level the oriented bands of lo and lo = (lofilt * lo) downsampled by 2.
-/// The high-pass residual and the final low-pass are not computed.
-std::vector<PyramidLevel> steerable_pyramid_bands(const cv::Mat& image);
+/// The high-pass residual and the final low-pass are not computed. `levels` is resized to 4; its
+/// matrices are reused when they already have the right sizes.
+void steerable_pyramid_bands(const cv::Mat& image, std::vector<PyramidLevel>& levels);
 
 }  // namespace inklearn::iqa

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "fft.hpp"
 #include "image_ops.hpp"
@@ -65,11 +66,15 @@ std::array<cv::Mat, 3> lab_planes(const cv::Mat& gray) {
   }();
   std::array<cv::Mat, 3> lab;
   for (auto& m : lab) m.create(gray.size(), CV_64F);
+  const double* in = gray.ptr<double>();
+  double *l = lab[0].ptr<double>(), *a = lab[1].ptr<double>(), *b = lab[2].ptr<double>();
   for (std::size_t k = 0; k < gray.total(); ++k) {
-    const double v = gray.ptr<double>()[k];
-    const bool integral = v >= 0.0 && v <= 255.0 && v == std::floor(v);
+    const double v = in[k];
+    const bool integral = v >= 0.0 && v <= 255.0 && static_cast<double>(static_cast<int>(v)) == v;
     const std::array<double, 3> c = integral ? lut[static_cast<std::size_t>(v)] : lab_of_gray(v);
-    for (int ch = 0; ch < 3; ++ch) lab[static_cast<std::size_t>(ch)].ptr<double>()[k] = c[static_cast<std::size_t>(ch)];
+    l[k] = c[0];
+    a[k] = c[1];
+    b[k] = c[2];
   }
   return lab;
 }
@@ -109,59 +114,93 @@ cv::Mat vsi_pool(const cv::Mat& m, int f) {
 
 }  // namespace
 
-cv::Mat sdsp_saliency(const cv::Mat& gray) {
+void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, cv::Mat& vs_b) {
+  // The filter is real and even, so it maps real planes to real planes: two planes share one
+  // complex transform (u + iv), and the six L, a, b planes of both images need three.
+  // It is symmetric in (i, j), so it also serves the transposed spectrum layout.
   static const cv::Mat log_gabor = sdsp_log_gabor();
-  const cv::Mat work = resize_bilinear(gray, kSdspSide, kSdspSide, false);
-  std::array<cv::Mat, 3> lab = lab_planes(work);
-  // Frequency prior: magnitude of the band-passed L, a, b planes.
-  cv::Mat s_f(work.size(), CV_64F, cv::Scalar(0)), response;
-  for (const cv::Mat& plane : lab) {
-    inverse_dft_filtered(forward_dft(plane), log_gabor, response);
-    const auto* c = response.ptr<cv::Vec2d>();
-    double* s = s_f.ptr<double>();
-    for (std::size_t k = 0; k < work.total(); ++k) s[k] += c[k][0] * c[k][0];
-  }
-  cv::sqrt(s_f, s_f);
-  // Colour prior on the min-max normalised a and b planes.
-  normalise(lab[1]);
-  normalise(lab[2]);
-  cv::Mat vs(work.size(), CV_64F);
-  for (int i = 0; i < kSdspSide; ++i)
-    for (int j = 0; j < kSdspSide; ++j) {
-      const double a = lab[1].at<double>(i, j), b = lab[2].at<double>(i, j);
-      const double s_c = 1.0 - std::exp(-(a * a + b * b) / (kSigmaC * kSigmaC));
-      // Location prior; piq's coordinates are meshgrid * 256 + 1, i.e. index - 127.
-      const double di = i - (kSdspSide / 2 - 1.0), dj = j - (kSdspSide / 2 - 1.0);
-      const double s_d = std::exp(-(di * di + dj * dj) / (kSigmaD * kSigmaD));
-      vs.at<double>(i, j) = s_f.at<double>(i, j) * s_d * s_c;
+  const cv::Mat work_a = resize_bilinear(gray_a, kSdspSide, kSdspSide, false);
+  const cv::Mat work_b = resize_bilinear(gray_b, kSdspSide, kSdspSide, false);
+  std::array<cv::Mat, 3> lab_a = lab_planes(work_a), lab_b = lab_planes(work_b);
+  const std::array<const cv::Mat*, 6> planes = {&lab_a[0], &lab_a[1], &lab_a[2], &lab_b[0], &lab_b[1], &lab_b[2]};
+  const std::size_t n = static_cast<std::size_t>(kSdspSide) * kSdspSide;
+  cv::Mat s_f_a(kSdspSide, kSdspSide, CV_64F, cv::Scalar(0)), s_f_b(kSdspSide, kSdspSide, CV_64F, cv::Scalar(0));
+  thread_local std::vector<double> re, im;
+  for (std::size_t pair = 0; pair < 3; ++pair) {
+    const cv::Mat& u = *planes[2 * pair];
+    const cv::Mat& v = *planes[2 * pair + 1];
+    re.assign(u.ptr<double>(), u.ptr<double>() + n);
+    im.assign(v.ptr<double>(), v.ptr<double>() + n);
+    dft2_transposed(re, im, kSdspSide, kSdspSide, false);
+    const double* lg = log_gabor.ptr<double>();
+    for (std::size_t k = 0; k < n; ++k) {
+      re[k] *= lg[k];
+      im[k] *= lg[k];
     }
-  cv::Mat out = resize_bilinear(vs, gray.rows, gray.cols, true).clone();
-  normalise(out);
-  return out;
+    dft2_transposed(re, im, kSdspSide, kSdspSide, true);
+    // Squared band-passed values: plane 2*pair goes to its image, plane 2*pair+1 to its own.
+    double* su = (2 * pair < 3 ? s_f_a : s_f_b).ptr<double>();
+    double* sv = (2 * pair + 1 < 3 ? s_f_a : s_f_b).ptr<double>();
+    for (std::size_t k = 0; k < n; ++k) {
+      su[k] += re[k] * re[k];
+      sv[k] += im[k] * im[k];
+    }
+  }
+  auto finish = [](cv::Mat& s_f, std::array<cv::Mat, 3>& lab, const cv::Mat& gray, cv::Mat& out) {
+    cv::sqrt(s_f, s_f);
+    // Colour prior on the min-max normalised a and b planes.
+    normalise(lab[1]);
+    normalise(lab[2]);
+    cv::Mat vs(kSdspSide, kSdspSide, CV_64F);
+    for (int i = 0; i < kSdspSide; ++i)
+      for (int j = 0; j < kSdspSide; ++j) {
+        const double a = lab[1].at<double>(i, j), b = lab[2].at<double>(i, j);
+        const double s_c = 1.0 - std::exp(-(a * a + b * b) / (kSigmaC * kSigmaC));
+        // Location prior; piq's coordinates are meshgrid * 256 + 1, i.e. index - 127.
+        const double di = i - (kSdspSide / 2 - 1.0), dj = j - (kSdspSide / 2 - 1.0);
+        const double s_d = std::exp(-(di * di + dj * dj) / (kSigmaD * kSigmaD));
+        vs.at<double>(i, j) = s_f.at<double>(i, j) * s_d * s_c;
+      }
+    out = resize_bilinear(vs, gray.rows, gray.cols, true).clone();
+    normalise(out);
+  };
+  finish(s_f_a, lab_a, gray_a, vs_a);
+  finish(s_f_b, lab_b, gray_b, vs_b);
 }
 
 double vsi(const cv::Mat& ref, const cv::Mat& dist) {
   const int f = std::max(1, round_half_even(std::min(ref.rows, ref.cols) / 256.0));
-  const cv::Mat vs1 = vsi_pool(sdsp_saliency(ref), f), vs2 = vsi_pool(sdsp_saliency(dist), f);
-  // LMN of (v, v, v): L = (0.06 + 0.63 + 0.27) v, M = (0.30 + 0.04 - 0.35) v, N = (0.34 - 0.6 + 0.17) v.
+  cv::Mat vs1, vs2;
+  sdsp_saliency(ref, dist, vs1, vs2);
+  vs1 = vsi_pool(vs1, f);
+  vs2 = vsi_pool(vs2, f);
+  // LMN of (v, v, v): L = 0.06 v + 0.63 v + 0.27 v, M = 0.30 v + 0.04 v - 0.35 v,
+  // N = 0.34 v - 0.6 v + 0.17 v (piq's matrix applied to a gray pixel).
   auto lmn = [f](const cv::Mat& g) {
-    std::array<cv::Mat, 3> p = {0.06 * g + 0.63 * g + 0.27 * g, 0.30 * g + 0.04 * g - 0.35 * g,
-                                0.34 * g - 0.6 * g + 0.17 * g};
+    std::array<cv::Mat, 3> p;
+    for (auto& m : p) m.create(g.size(), CV_64F);
+    const double* v = g.ptr<double>();
+    for (std::size_t k = 0; k < g.total(); ++k) {
+      p[0].ptr<double>()[k] = 0.06 * v[k] + 0.63 * v[k] + 0.27 * v[k];
+      p[1].ptr<double>()[k] = 0.30 * v[k] + 0.04 * v[k] - 0.35 * v[k];
+      p[2].ptr<double>()[k] = 0.34 * v[k] - 0.6 * v[k] + 0.17 * v[k];
+    }
     for (auto& m : p) m = vsi_pool(m, f);
     return p;
   };
   const auto lmn1 = lmn(ref), lmn2 = lmn(dist);
-  const cv::Mat gm1 = scharr_magnitude(lmn1[0]), gm2 = scharr_magnitude(lmn2[0]);
-  cv::Mat s_vs, s_gm, s_m, s_n;
-  similarity_map(vs1, vs2, kC1, s_vs);
-  similarity_map(gm1, gm2, kC2, s_gm);
-  similarity_map(lmn1[1], lmn2[1], kC3, s_m);
-  similarity_map(lmn1[2], lmn2[2], kC3, s_n);
+  cv::Mat gm1, gm2;
+  scharr_magnitude(lmn1[0], gm1);
+  scharr_magnitude(lmn2[0], gm2);
+  auto sim = [](double a, double b, double c) { return (2.0 * a * b + c) / (a * a + b * b + c); };
   double num = 0.0, den = 0.0;
   for (std::size_t k = 0; k < vs1.total(); ++k) {
-    const double s_c = s_m.ptr<double>()[k] * s_n.ptr<double>()[k];
-    const double s = s_vs.ptr<double>()[k] * std::pow(s_gm.ptr<double>()[k], kAlpha) * real_power(s_c, kBeta);
-    const double vs_max = std::max(vs1.ptr<double>()[k], vs2.ptr<double>()[k]);
+    const double v1 = vs1.ptr<double>()[k], v2 = vs2.ptr<double>()[k];
+    const double s_c = sim(lmn1[1].ptr<double>()[k], lmn2[1].ptr<double>()[k], kC3) *
+                       sim(lmn1[2].ptr<double>()[k], lmn2[2].ptr<double>()[k], kC3);
+    const double s = sim(v1, v2, kC1) * std::pow(sim(gm1.ptr<double>()[k], gm2.ptr<double>()[k], kC2), kAlpha) *
+                     real_power(s_c, kBeta);
+    const double vs_max = std::max(v1, v2);
     num += s * vs_max;
     den += vs_max;
   }

@@ -8,8 +8,9 @@
 
 namespace inklearn::iqa {
 
-/// SDSP visual saliency map (0..1) of a gray CV_64F image (0..255) replicated to RGB.
-cv::Mat sdsp_saliency(const cv::Mat& gray);
+/// SDSP visual saliency maps (0..1) of two gray CV_64F images (0..255) replicated to RGB
+/// (computed together: they share Fourier transforms).
+void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, cv::Mat& vs_b);
 
 /// VSI of two CV_64F gray images (0..255) of equal size; symmetric in its arguments.
 double vsi(const cv::Mat& ref, const cv::Mat& dist);
