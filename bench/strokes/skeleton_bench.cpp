@@ -1,0 +1,147 @@
+/// \file skeleton_bench.cpp
+/// The skeleton stroke extractor against the true medians of the hanzi data (see
+/// stroke_metrics.hpp for the matching and the metrics).
+///
+///   skeleton_bench [--data DIR] [--params JSON] [--match PX] [--summary FILE.md] [--overlay DIR]
+///
+/// DIR (default shared/data/hanzi) holds <hex>.png and <hex>.json; only the PNG is given to the
+/// extractor. One JSON line per character, then a summary line; --summary also writes the
+/// figures as a Markdown table; --overlay draws each character's extracted medians (numbered in
+/// writing order, a dot at the start) over its image, 3x enlarged, as <hex>.png for inspection.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "char_files.hpp"
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/glyph.hpp"
+#include "inklearn/core/kinds/stroke_extractor.hpp"
+#include "inklearn/core/loader.hpp"
+#include "stroke_metrics.hpp"
+
+namespace fs = std::filesystem;
+namespace g = inklearn::glyph;
+
+namespace {
+
+void write_overlay(const fs::path& file, const cv::Mat& gray, const inklearn::StrokeSet& s) {
+  constexpr int kScale = 3;
+  cv::Mat big, bgr;
+  cv::resize(gray, big, gray.size() * kScale, 0, 0, cv::INTER_NEAREST);
+  cv::cvtColor(big * 0.4 + 153, bgr, cv::COLOR_GRAY2BGR);
+  const cv::Scalar colours[] = {{0, 0, 255}, {255, 0, 0}, {0, 160, 0}, {200, 0, 200}, {0, 140, 255}, {160, 160, 0}};
+  for (std::size_t k = 0; k < s.strokes.size(); ++k) {
+    const Eigen::MatrixXd& m = s.strokes[k].median;
+    const cv::Scalar c = colours[k % std::size(colours)];
+    auto at = [&](Eigen::Index i) { return cv::Point2d((m(i, 0) + 0.5) * kScale, (m(i, 1) + 0.5) * kScale); };
+    for (Eigen::Index i = 0; i + 1 < m.rows(); ++i) cv::line(bgr, at(i), at(i + 1), c, 2, cv::LINE_AA);
+    cv::circle(bgr, at(0), 6, c, cv::FILLED, cv::LINE_AA);
+    cv::putText(bgr, std::to_string(k + 1), at(0) + cv::Point2d(8, -8), cv::FONT_HERSHEY_SIMPLEX, 0.8, c, 2);
+  }
+  cv::imwrite(file.string(), bgr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Measure the skeleton stroke extractor against the true medians"};
+  std::string data = std::string(INKLEARN_SHARED_DIR) + "/data/hanzi", params = "{}", summary, overlay;
+  double match = 10.0;
+  app.add_option("--data", data, "folder of <hex>.png + <hex>.json");
+  app.add_option("--params", params, "skeleton parameters as a JSON object");
+  app.add_option("--match", match, "Chamfer distance (px) below which a pair of strokes is a match");
+  app.add_option("--summary", summary, "write a Markdown summary to this file");
+  app.add_option("--overlay", overlay, "write <hex>.png overlays of the extracted medians into this folder");
+  CLI11_PARSE(app, argc, argv);
+  if (!overlay.empty()) fs::create_directories(overlay);
+  if (!fs::is_directory(data)) {
+    std::fprintf(stderr, "skeleton_bench: %s is not a folder\n", data.c_str());
+    return 2;
+  }
+
+  inklearn::PluginRegistry registry;
+  registry.load_file(fs::path(INKLEARN_PLUGIN_DIR) / "inklearn_plugin_skeleton.so");
+  const auto extractor = registry.create_as<inklearn::StrokeExtractor>("skeleton", nlohmann::json::parse(params));
+
+  int chars = 0, count_ok = 0, errors = 0;
+  long true_strokes = 0, pred_strokes = 0, matches = 0, dir_right = 0, order_pairs = 0, order_agree = 0;
+  double chamfer_sum = 0, glyph_chamfer_sum = 0, seconds = 0;
+  for (const auto& file : inklearn::bench::list_characters(data)) {
+    const fs::path png = fs::path(data) / (file.hex + ".png");
+    if (!fs::exists(png)) continue;
+    nlohmann::json line{{"task", "skeleton"}, {"char", file.hex}};
+    try {
+      const cv::Mat m = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+      const inklearn::GrayImage image{m.cols, m.rows, std::vector<std::uint8_t>(m.datastart, m.dataend)};
+      const g::PixelGlyph truth_px = g::to_pixels(g::load_glyph(file.json), m.cols, m.rows);
+      std::vector<Eigen::MatrixXd> truth;
+      for (const auto& med : truth_px.medians) truth.push_back(g::to_sample_frame(med));
+
+      const auto t0 = std::chrono::steady_clock::now();
+      const inklearn::StrokeSet s = extractor->extract({image, nullptr, png.string()}, inklearn::RunContext{});
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!overlay.empty()) write_overlay(fs::path(overlay) / (file.hex + ".png"), m, s);
+      std::vector<Eigen::MatrixXd> pred;
+      for (const auto& st : s.strokes) pred.push_back(st.median);
+      const auto c = inklearn::bench::compare_strokes(pred, truth, match);
+
+      ++chars;
+      seconds += dt;
+      count_ok += c.n_pred == c.n_true;
+      true_strokes += c.n_true;
+      pred_strokes += c.n_pred;
+      matches += c.matches;
+      dir_right += c.direction_right;
+      order_pairs += c.order_pairs;
+      order_agree += c.order_agree;
+      chamfer_sum += c.mean_chamfer;
+      glyph_chamfer_sum += c.glyph_chamfer;
+      line.update({{"true_strokes", c.n_true}, {"strokes", c.n_pred}, {"chamfer", c.mean_chamfer},
+                   {"glyph_chamfer", c.glyph_chamfer}, {"matches", c.matches}, {"direction_right", c.direction_right},
+                   {"order_pairs", c.order_pairs}, {"order_agree", c.order_agree}, {"seconds", dt}});
+    } catch (const inklearn::Error& e) {
+      ++errors;
+      line["error"] = e.what();
+    }
+    std::printf("%s\n", line.dump().c_str());
+  }
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  const nlohmann::json total{
+      {"task", "skeleton_summary"},
+      {"data", data},
+      {"params", nlohmann::json::parse(params)},
+      {"characters", chars},
+      {"errors", errors},
+      {"count_accuracy", ratio(count_ok, chars)},
+      {"true_strokes", true_strokes},
+      {"predicted_strokes", pred_strokes},
+      {"mean_chamfer_px", ratio(chamfer_sum, chars)},
+      {"mean_glyph_chamfer_px", ratio(glyph_chamfer_sum, chars)},
+      {"match_px", match},
+      {"matched_recall", ratio(static_cast<double>(matches), static_cast<double>(true_strokes))},
+      {"matched_precision", ratio(static_cast<double>(matches), static_cast<double>(pred_strokes))},
+      {"direction_accuracy", ratio(static_cast<double>(dir_right), static_cast<double>(matches))},
+      {"order_accuracy", ratio(static_cast<double>(order_agree), static_cast<double>(order_pairs))},
+      {"ms_per_character", ratio(1000 * seconds, chars)}};
+  std::printf("%s\n", total.dump().c_str());
+  if (!summary.empty()) {
+    std::ofstream md(summary);
+    md << "| characters | stroke-count accuracy | mean Chamfer (matched pairs, px) | glyph Chamfer (px) | "
+          "recall / precision (match < "
+       << match << " px) | direction accuracy | order accuracy | ms per character |\n"
+       << "|---|---|---|---|---|---|---|---|\n"
+       << "| " << chars << " | " << ratio(count_ok, chars) << " | " << ratio(chamfer_sum, chars) << " | "
+       << ratio(glyph_chamfer_sum, chars) << " | " << ratio(double(matches), double(true_strokes)) << " / "
+       << ratio(double(matches), double(pred_strokes)) << " | " << ratio(double(dir_right), double(matches)) << " | "
+       << ratio(double(order_agree), double(order_pairs)) << " | " << ratio(1000 * seconds, chars) << " |\n";
+  }
+  return errors > 0 ? 1 : 0;
+}

@@ -1,0 +1,119 @@
+#include "join.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <tuple>
+
+namespace inklearn::skeleton {
+namespace {
+
+// One end of a branch: end 0 is its first pixel, end 1 its last.
+struct End {
+  int branch;
+  int end;
+  bool operator<(const End& o) const { return std::tie(branch, end) < std::tie(o.branch, o.end); }
+  bool operator==(const End& o) const { return branch == o.branch && end == o.end; }
+};
+
+std::vector<cv::Point> oriented(const Branch& b, int end) {
+  std::vector<cv::Point> p = b.pixels;
+  if (end == 1) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+}  // namespace
+
+cv::Point2d leaving_direction(const std::vector<cv::Point>& pixels, double skip, double span) {
+  const int n = static_cast<int>(pixels.size());
+  if (n < 2) return {0, 0};
+  int i1 = std::min(n - 1, static_cast<int>(std::lround(skip + span)));
+  int i0 = std::min(static_cast<int>(std::lround(skip)), std::max(0, i1 - 2));
+  if (i1 <= i0) i0 = 0;
+  const cv::Point2d d(pixels[static_cast<std::size_t>(i1)] - pixels[static_cast<std::size_t>(i0)]);
+  const double len = std::hypot(d.x, d.y);
+  return len > 0 ? d * (1.0 / len) : cv::Point2d(0, 0);
+}
+
+std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const JoinOptions& options) {
+  // Merge junctions joined by short branches (union-find over nodes).
+  std::vector<int> root(graph.nodes.size());
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](int n) {
+    while (root[static_cast<std::size_t>(n)] != n) n = root[static_cast<std::size_t>(n)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(n)])];
+    return n;
+  };
+  std::vector<char> done(graph.branches.size(), 0);  // merged branches are never walked
+  for (std::size_t i = 0; i < graph.branches.size(); ++i) {
+    const Branch& b = graph.branches[i];
+    if (b.from < 0 || b.from == b.to || static_cast<double>(b.pixels.size()) > options.merge_length) continue;
+    if (!graph.nodes[static_cast<std::size_t>(b.from)].junction || !graph.nodes[static_cast<std::size_t>(b.to)].junction)
+      continue;
+    root[static_cast<std::size_t>(find(b.from))] = find(b.to);
+    done[i] = 1;
+  }
+  // Branch ends at each (merged) node.
+  std::map<int, std::vector<End>> at_node;
+  for (std::size_t i = 0; i < graph.branches.size(); ++i) {
+    const Branch& b = graph.branches[i];
+    if (b.from < 0 || done[i]) continue;
+    at_node[find(b.from)].push_back({static_cast<int>(i), 0});
+    at_node[find(b.to)].push_back({static_cast<int>(i), 1});
+  }
+  // Pair ends at junctions, straightest pair first.
+  std::map<End, End> partner;
+  const double cos_max = std::cos(options.max_turn_deg * M_PI / 180.0);
+  for (const auto& [node, ends] : at_node) {
+    if (!graph.nodes[static_cast<std::size_t>(node)].junction) continue;
+    std::vector<cv::Point2d> dir;
+    for (const End& e : ends)
+      dir.push_back(leaving_direction(oriented(graph.branches[static_cast<std::size_t>(e.branch)], e.end), options.skip,
+                                      options.span));
+    std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+    for (std::size_t a = 0; a < ends.size(); ++a)
+      for (std::size_t b = a + 1; b < ends.size(); ++b) {
+        if (ends[a].branch == ends[b].branch) continue;  // a loop back to the same junction
+        const double straight = -dir[a].dot(dir[b]);   // 1 when b continues a straight on
+        if (straight >= cos_max) pairs.emplace_back(-straight, a, b);
+      }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<char> used(ends.size(), 0);
+    for (const auto& [score, a, b] : pairs) {
+      if (used[a] || used[b]) continue;
+      used[a] = used[b] = 1;
+      partner[ends[a]] = ends[b];
+      partner[ends[b]] = ends[a];
+    }
+  }
+
+  std::vector<std::vector<cv::Point>> strokes;
+  // Walks from `start` (entering its branch at that end) through partnered junctions.
+  auto walk = [&](End start) {
+    std::vector<cv::Point> chain;
+    End e = start;
+    while (!done[static_cast<std::size_t>(e.branch)]) {
+      done[static_cast<std::size_t>(e.branch)] = 1;
+      const std::vector<cv::Point> p = oriented(graph.branches[static_cast<std::size_t>(e.branch)], e.end);
+      chain.insert(chain.end(), chain.empty() || chain.back() != p.front() ? p.begin() : p.begin() + 1, p.end());
+      const End out{e.branch, 1 - e.end};
+      const auto it = partner.find(out);
+      if (it == partner.end()) break;
+      e = it->second;
+    }
+    strokes.push_back(std::move(chain));
+  };
+  // Chains with a free end first, then what is left (closed cycles of joins and loops).
+  for (std::size_t i = 0; i < graph.branches.size(); ++i)
+    for (int end = 0; end < 2; ++end)
+      if (!done[i] && (graph.branches[i].from < 0 || !partner.count({static_cast<int>(i), end})))
+        walk({static_cast<int>(i), end});
+  for (std::size_t i = 0; i < graph.branches.size(); ++i)
+    if (!done[i]) walk({static_cast<int>(i), 0});
+  const std::vector<int> deg = graph.degree();
+  for (std::size_t n = 0; n < graph.nodes.size(); ++n)
+    if (deg[n] == 0) strokes.push_back({graph.nodes[n].pixels.front()});
+  return strokes;
+}
+
+}  // namespace inklearn::skeleton

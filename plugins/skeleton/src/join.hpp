@@ -1,0 +1,31 @@
+#pragma once
+/// \file join.hpp
+/// Strokes from the skeleton graph: junctions joined by a branch shorter than a stroke width (the
+/// two T-junctions thinning makes of one crossing) are merged into one; at each junction the
+/// branch ends are paired by direction continuity (the pair that goes most nearly straight
+/// through, within an angle threshold, first), and paired branches are chained into one stroke.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "graph.hpp"
+
+namespace inklearn::skeleton {
+
+struct JoinOptions {
+  double max_turn_deg = 35.0;  ///< largest turn through a junction for two branches to be joined
+  double skip = 3.0;           ///< px of a branch next to a junction left out of its tangent
+  double span = 8.0;           ///< px of the branch over which the tangent is measured
+  double merge_length = 0.0;   ///< junction-to-junction branches of at most this many px are merged
+};
+
+/// Unit direction of `pixels` leaving its first pixel: from pixel `skip` to pixel skip + span
+/// (shortened to fit the chain; (0, 0) for a single pixel).
+cv::Point2d leaving_direction(const std::vector<cv::Point>& pixels, double skip, double span);
+
+/// The strokes (pixel chains, unordered, undirected) of `graph`. Every branch but the merged
+/// junction-to-junction ones is in exactly one stroke (a chain crossing a merged junction jumps
+/// across it); an isolated node becomes a stroke of one pixel.
+std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const JoinOptions& options);
+
+}  // namespace inklearn::skeleton

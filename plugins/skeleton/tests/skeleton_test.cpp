@@ -1,0 +1,120 @@
+// Tests of the "skeleton" plugin through the real plugin boundary (PluginRegistry): simple
+// characters of the committed test data, the plain UKai image of 水, and bad input.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/kinds/stroke_extractor.hpp"
+#include "inklearn/core/loader.hpp"
+
+using Catch::Matchers::Contains;
+using inklearn::GrayImage;
+using inklearn::StrokeSet;
+
+namespace {
+
+GrayImage load_png(const std::string& name) {
+  const cv::Mat m = cv::imread(std::string(INKLEARN_SOURCE_DIR) + "/tests/data/hanzi/" + name, cv::IMREAD_GRAYSCALE);
+  REQUIRE(!m.empty());
+  return GrayImage{m.cols, m.rows, std::vector<std::uint8_t>(m.datastart, m.dataend)};
+}
+
+StrokeSet extract(const GrayImage& image, const nlohmann::json& params = nlohmann::json::object()) {
+  inklearn::PluginRegistry registry;
+  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_skeleton.so");
+  const auto x = registry.create_as<inklearn::StrokeExtractor>("skeleton", params);
+  return x->extract({image, nullptr, "test image"}, inklearn::RunContext{});
+}
+
+GrayImage blank(int w, int h, std::uint8_t value = 255) {
+  return GrayImage{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w * h), value)};
+}
+
+std::size_t ink_pixels(const GrayImage& im, int threshold) {
+  std::size_t n = 0;
+  for (auto p : im.pixels) n += p < threshold;
+  return n;
+}
+
+std::size_t samples(const StrokeSet& s) {
+  std::size_t n = 0;
+  for (const auto& st : s.strokes) n += static_cast<std::size_t>(st.samples.rows());
+  return n;
+}
+
+// Displacement from the first to the last point of a median.
+Eigen::RowVector2d travel(const Eigen::MatrixXd& m) { return m.row(m.rows() - 1) - m.row(0); }
+
+}  // namespace
+
+TEST_CASE("一 gives one horizontal stroke written left to right, holding all the ink") {
+  const GrayImage one = load_png("4e00.png");
+  for (const char* thinning : {"zhang-suen", "guo-hall"}) {
+    INFO(thinning);
+    const StrokeSet s = extract(one, {{"thinning", thinning}, {"threshold", 128}});
+    REQUIRE(s.strokes.size() == 1);
+    const Eigen::RowVector2d d = travel(s.strokes[0].median);
+    CHECK(d.x() > 150);                     // spans most of the 256 px width, left to right
+    CHECK(std::abs(d.y()) < 0.2 * d.x());   // horizontal
+    CHECK(samples(s) == ink_pixels(one, 128));
+  }
+}
+
+TEST_CASE("十 gives a horizontal stroke (left to right) and a vertical one (top to bottom)") {
+  const StrokeSet s = extract(load_png("5341.png"));
+  REQUIRE(s.strokes.size() == 2);
+  int horizontal = 0, vertical = 0;
+  for (const auto& st : s.strokes) {
+    const Eigen::RowVector2d d = travel(st.median);
+    if (d.x() > 100 && std::abs(d.y()) < 0.3 * d.x()) ++horizontal;
+    if (d.y() > 100 && std::abs(d.x()) < 0.3 * d.y()) ++vertical;
+  }
+  CHECK(horizontal == 1);
+  CHECK(vertical == 1);
+}
+
+TEST_CASE("the plain UKai image of 水 (no stroke data) gives directed strokes covering the ink") {
+  const GrayImage water = load_png("ukai_6c34.png");
+  const StrokeSet s = extract(water, {{"threshold", 128}});
+  CHECK(s.strokes.size() >= 3);
+  CHECK(s.strokes.size() <= 6);
+  CHECK(samples(s) == ink_pixels(water, 128));
+  for (const auto& st : s.strokes) {
+    CHECK(st.median.allFinite());
+    const Eigen::RowVector2d d = travel(st.median);
+    CHECK((std::abs(d.x()) >= std::abs(d.y()) ? d.x() >= 0 : d.y() >= 0));  // method.md §1 directions
+  }
+  // Writing order: the tops of the strokes' boxes do not go up by more than the row tolerance.
+  for (std::size_t k = 1; k < s.strokes.size(); ++k)
+    CHECK(s.strokes[k].median.col(1).minCoeff() >= s.strokes[k - 1].median.col(1).minCoeff() - 8 - 2);
+}
+
+TEST_CASE("bad input: blank page, uniform gray, 1x1, a one-pixel stroke, all ink") {
+  CHECK_THROWS_WITH(extract(blank(64, 64)), Contains("no ink"));
+  CHECK_THROWS_WITH(extract(blank(64, 64, 128)), Contains("no ink"));  // one gray level, Otsu has no split
+  CHECK_THROWS_WITH(extract(blank(1, 1)), Contains("no ink"));
+  CHECK_THROWS_WITH(extract(GrayImage{}), Contains("empty"));
+
+  // A single ink pixel is a one-sample stroke with a zero-length median at that pixel.
+  GrayImage dot = blank(32, 32);
+  dot.pixels[10 * 32 + 7] = 0;
+  const StrokeSet d = extract(dot);
+  REQUIRE(d.strokes.size() == 1);
+  REQUIRE(d.strokes[0].samples.rows() == 1);
+  CHECK(d.strokes[0].samples(0, 0) == 7);
+  CHECK(d.strokes[0].samples(0, 1) == 10);
+  CHECK(d.strokes[0].median.rows() == 2);
+  CHECK(d.strokes[0].median(0, 0) == 7);
+  CHECK(extract(blank(1, 1, 0), {{"threshold", 128}}).strokes.size() == 1);
+
+  // All ink: some strokes, every pixel assigned, nothing non-finite.
+  const StrokeSet full = extract(blank(40, 30, 0), {{"threshold", 128}});
+  CHECK(samples(full) == 40u * 30u);
+  for (const auto& st : full.strokes) CHECK(st.median.allFinite());
+}
