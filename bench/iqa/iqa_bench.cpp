@@ -1,13 +1,17 @@
 // Times the metrics of the `iqa` plugin library on the 256x256 pairs of tests/data/iqa: one JSON
 // line per metric and pair ({task: "iqa-metric", impl: id, pair, ...}), then one per pair for all
 // eight metrics in a row ({task: "iqa-all", impl: "iqa", pair, ...}). OpenCV runs single-threaded.
+// Besides the wall-clock fields of bench_util, "cpu_mean_s" is the thread CPU time per run (less
+// sensitive to other processes sharing the core).
 //
 //   iqa_bench [--reps N] [--plugin-dir DIR] [--data DIR]
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -29,6 +33,21 @@ inklearn::GrayImage read_gray(const std::filesystem::path& file) {
   im.height = m.rows;
   im.pixels.assign(m.datastart, m.dataend);
   return im;
+}
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// Times `body` with bench_util and prints its line with the mean thread CPU time per run added.
+template <class F>
+void measure(nlohmann::json fields, F&& body, int reps) {
+  const double cpu0 = thread_cpu_seconds();
+  const auto t = inklearn::bench::time_it(body, reps);
+  fields["cpu_mean_s"] = (thread_cpu_seconds() - cpu0) / (reps + 1);  // time_it adds one warm-up run
+  inklearn::bench::emit(std::move(fields), t);
 }
 
 }  // namespace
@@ -58,15 +77,14 @@ int main(int argc, char** argv) {
     const inklearn::GrayImage dist = read_gray(data / ("dist_" + pair + ".png"));
     const nlohmann::json size = {ref.width, ref.height};
     for (std::size_t k = 0; k < ids.size(); ++k) {
-      const auto t = inklearn::bench::time_it([&] { metrics[k]->evaluate(ref, dist); }, reps);
-      inklearn::bench::emit({{"task", "iqa-metric"}, {"impl", ids[k]}, {"pair", pair}, {"size", size}}, t);
+      measure({{"task", "iqa-metric"}, {"impl", ids[k]}, {"pair", pair}, {"size", size}},
+              [&] { metrics[k]->evaluate(ref, dist); }, reps);
     }
-    const auto all = inklearn::bench::time_it(
-        [&] {
-          for (const auto& m : metrics) m->evaluate(ref, dist);
-        },
-        reps);
-    inklearn::bench::emit({{"task", "iqa-all"}, {"impl", "iqa"}, {"pair", pair}, {"size", size}}, all);
+    measure({{"task", "iqa-all"}, {"impl", "iqa"}, {"pair", pair}, {"size", size}},
+            [&] {
+              for (const auto& m : metrics) m->evaluate(ref, dist);
+            },
+            reps);
   }
   return 0;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # IQA benchmark: times every metric of the `iqa` plugin library on the 256x256 pairs of
 # tests/data/iqa, pinned to one core, and prints the JSON lines followed by a per-metric table
-# (median seconds over the pairs) and the all-eight total per pair.
+# (medians over the four pairs of the wall-clock median and of the CPU time per run) and the
+# all-eight total per pair ("iqa").
 #
 # Usage: bench/iqa/run.sh BUILD_DIR [--reps N]   (BUILD_DIR must hold the targets iqa and iqa_bench)
 set -euo pipefail
@@ -13,10 +14,13 @@ taskset -c 0 "$BUILD/bin/iqa_bench" --plugin-dir "$BUILD/lib/inklearn/plugins" "
 python3 - "$OUT" <<'PY'
 import json, statistics, sys
 rows = [json.loads(line) for line in open(sys.argv[1])]
-per = {}
+wall, cpu = {}, {}
 for r in rows:
-    per.setdefault(r["impl"], []).append(r["median_s"])
-print("\nmetric   median ms (min over pairs .. max over pairs)")
-for impl, values in per.items():
-    print(f"{impl:8s} {statistics.median(values) * 1e3:8.2f}  ({min(values) * 1e3:.2f} .. {max(values) * 1e3:.2f})")
+    wall.setdefault(r["impl"], []).append(r["median_s"])
+    cpu.setdefault(r["impl"], []).append(r["cpu_mean_s"])
+print("\nmetric   wall ms  cpu ms   (cpu ms: min .. max over pairs)")
+for impl in wall:
+    c = cpu[impl]
+    print(f"{impl:8s} {statistics.median(wall[impl]) * 1e3:7.2f} {statistics.median(c) * 1e3:7.2f}"
+          f"   ({min(c) * 1e3:.2f} .. {max(c) * 1e3:.2f})")
 PY
