@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "inklearn/host/commands.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -38,7 +39,7 @@ TEST_CASE("cli: failures exit 1 with one error paragraph on stderr") {
   CHECK(missing.code == 1);
   CHECK_THAT(missing.err, Contains("inklearn: error: /nonexistent/config.json: cannot open"));
   CHECK(missing.out.empty());
-  const fs::path bad = fs::temp_directory_path() / "inklearn_cli_test_bad.json";
+  const fs::path bad = inklearn::test::scratch("bad.json");
   std::ofstream(bad) << R"({"schema_version": 1, "pipeline": "lasa", "seed": -1})";
   const Result invalid = cli({"validate", bad.string()});
   CHECK(invalid.code == 1);
@@ -47,7 +48,7 @@ TEST_CASE("cli: failures exit 1 with one error paragraph on stderr") {
   CHECK(schema.code == 1);
   CHECK_THAT(schema.err, Contains("neither a document schema"));
   const Result param = cli({"fit", "--plugin", "gmm", "--data", bad.string(), "--param", "novalue", "--out",
-                            (fs::temp_directory_path() / "inklearn_cli_never").string()});
+                            inklearn::test::scratch("never").string()});
   CHECK(param.code == 1);
   CHECK_THAT(param.err, Contains("expected key=value"));
 }

@@ -8,6 +8,7 @@
 #include "inklearn/host/config.hpp"
 #include "inklearn/host/pipeline.hpp"
 #include "inklearn/host/schemas.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -23,7 +24,7 @@ nlohmann::json cshape() {
 
 // Writes `doc` beside the example configs' layout (a temp folder) and loads it.
 LoadedConfig load(const nlohmann::json& doc, const std::string& name = "probe") {
-  const fs::path p = fs::temp_directory_path() / ("inklearn_config_test_" + name + ".json");
+  const fs::path p = inklearn::test::scratch(name + ".json");
   std::ofstream(p) << doc.dump();
   return load_config(p);
 }
@@ -58,7 +59,7 @@ TEST_CASE("config: defaults are filled from the schema, including the pipeline's
                         {"mixture", {{"plugin", "gmm"}}}, {"regressor", {{"plugin", "gmr"}}},
                         {"primitive", {{"plugin", "dmp"}}}};
   const LoadedConfig c = load(doc, "minimal");
-  CHECK(c.resolved["name"] == "inklearn_config_test_minimal");
+  CHECK(c.resolved["name"] == "minimal");
   CHECK(c.resolved["seed"] == 1);
   CHECK(c.resolved["plugin_paths"] == nlohmann::json::array());
   CHECK(c.resolved["mixture"]["params"] == nlohmann::json::object());
@@ -69,6 +70,17 @@ TEST_CASE("config: defaults are filled from the schema, including the pipeline's
   CHECK(c.resolved["outputs"]["figure"] == true);
   CHECK(c.resolved["outputs"]["figure_size"] == nlohmann::json({800, 700}));
   CHECK(c.document.count("lasa") == 0);  // the document itself is untouched
+}
+
+TEST_CASE("config: plugin_paths are relative to the config file and come before --plugin-path") {
+  auto doc = cshape();
+  doc["plugin_paths"] = {"my/plugins", "/abs/plugins"};
+  const LoadedConfig c = load(doc, "paths");
+  const auto dirs = plugin_dirs(c, {fs::path("/cli/plugins")});
+  REQUIRE(dirs.size() == 3);
+  CHECK(dirs[0] == c.dir / "my" / "plugins");
+  CHECK(dirs[1] == fs::path("/abs/plugins"));
+  CHECK(dirs[2] == fs::path("/cli/plugins"));
 }
 
 TEST_CASE("config: a typo'd key, a wrong type and an out-of-range value name their JSON pointer") {

@@ -5,6 +5,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/csv.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -12,7 +13,7 @@ using inklearn::host::read_points_csv;
 
 namespace {
 fs::path write_file(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("inklearn_csv_test_" + name);
+  const fs::path p = inklearn::test::scratch(name);
   std::ofstream(p) << text;
   return p;
 }
@@ -48,7 +49,7 @@ TEST_CASE("csv: bad files are DataErrors naming the file and the line") {
 TEST_CASE("csv: written tables read back exactly") {
   Eigen::MatrixXd m(2, 2);
   m << 0.1, -1e-300, 1.0 / 3.0, 12345678.9;
-  const fs::path p = fs::temp_directory_path() / "inklearn_csv_test_roundtrip.csv";
+  const fs::path p = inklearn::test::scratch("roundtrip.csv");
   inklearn::host::write_csv(p, {"a", "b"}, m);
   const auto back = read_points_csv(p);
   CHECK(back == m);

@@ -11,6 +11,7 @@
 #include "inklearn/host/pipeline.hpp"
 #include "inklearn/host/progress.hpp"
 #include "inklearn/host/schemas.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -19,7 +20,7 @@ using namespace inklearn::host;
 namespace {
 // Two well-separated 2-D clusters of 200 points each, with a header line.
 fs::path two_clusters() {
-  const fs::path p = fs::temp_directory_path() / "inklearn_fit_test_points.csv";
+  const fs::path p = inklearn::test::scratch("points.csv");
   std::ofstream out(p);
   out << "x,y\n";
   inklearn::Rng rng(3);
@@ -41,7 +42,7 @@ TEST_CASE("fit: mixture.json holds the fitted mixture and validates against its 
   o.plugin_id = "gmm";
   o.data = two_clusters();
   o.params = {{"components", 2}};
-  o.out = fs::temp_directory_path() / "inklearn_fit_test_out";
+  o.out = inklearn::test::scratch("fit_out");
   o.force = true;
   o.seed = 5;
   std::ostringstream log;
@@ -70,8 +71,7 @@ TEST_CASE("fit: unknown plugins, bad params and bad data fail before anything is
   FitOptions o;
   o.plugin_id = "gmx";
   o.data = two_clusters();
-  o.out = fs::temp_directory_path() / "inklearn_fit_test_never";
-  fs::remove_all(o.out);
+  o.out = inklearn::test::scratch("fit_never");
   CHECK_THROWS_WITH(run_fit(o, *registry, progress), Contains("--plugin: unknown plugin 'gmx'"));
   CHECK_FALSE(fs::exists(o.out));
   o.plugin_id = "gmm";

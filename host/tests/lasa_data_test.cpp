@@ -6,6 +6,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/lasa_data.hpp"
 #include "lasa_fixtures.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -14,8 +15,7 @@ using namespace inklearn::host;
 namespace {
 const fs::path& fixtures() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "inklearn_lasa_fixtures";
-    fs::remove_all(d);
+    const fs::path d = inklearn::test::scratch("lasa_fixtures");
     inklearn::test::write_fixture_set(d);
     return d;
   }();
@@ -41,16 +41,16 @@ TEST_CASE("lasa: bad files are DataErrors that say what is wrong") {
   CHECK_THROWS_WITH(read_lasa_shape(fixtures() / "OneDemo.mat"), Contains("1 demonstration") && Contains("at least 2"));
   CHECK_THROWS_WITH(read_lasa_shape(fixtures() / "NotMat.mat"), Contains("not a readable MATLAB .mat file"));
   CHECK_THROWS_WITH(read_lasa_shape(fixtures() / "Missing.mat"), Contains("no such LASA .mat file"));
+  const fs::path extra = inklearn::test::scratch("lasa_extra");
+  fs::create_directories(extra);
   auto unequal = inklearn::test::synthetic_demos(3, 50);
   unequal[2] = inklearn::test::synthetic_demos(1, 40).front();
-  inklearn::test::write_lasa_mat(fixtures() / "Unequal.mat", unequal);
-  CHECK_THROWS_WITH(read_lasa_shape(fixtures() / "Unequal.mat"), Contains("demos{3}") && Contains("same count"));
+  inklearn::test::write_lasa_mat(extra / "Unequal.mat", unequal);
+  CHECK_THROWS_WITH(read_lasa_shape(extra / "Unequal.mat"), Contains("demos{3}") && Contains("same count"));
   auto backwards = inklearn::test::synthetic_demos(2, 50);
   backwards[1].time[10] = backwards[1].time[9];
-  inklearn::test::write_lasa_mat(fixtures() / "Backwards.mat", backwards);
-  CHECK_THROWS_WITH(read_lasa_shape(fixtures() / "Backwards.mat"), Contains("strictly increasing at sample 11"));
-  fs::remove(fixtures() / "Unequal.mat");
-  fs::remove(fixtures() / "Backwards.mat");
+  inklearn::test::write_lasa_mat(extra / "Backwards.mat", backwards);
+  CHECK_THROWS_WITH(read_lasa_shape(extra / "Backwards.mat"), Contains("strictly increasing at sample 11"));
 }
 
 TEST_CASE("lasa: shapes are the .mat stems of the folder") {
@@ -60,8 +60,7 @@ TEST_CASE("lasa: shapes are the .mat stems of the folder") {
 }
 
 TEST_CASE("lasa: the data folder is the config's, then $INKLEARN_LASA_DIR, then shared/ above") {
-  const fs::path root = fs::temp_directory_path() / "inklearn_lasa_dir_test";
-  fs::remove_all(root);
+  const fs::path root = inklearn::test::scratch("lasa_dir_test");
   fs::create_directories(root / "shared" / "data" / "lasa" / "mat");
   fs::create_directories(root / "repo" / "configs");
   fs::create_directories(root / "mine");
@@ -75,7 +74,13 @@ TEST_CASE("lasa: the data folder is the config's, then $INKLEARN_LASA_DIR, then 
   CHECK_THROWS_WITH(resolve_lasa_dir(std::nullopt, root), Contains("$INKLEARN_LASA_DIR"));
   unsetenv("INKLEARN_LASA_DIR");
   fs::remove_all(root / "shared");
-  CHECK_THROWS_WITH(resolve_lasa_dir(std::nullopt, root / "repo" / "configs"), Contains("cannot find the LASA data"));
+  // Without it the search goes on above the scratch folder: it fails, or finds a folder outside.
+  try {
+    const fs::path found = resolve_lasa_dir(std::nullopt, root / "repo" / "configs");
+    CHECK(found.string().rfind(root.string(), 0) == std::string::npos);
+  } catch (const inklearn::DataError& e) {
+    CHECK_THAT(e.what(), Contains("cannot find the LASA data") && Contains((root / "shared/data/lasa/mat").string()));
+  }
 }
 
 TEST_CASE("lasa: the original CShape file has 7 demos of 1000 samples ending at the origin") {

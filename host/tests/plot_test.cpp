@@ -5,6 +5,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/plot.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace inklearn::host::plot;
@@ -34,7 +35,7 @@ TEST_CASE("a figure with every element kind writes a PNG of the requested size")
   fig.add_line(line, palette(2), 2.0, "line", LineStyle::kDashed);
   fig.add_point(Eigen::Vector2d(0, 0), palette(3), 4.0, "start");
   CHECK(fig.elements().size() == 4);
-  const fs::path png = fs::temp_directory_path() / "inklearn_plot_test.png";
+  const fs::path png = inklearn::test::scratch("plot_test.png");
   fig.save_png(png);
   std::ifstream in(png, std::ios::binary);
   unsigned char header[24] = {};

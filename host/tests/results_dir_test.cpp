@@ -5,13 +5,14 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/results_dir.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using inklearn::host::ResultsDir;
 
 namespace {
 fs::path fresh(const std::string& name) {
-  const fs::path base = fs::temp_directory_path() / "inklearn_results_test";
+  const fs::path base = inklearn::test::scratch("results");
   fs::create_directories(base);
   const fs::path p = base / name;
   fs::remove_all(p);
