@@ -186,3 +186,19 @@ TEST_CASE("a flat reference makes VIF unavailable with the reason, not a number"
   CHECK(std::isnan(v.value));
   CHECK_THAT(v.reason, Contains("no information"));
 }
+
+TEST_CASE("FSIM and VSI work on sides that are not powers of two (the cv::dft path)") {
+  const cv::Mat ref = read_gray("ref_water.png"), blur = read_gray("dist_blur.png");
+  for (int side : {250, 200}) {
+    const cv::Rect roi((256 - side) / 2, (256 - side) / 2, side, side);
+    const GrayImage r = from_mat(ref(roi).clone()), b = from_mat(blur(roi).clone());
+    for (const std::string id : {"fsim", "vsi"}) {
+      CAPTURE(side, id);
+      const auto m = metric(id);
+      CHECK(m->evaluate(r, r).value == Approx(1.0).margin(1e-12));
+      const double v = m->evaluate(r, b).value;
+      CHECK(v > 0.5);
+      CHECK(v < 0.95);
+    }
+  }
+}
