@@ -115,6 +115,7 @@ RootSet project_roots(double c, double b, double y1, double y2, curve::Projectio
   r.count = p.count;
   for (int j = 0; j < p.count; ++j) {
     const auto u = static_cast<std::size_t>(j);
+    r.z[u] = p.z[u];
     r.l1[u] = curve::arc_length(c, p.z[u]);
     r.l2[u] = p.distance[u];
   }
@@ -122,6 +123,48 @@ RootSet project_roots(double c, double b, double y1, double y2, curve::Projectio
 }
 
 namespace {
+
+// Signed arc length as curve::arc_length, with asinh(a) = log(a + sqrt(1 + a^2)) for a >= 2e-4
+// (one log instead of log1p; relative difference below 1e-12).
+double fast_arc_length(double c, double z) {
+  const double a = 2.0 * std::abs(c) * z;
+  if (std::abs(a) < 2e-4) return z + (2.0 / 3.0) * c * c * z * z * z;
+  const double r = std::sqrt(1.0 + a * a);
+  return 0.5 * z * r + std::copysign(std::log(std::abs(a) + r), a) / (4.0 * std::abs(c));
+}
+
+// The single root of the increasing cubic 2c^2 z^3 + k z - y1 (k > 0), by Newton from `start`
+// safeguarded by the bracket [min(0, y1/k), max(0, y1/k)] that holds the root.
+double monotone_root(double c2x2, double k, double y1, double start) {
+  const double e = y1 / k;
+  double lo = std::min(0.0, e), hi = std::max(0.0, e);
+  double z = start > lo && start < hi ? start : e;
+  for (int i = 0; i < 60; ++i) {
+    const double f = (c2x2 * z * z + k) * z - y1;
+    if (f == 0.0) return z;
+    if (f > 0.0) hi = z; else lo = z;
+    double next = z - f / (3.0 * c2x2 * z * z + k);
+    if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - z) <= 1e-15 * (1.0 + std::abs(z))) return next;
+    z = next;
+  }
+  return z;
+}
+
+// project_roots with a warm start: when the cubic is monotone (one root, whatever the rule) the
+// root is found by Newton from `hint` (the foot on the previous curve), else curve::project.
+RootSet project_roots_from(double c, double b, double y1, double y2, curve::ProjectionRule rule, double hint) {
+  const double k = 2.0 * c * (b - y2) + 1.0;
+  if (c == 0.0 || k <= 0.0) return project_roots(c, b, y1, y2, rule);
+  RootSet r;
+  r.count = 1;
+  const double z = monotone_root(2.0 * c * c, k, y1, hint);
+  const double dz = z - y1, dy = c * z * z + b - y2;
+  r.z[0] = z;
+  r.l1[0] = fast_arc_length(c, z);
+  r.l2[0] = std::sqrt(dz * dz + dy * dy);
+  return r;
+}
 
 // Accumulates one sample's contribution to the second moments (method.md §2.4.6).
 void add_second_moments(const RootSet& g, double w, double prev_s1, double prev_s2, RootWeights rw, double& a1,
@@ -261,7 +304,8 @@ class ProjectionCache {
   const RootSet& get(int i, Eigen::Index n, const Work& k, double y1, double y2, curve::ProjectionRule rule) {
     const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(n);
     if (stamp_[at] != k.version) {
-      roots_[at] = project_roots(k.c, k.b, y1, y2, rule);
+      const double hint = stamp_[at] != 0 ? roots_[at].z[0] : std::numeric_limits<double>::quiet_NaN();
+      roots_[at] = project_roots_from(k.c, k.b, y1, y2, rule, hint);
       stamp_[at] = k.version;
     }
     return roots_[at];
@@ -418,28 +462,25 @@ class MStep {
   void update(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, Work& k, ProjectionCache& cache,
               const MStepInput& in) {
     const Eigen::Index N = X.rows();
-    // Steps 2-3: weighted mean, covariance and PCA frame.
-    double w0 = 0, sx = 0, sy = 0;
+    // Steps 2-3: weighted mean, covariance (one pass, sums taken about the previous T) and PCA frame.
+    const double o0 = k.T[0], o1 = k.T[1];
+    double w0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
     for (Eigen::Index n = 0; n < N; ++n) {
       const double w = frame_weight(in, i, n);
       if (w <= 0.0) continue;
+      const double dx = X(n, 0) - o0, dy = X(n, 1) - o1;
       w0 += w;
-      sx += w * X(n, 0);
-      sy += w * X(n, 1);
+      sx += w * dx;
+      sy += w * dy;
+      sxx += w * dx * dx;
+      sxy += w * dx * dy;
+      syy += w * dy * dy;
     }
     if (!(w0 > 0.0)) return;  // an empty component: handled by the caller's empty policy
-    k.T = Eigen::Vector2d(sx / w0, sy / w0);
-    double cxx = 0, cxy = 0, cyy = 0;
-    for (Eigen::Index n = 0; n < N; ++n) {
-      const double w = frame_weight(in, i, n);
-      if (w <= 0.0) continue;
-      const double dx = X(n, 0) - k.T[0], dy = X(n, 1) - k.T[1];
-      cxx += w * dx * dx;
-      cxy += w * dx * dy;
-      cyy += w * dy * dy;
-    }
+    const double mx = sx / w0, my = sy / w0;
+    k.T = Eigen::Vector2d(o0 + mx, o1 + my);
     Eigen::Matrix2d C;
-    C << cxx / w0, cxy / w0, cxy / w0, cyy / w0;
+    C << std::max(sxx / w0 - mx * mx, 0.0), sxy / w0 - mx * my, sxy / w0 - mx * my, std::max(syy / w0 - my * my, 0.0);
     const Eigen::Vector2d previous = k.Q.row(0).transpose();
     const Frame f = principal_frame(C, in.first ? nullptr : &previous);
     k.Q = f.rotation;
@@ -983,7 +1024,7 @@ const ParamSpec kEmParams[20] = {
      "a component with weight mass < 3 or alpha < 1e-4 is re-seeded at the worst-explained sample, or dropped"},
     {"patience", ParamType::kInteger, "5", 1, 1000, nullptr, false,
      "stop after this many consecutive log-likelihood decreases (the best parameters are returned)"},
-    {"prune_log", ParamType::kNumber, "30", 5, 745, nullptr, false,
+    {"prune_log", ParamType::kNumber, "20", 5, 745, nullptr, false,
      "skip a curved term whose upper bound lies this many nats below the sample's best term"},
 };
 

@@ -106,7 +106,7 @@ struct Options {
   double sigma_min2 = 0.25;  ///< floor of sigma1, sigma2 and of LINEAR eigenvalues (px^2, §10)
   EmptyPolicy empty_policy = EmptyPolicy::kReseed;
   int patience = 5;          ///< stop after this many consecutive logL decreases (§2.7)
-  double prune_log = 30.0;   ///< skip terms whose bound is this far below the best (nats)
+  double prune_log = 20.0;   ///< skip terms whose bound is this far below the best (nats)
   FuzzyOptions fuzzy;
 };
 
@@ -183,9 +183,11 @@ INKLEARN_CORE_EXPORT Parabola fit_parabola(const Eigen::Ref<const Eigen::VectorX
                                            const Eigen::Ref<const Eigen::VectorXd>& y2,
                                            const Eigen::Ref<const Eigen::VectorXd>& w);
 
-/// Projection of one local point (y1, y2): per-root signed arc length l1 and distance l2.
+/// Projection of one local point (y1, y2): per-root foot abscissa z, signed arc length l1 and
+/// distance l2 (curve::project + curve::arc_length).
 struct RootSet {
   int count = 0;
+  std::array<double, 3> z{};
   std::array<double, 3> l1{};
   std::array<double, 3> l2{};
 };
