@@ -55,7 +55,7 @@ TEST_CASE("lasa: bad files are DataErrors that say what is wrong") {
 
 TEST_CASE("lasa: shapes are the .mat stems of the folder") {
   const auto names = list_lasa_shapes(fixtures());
-  CHECK(names == std::vector<std::string>{"NanDemo", "NoDemos", "NotMat", "OneDemo", "Synthetic"});
+  CHECK(names == std::vector<std::string>{"NanDemo", "NoDemos", "NotMat", "OneDemo", "Synthetic", "Synthetic2"});
   CHECK_THROWS_WITH(list_lasa_shapes("/nonexistent/lasa"), Contains("does not exist"));
 }
 

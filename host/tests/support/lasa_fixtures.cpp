@@ -66,6 +66,7 @@ void write_fixture_set(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   const auto good = synthetic_demos(7, 200);
   write_lasa_mat(dir / "Synthetic.mat", good);
+  write_lasa_mat(dir / "Synthetic2.mat", synthetic_demos(5, 150, 8));
   write_lasa_mat(dir / "NoDemos.mat", good, false);
   auto with_nan = good;
   with_nan[3].position(17, 1) = std::numeric_limits<double>::quiet_NaN();

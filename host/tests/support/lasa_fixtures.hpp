@@ -17,7 +17,7 @@ void write_lasa_mat(const std::filesystem::path& file, const std::vector<host::L
                     bool include_demos = true);
 
 /// Writes the bad-data set into `dir`: NoDemos.mat, NanDemo.mat, OneDemo.mat, NotMat.mat (text),
-/// and a good shape Synthetic.mat (7 demos of 200 samples).
+/// and two good shapes: Synthetic.mat (7 demos of 200 samples), Synthetic2.mat (5 demos of 150).
 void write_fixture_set(const std::filesystem::path& dir);
 
 }  // namespace inklearn::test
