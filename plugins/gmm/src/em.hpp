@@ -1,0 +1,347 @@
+#pragma once
+/// \file em.hpp
+/// Expectation-maximisation for a full-covariance Gaussian mixture. Private to the gmm plugin:
+/// included once, by gmm.cpp, so everything here has internal linkage.
+///
+/// Layout and arithmetic (per pass over the data, N samples, D dimensions, K components):
+/// - Samples stay where the caller has them (N x D, column-major: each coordinate contiguous).
+/// - Data are processed in blocks of kBlock samples that stay in L1/L2. For each component the
+///   block is whitened by forward substitution with the Cholesky factor L of its covariance,
+///   y = L^-1 (x - mu), one vector operation per (row, column) pair of L, so the Mahalanobis term
+///   is |y|^2. The log-sum-exp over components and the responsibilities follow on the block.
+/// - The M-step statistics are accumulated in the same pass, in each component's whitened frame:
+///   n_k = sum r, s_k = sum r y, S_k = sum r y y^T. With m = s_k / n_k the new parameters are
+///   mu' = mu + L m and Sigma' = L (S_k / n_k - m m^T) L^T + reg_covar I. The centred statistics
+///   avoid the cancellation of sum r x x^T - n mu mu^T, and no per-sample storage is needed.
+/// So one EM iteration is one pass: per sample about (D^2 + 3 D + 6) K flops and K exponentials
+/// for the E-step with its log-sum-exp, (D^2 + 3 D + 1) K flops for the statistics, no allocation.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/progress.hpp"
+
+namespace inklearn::gmm_plugin {
+namespace {
+
+/// Sample matrix as handed to a mixture plugin: N x D, column-major, inner stride 1.
+using Samples = Eigen::Ref<const Eigen::MatrixXd>;
+using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
+using ConstArrayMap = Eigen::Map<const Eigen::ArrayXd>;
+
+/// Samples per block of a pass (buffers: (D + 1) K kBlock doubles, e.g. 64 KiB for D = 3, K = 8).
+constexpr Eigen::Index kBlock = 256;
+constexpr double kLog2Pi = 1.8378770664093454836;
+/// A component is empty when its weight (n_k / N) is at most this: nothing left to estimate.
+constexpr double kEmptyWeight = 10.0 * std::numeric_limits<double>::epsilon();
+/// A covariance is numerically singular when a squared Cholesky pivot falls below this fraction
+/// of its largest variance (condition number above ~1e14: double precision cannot whiten with it).
+constexpr double kMinPivotRatio = 1e-14;
+
+/// One Gaussian component: weight, mean (D) and covariance (D x D, reg_covar included).
+struct Gaussian {
+  double weight = 0.0;
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd cov;
+};
+
+/// What the E-step needs of one component: its Cholesky factor and log normaliser.
+struct Factor {
+  Eigen::MatrixXd chol;         ///< lower Cholesky factor L of the covariance
+  Eigen::MatrixXd sub;          ///< sub(j, i) = L(j, i) / L(j, j) for i < j (forward substitution)
+  Eigen::VectorXd inv_diag;     ///< 1 / L(j, j)
+  Eigen::VectorXd mean;
+  double log_norm = 0.0;        ///< log w - (D log 2 pi + log det Sigma) / 2 (-inf when w = 0)
+};
+
+/// Factorises `g` into `f`. \return false when the covariance is not finite or numerically
+/// singular (see kMinPivotRatio).
+bool factorise(const Gaussian& g, Factor& f) {
+  if (!g.cov.allFinite() || !g.mean.allFinite()) return false;
+  Eigen::LLT<Eigen::MatrixXd> llt(g.cov);
+  if (llt.info() != Eigen::Success) return false;
+  f.chol = llt.matrixL();
+  const Eigen::VectorXd pivots = f.chol.diagonal();
+  const double largest = g.cov.diagonal().maxCoeff();
+  if (!pivots.allFinite() || !((pivots.array().square() > kMinPivotRatio * largest).all())) return false;
+  const Eigen::Index d = g.mean.size();
+  f.inv_diag = pivots.cwiseInverse();
+  f.sub = Eigen::MatrixXd::Zero(d, d);
+  for (Eigen::Index j = 0; j < d; ++j)
+    for (Eigen::Index i = 0; i < j; ++i) f.sub(j, i) = f.chol(j, i) * f.inv_diag[j];
+  f.mean = g.mean;
+  const double log_det = 2.0 * pivots.array().log().sum();
+  const double log_w = g.weight > 0.0 ? std::log(g.weight) : -std::numeric_limits<double>::infinity();
+  f.log_norm = log_w - 0.5 * (static_cast<double>(d) * kLog2Pi + log_det);
+  return true;
+}
+
+/// Settings of one EM run.
+struct EmOptions {
+  int max_iter = 300;        ///< M-steps at most (0: only evaluate the start)
+  double tol = 1e-6;         ///< stop when |L_t - L_{t-1}| < tol |L_{t-1}|
+  double reg_covar = 1e-6;   ///< added to every covariance diagonal
+};
+
+/// The result of one EM run.
+struct EmOutcome {
+  std::vector<Gaussian> best;         ///< parameters with the highest log-likelihood seen
+  double best_log_likelihood = 0.0;
+  double initial_log_likelihood = 0.0;  ///< of the start (after any re-seeding of it)
+  std::vector<double> trace;          ///< log-likelihood after each M-step
+  int iterations = 0;                 ///< M-steps whose result was evaluated
+  bool converged = false;
+  int reseeded = 0;                   ///< components re-seeded (empty or singular), in all
+};
+
+/// EM over one sample matrix. Buffers are allocated once, in the constructor.
+class Em {
+ public:
+  Em(const Samples& x, int components, double reg_covar)
+      : x_(x),
+        n_(x.rows()),
+        d_(x.cols()),
+        k_(components),
+        reg_covar_(reg_covar),
+        factors_(static_cast<std::size_t>(components)),
+        y_(kBlock * d_ * k_),
+        lp_(kBlock * k_),
+        top_(kBlock),
+        sum_(kBlock),
+        tmp_(kBlock),
+        count_(k_),
+        first_(d_, k_),
+        second_(static_cast<std::size_t>(components), Eigen::MatrixXd(d_, d_)) {}
+
+  /// Runs EM from `start` (K components) with the given options.
+  /// \throws DataError when a degenerate component cannot be re-seeded (samples spanning fewer
+  /// than D dimensions with reg_covar = 0).
+  EmOutcome run(std::vector<Gaussian> start, const EmOptions& options, const RunContext& ctx) {
+    EmOutcome out;
+    std::vector<Gaussian>& theta = start;
+    bool reseeded = prepare(theta, out.reseeded);
+    double previous = 0.0;
+    for (int t = 0;; ++t) {
+      const bool last = t == options.max_iter;
+      const double loglik = pass(!last, nullptr);
+      if (!std::isfinite(loglik))
+        throw AlgorithmError("gmm: the log-likelihood became non-finite at iteration " + std::to_string(t));
+      if (t == 0) {
+        out.initial_log_likelihood = loglik;
+      } else {
+        out.trace.push_back(loglik);
+        out.iterations = t;
+      }
+      if (t == 0 || loglik > out.best_log_likelihood) {
+        out.best = theta;
+        out.best_log_likelihood = loglik;
+      }
+      if (ctx.progress != nullptr)
+        ctx.report("em", options.max_iter > 0 ? static_cast<double>(t) / options.max_iter : 1.0,
+                   "iter " + std::to_string(t) + " logL " + std::to_string(loglik));
+      if (t > 0 && !reseeded && std::abs(loglik - previous) < options.tol * std::abs(previous)) {
+        out.converged = true;
+        break;
+      }
+      if (last) break;
+      previous = loglik;
+      m_step(theta);
+      reseeded = prepare(theta, out.reseeded);
+    }
+    return out;
+  }
+
+ private:
+  /// Factorises every component of `theta`; empty or singular ones are re-seeded first.
+  /// \return true when some component was re-seeded. \param count incremented per re-seed.
+  bool prepare(std::vector<Gaussian>& theta, int& count) {
+    std::vector<int> degenerate;
+    for (int k = 0; k < k_; ++k) {
+      Gaussian& g = theta[static_cast<std::size_t>(k)];
+      if (!(g.weight > kEmptyWeight) || !factorise(g, factors_[static_cast<std::size_t>(k)])) degenerate.push_back(k);
+    }
+    if (degenerate.empty()) return false;
+    reseed(theta, degenerate);
+    count += static_cast<int>(degenerate.size());
+    return true;
+  }
+
+  /// Re-seeding policy for empty or singular components: each one (in index order) is moved to
+  /// the sample worst explained by the components kept so far (lowest log p(x_n); when none is
+  /// kept, by a Gaussian with the data's own mean and covariance), with weight 1/K and the
+  /// weight-averaged covariance of the kept components (or the data covariance + reg_covar I).
+  /// The kept weights are scaled so that all weights sum to 1. The log-likelihood may drop at
+  /// such an iteration; EM resumes from there.
+  void reseed(std::vector<Gaussian>& theta, const std::vector<int>& degenerate) {
+    std::vector<bool> kept(static_cast<std::size_t>(k_), true);
+    for (int k : degenerate) kept[static_cast<std::size_t>(k)] = false;
+    double kept_weight = 0.0;
+    Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(d_, d_);
+    for (int k = 0; k < k_; ++k) {
+      const Gaussian& g = theta[static_cast<std::size_t>(k)];
+      if (!kept[static_cast<std::size_t>(k)]) continue;
+      kept_weight += g.weight;
+      pooled += g.weight * g.cov;
+    }
+    Gaussian base;
+    if (kept_weight > 0.0) {
+      base.cov = pooled / kept_weight;
+    } else {
+      base.mean = x_.colwise().mean().transpose();
+      base.cov = (x_.rowwise() - base.mean.transpose()).transpose() * (x_.rowwise() - base.mean.transpose()) /
+                 static_cast<double>(n_);
+      base.cov.diagonal().array() += reg_covar_;
+    }
+    base.cov = 0.5 * (base.cov + base.cov.transpose());
+    base.weight = 1.0;
+    if (base.mean.size() == 0) base.mean = Eigen::VectorXd::Zero(d_);
+    Factor base_factor;
+    if (!factorise(base, base_factor))
+      throw DataError(
+          "gmm: the samples span fewer than " + std::to_string(d_) +
+          " dimensions (identical or collinear points) and their covariance is singular; set reg_covar > 0 "
+          "(e.g. 1e-6) so that every covariance stays positive definite");
+    const double share = 1.0 / static_cast<double>(k_);
+    const double kept_scale =
+        kept_weight > 0.0 ? (1.0 - share * static_cast<double>(degenerate.size())) / kept_weight : 0.0;
+    for (int k = 0; k < k_; ++k) {
+      if (!kept[static_cast<std::size_t>(k)]) continue;
+      theta[static_cast<std::size_t>(k)].weight *= kept_scale;
+      factorise(theta[static_cast<std::size_t>(k)], factors_[static_cast<std::size_t>(k)]);
+    }
+    Eigen::VectorXd logp(n_);
+    const bool none_kept = kept_weight <= 0.0;
+    for (std::size_t idx = 0; idx < degenerate.size(); ++idx) {
+      // Components not placed yet take no part: a copy of the base factor with weight 0.
+      for (std::size_t later = idx; later < degenerate.size(); ++later) {
+        Factor& f = factors_[static_cast<std::size_t>(degenerate[later])];
+        f = base_factor;
+        f.log_norm = -std::numeric_limits<double>::infinity();
+      }
+      if (none_kept && idx == 0) factors_[static_cast<std::size_t>(degenerate[0])] = base_factor;
+      pass(false, logp.data());
+      Eigen::Index worst = 0;
+      logp.minCoeff(&worst);
+      Gaussian& g = theta[static_cast<std::size_t>(degenerate[idx])];
+      g.weight = share;
+      g.mean = x_.row(worst).transpose();
+      g.cov = base.cov;
+      factorise(g, factors_[static_cast<std::size_t>(degenerate[idx])]);
+    }
+  }
+
+  /// One pass over the data with the current factors: returns sum_n log p(x_n); stores the
+  /// per-sample values into `per_sample` (length N) when given; accumulates the M-step
+  /// statistics when `accumulate`.
+  double pass(bool accumulate, double* per_sample) {
+    if (accumulate) {
+      count_.setZero();
+      first_.setZero();
+      for (auto& s : second_) s.setZero();
+    }
+    double total = 0.0;
+    for (Eigen::Index start = 0; start < n_; start += kBlock) {
+      const Eigen::Index len = std::min(kBlock, n_ - start);
+      whiten_block(start, len);
+      total += normalise_block(len, per_sample != nullptr ? per_sample + start : nullptr);
+      if (accumulate) accumulate_block(len);
+    }
+    return total;
+  }
+
+  double* y(int k, Eigen::Index j) { return y_.data() + (static_cast<Eigen::Index>(k) * d_ + j) * kBlock; }
+  double* lp(int k) { return lp_.data() + static_cast<Eigen::Index>(k) * kBlock; }
+
+  /// For every component: y = L^-1 (x - mu) on the block, and lp = log w p(x).
+  void whiten_block(Eigen::Index start, Eigen::Index len) {
+    for (int k = 0; k < k_; ++k) {
+      const Factor& f = factors_[static_cast<std::size_t>(k)];
+      ArrayMap norm2(lp(k), len);
+      for (Eigen::Index j = 0; j < d_; ++j) {
+        ArrayMap yj(y(k, j), len);
+        yj = (ConstArrayMap(x_.data() + j * x_.outerStride() + start, len) - f.mean[j]) * f.inv_diag[j];
+        for (Eigen::Index i = 0; i < j; ++i) yj -= f.sub(j, i) * ArrayMap(y(k, i), len);
+        if (j == 0) norm2 = yj.square();
+        else norm2 += yj.square();
+      }
+      norm2 = f.log_norm - 0.5 * norm2;
+    }
+  }
+
+  /// Turns lp into responsibilities (log-sum-exp per sample); returns the block's log-likelihood.
+  double normalise_block(Eigen::Index len, double* per_sample) {
+    ArrayMap top(top_.data(), len);
+    ArrayMap sum(sum_.data(), len);
+    top = ArrayMap(lp(0), len);
+    for (int k = 1; k < k_; ++k) top = top.max(ArrayMap(lp(k), len));
+    for (int k = 0; k < k_; ++k) {
+      ArrayMap r(lp(k), len);
+      r = (r - top).exp();
+      if (k == 0) sum = r;
+      else sum += r;
+    }
+    ArrayMap logp(tmp_.data(), len);
+    logp = top + sum.log();
+    if (per_sample != nullptr) ArrayMap(per_sample, len) = logp;
+    const double block_total = logp.sum();
+    sum = sum.inverse();
+    for (int k = 0; k < k_; ++k) ArrayMap(lp(k), len) *= sum;
+    return block_total;
+  }
+
+  /// Adds the block's n_k, sum r y and sum r y y^T (upper triangle) for every component.
+  void accumulate_block(Eigen::Index len) {
+    ArrayMap weighted(tmp_.data(), len);
+    for (int k = 0; k < k_; ++k) {
+      const ArrayMap r(lp(k), len);
+      Eigen::MatrixXd& s2 = second_[static_cast<std::size_t>(k)];
+      count_[k] += r.sum();
+      for (Eigen::Index i = 0; i < d_; ++i) {
+        const ArrayMap yi(y(k, i), len);
+        weighted = r * yi;
+        first_(i, k) += weighted.sum();
+        for (Eigen::Index j = i; j < d_; ++j) s2(i, j) += (weighted * ArrayMap(y(k, j), len)).sum();
+      }
+    }
+  }
+
+  /// New parameters from the statistics of the last accumulating pass (whitened frame of the
+  /// factors that pass used). Empty components keep their old mean and covariance here; prepare()
+  /// re-seeds them.
+  void m_step(std::vector<Gaussian>& theta) {
+    const double total = count_.sum();
+    for (int k = 0; k < k_; ++k) {
+      Gaussian& g = theta[static_cast<std::size_t>(k)];
+      const double nk = count_[k];
+      g.weight = nk / total;
+      if (!(g.weight > kEmptyWeight)) continue;
+      const Factor& f = factors_[static_cast<std::size_t>(k)];
+      const Eigen::VectorXd shift = first_.col(k) / nk;
+      Eigen::MatrixXd centred = second_[static_cast<std::size_t>(k)].selfadjointView<Eigen::Upper>();
+      centred = centred / nk - shift * shift.transpose();
+      g.mean = f.mean + f.chol * shift;
+      g.cov = f.chol * centred * f.chol.transpose();
+      g.cov = 0.5 * (g.cov + g.cov.transpose());
+      g.cov.diagonal().array() += reg_covar_;
+    }
+  }
+
+  const Samples& x_;
+  Eigen::Index n_, d_;
+  int k_;
+  double reg_covar_;
+  std::vector<Factor> factors_;
+  Eigen::VectorXd y_, lp_, top_, sum_, tmp_;
+  Eigen::VectorXd count_;
+  Eigen::MatrixXd first_;
+  std::vector<Eigen::MatrixXd> second_;
+};
+
+}  // namespace
+}  // namespace inklearn::gmm_plugin
