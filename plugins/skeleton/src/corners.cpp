@@ -52,8 +52,8 @@ std::vector<Corner> find_corners(const std::vector<cv::Point>& c, const CornerOp
     if (!closed) {
       const double before = i, after = n - 1 - i;  // px of chain on each side
       if (std::min(before, after) < o.min_piece) continue;
-      const bool hook_after = after <= o.max_hook && b.y < -0.3;     // ... then a short stroke upward
-      const bool hook_before = before <= o.max_hook && a.y > 0.3;    // the same, travelled backwards
+      const bool hook_after = after <= o.max_hook && hook_turn(a, b);
+      const bool hook_before = before <= o.max_hook && hook_turn(-b, -a);  // travelled backwards
       if (hook_after || hook_before) continue;
     }
     corners.push_back({static_cast<std::size_t>(i), t});
@@ -69,6 +69,10 @@ bool turn_allowed(const cv::Point2d& d1, const cv::Point2d& d2) {
   if (within(a1, 55, 125) && within(a2, -45, 30)) return true;     // 竖折, 竖弯: down, then right
   if (within(a1, 100, 170) && within(a2, -70, 25)) return true;    // 撇折: down-left, then right / up-right
   return false;
+}
+
+bool hook_turn(const cv::Point2d& d1, const cv::Point2d& d2) {
+  return (d1.y > 0.5 && d2.x < 0.2 && d2.y < 0.35) || d2.y < -0.3;
 }
 
 std::vector<std::vector<cv::Point>> split_at_corners(const std::vector<std::vector<cv::Point>>& chains,

@@ -21,6 +21,10 @@ struct CornerOptions {
 /// or up-right.
 bool turn_allowed(const cv::Point2d& d1, const cv::Point2d& d2);
 
+/// True when going along `d1` then along `d2` is a hook (钩) at the end of a stroke: after going
+/// down, a flick to the left, up-left or up; after anything, a flick upward.
+bool hook_turn(const cv::Point2d& d1, const cv::Point2d& d2);
+
 /// Splits every chain at its corners (local maxima of the turn above min_turn_deg) where
 /// turn_allowed() holds in neither direction of travel, the piece on either side is at least
 /// min_piece long, and neither end piece is a hook (it goes upward and is at most max_hook long). A closed chain (first pixel = last) is

@@ -1,5 +1,7 @@
 #include "join.hpp"
 
+#include "corners.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -64,18 +66,35 @@ std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const Join
   // Pair ends at junctions, straightest pair first.
   std::map<End, End> partner;
   const double cos_max = std::cos(options.max_turn_deg * M_PI / 180.0);
+  const double cos_short = std::cos(options.short_turn_deg * M_PI / 180.0);
   for (const auto& [node, ends] : at_node) {
     if (!graph.nodes[static_cast<std::size_t>(node)].junction) continue;
     std::vector<cv::Point2d> dir;
     for (const End& e : ends)
       dir.push_back(leaving_direction(oriented(graph.branches[static_cast<std::size_t>(e.branch)], e.end), options.skip,
                                       options.span));
+    // Short branches from this junction to an end point: heads and hooks.
+    std::vector<char> is_short;
+    for (const End& e : ends) {
+      const Branch& br = graph.branches[static_cast<std::size_t>(e.branch)];
+      const int far = e.end == 0 ? br.to : br.from;
+      is_short.push_back(!graph.nodes[static_cast<std::size_t>(far)].junction &&
+                         static_cast<double>(br.pixels.size()) <= options.short_branch);
+    }
+    // Scores: straight pairs in [-1, 0), then short branches at a wider angle in [1, 2), then hooks (2).
     std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
     for (std::size_t a = 0; a < ends.size(); ++a)
       for (std::size_t b = a + 1; b < ends.size(); ++b) {
         if (ends[a].branch == ends[b].branch) continue;  // a loop back to the same junction
         const double straight = -dir[a].dot(dir[b]);   // 1 when b continues a straight on
-        if (straight >= cos_max) pairs.emplace_back(-straight, a, b);
+        if (straight >= cos_max) {
+          pairs.emplace_back(-straight, a, b);
+        } else if (is_short[a] || is_short[b]) {
+          // Travelling in along the long branch and out along the short one (or both ways if both short).
+          const bool hook = (is_short[b] && hook_turn(-dir[a], dir[b])) || (is_short[a] && hook_turn(-dir[b], dir[a]));
+          if (straight >= cos_short) pairs.emplace_back(2.0 - straight, a, b);
+          else if (hook) pairs.emplace_back(2.0, a, b);
+        }
       }
     std::sort(pairs.begin(), pairs.end());
     std::vector<char> used(ends.size(), 0);

@@ -3,7 +3,9 @@
 /// Strokes from the skeleton graph: junctions joined by a branch shorter than a stroke width (the
 /// two T-junctions thinning makes of one crossing) are merged into one; at each junction the
 /// branch ends are paired by direction continuity (the pair that goes most nearly straight
-/// through, within an angle threshold, first), and paired branches are chained into one stroke.
+/// through, within an angle threshold, first), then short end branches (the head where a stroke
+/// starts, a hook where it ends) are joined to what is left at a wider angle or as a hook, and
+/// paired branches are chained into one stroke.
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -17,6 +19,8 @@ struct JoinOptions {
   double skip = 3.0;           ///< px of a branch next to a junction left out of its tangent
   double span = 8.0;           ///< px of the branch over which the tangent is measured
   double merge_length = 0.0;   ///< junction-to-junction branches of at most this many px are merged
+  double short_branch = 0.0;   ///< junction-to-end branches of at most this many px are heads or hooks
+  double short_turn_deg = 65.0;  ///< largest turn for joining a short branch (after the straight pairs)
 };
 
 /// Unit direction of `pixels` leaving its first pixel: from pixel `skip` to pixel skip + span

@@ -32,9 +32,14 @@ constexpr ParamSpec kParams[] = {
      "Ink is gray < threshold; \"auto\" takes Otsu's threshold of the image."},
     {"thinning", ParamType::kEnum, "\"zhang-suen\"", 0, 0, "zhang-suen|guo-hall", false,
      "Thinning algorithm of OpenCV ximgproc."},
-    {"prune_length", ParamType::kNumber, "\"auto\"", 0, 10000, nullptr, true,
-     "Spurs (junction-to-end branches) shorter than this many pixels are removed; \"auto\": the "
-     "estimated stroke width (twice the median distance from the skeleton to the paper)."},
+    {"prune_length", ParamType::kNumber, "1.25", 0, 100, nullptr, false,
+     "Spurs (junction-to-end branches) shorter than this many stroke widths are removed; the stroke "
+     "width is estimated as twice the median distance from the skeleton to the paper."},
+    {"short_branch", ParamType::kNumber, "2.5", 0, 100, nullptr, false,
+     "Junction-to-end branches up to this many stroke widths long are a stroke's head or hook: after "
+     "the straight joins they join what is left at a junction within short_join_angle, or as a hook."},
+    {"short_join_angle", ParamType::kNumber, "65", 0, 180, nullptr, false,
+     "Largest turn (degrees) for joining a head or hook branch."},
     {"join_angle", ParamType::kNumber, "35", 0, 180, nullptr, false,
      "Two branches meeting at a junction are one stroke when the path through the junction turns "
      "by at most this many degrees (the straightest pair is joined first)."},
@@ -55,9 +60,16 @@ constexpr ParamSpec kParams[] = {
     {"min_stroke_length", ParamType::kInteger, "3", 1, 10000, nullptr, false,
      "Skeleton chains with fewer pixels are not strokes (their ink goes to the nearest stroke), "
      "unless no longer chain exists."},
-    {"row_tolerance", ParamType::kNumber, "8", 0, 10000, nullptr, false,
-     "Stroke order: strokes whose bounding-box tops lie within this many pixels are ordered left to "
-     "right, otherwise top to bottom."},
+    {"row_tolerance", ParamType::kNumber, "1.5", 0, 100, nullptr, false,
+     "Stroke order: strokes whose bounding-box tops lie within this many stroke widths are ordered "
+     "left to right, otherwise top to bottom."},
+    {"order", ParamType::kEnum, "\"crossings\"", 0, 0, "crossings|bbox", false,
+     "Stroke order: \"bbox\" sorts by the top, then the left, of each stroke's box (method.md §1); "
+     "\"crossings\" also puts a horizontal stroke before a vertical one it crosses (横 before 竖)."},
+    {"direction", ParamType::kEnum, "\"thickness\"", 0, 0, "thickness|dominant", false,
+     "Stroke direction: \"dominant\" is method.md §1 (left to right when mostly horizontal, else top "
+     "to bottom); \"thickness\" also starts a flat stroke rising to the right (提 or flat 撇) at "
+     "its thicker end."},
     {"smooth", ParamType::kInteger, "2", 0, 100, nullptr, false,
      "Half-width (pixels) of the moving average that smooths the median (0: the raw chain)."},
 };
@@ -65,14 +77,17 @@ constexpr ParamSpec kParams[] = {
 struct Settings {
   int threshold = 0;  // 0: Otsu
   int thinning = cv::ximgproc::THINNING_ZHANGSUEN;
-  double prune_length = -1;  // < 0: auto
+  double prune_length = 1.25;  // stroke widths
+  double short_branch = 2.5;  // stroke widths
   JoinOptions join;
   double tangent_skip = 0.5;     // stroke widths
   double merge_junctions = 1.5;  // stroke widths
   bool split_corners = true;
   CornerOptions corner;
   std::size_t min_stroke_length = 3;
-  double row_tolerance = 8;
+  double row_tolerance = 1.5;  // stroke widths
+  bool order_crossings = true;
+  bool direction_thickness = true;
   int smooth = 2;
 };
 
@@ -167,11 +182,13 @@ class Skeleton final : public StrokeExtractor {
     cv::Mat skeleton = thin(cv::Rect(1, 1, ink.cols, ink.rows)).clone();
     if (cv::countNonZero(skeleton) == 0) skeleton = ink.clone();  // defensive: thinning removed everything
 
-    const double width = stroke_width(ink, skeleton);
-    const Graph graph = prune_spurs(skeleton, s_.prune_length >= 0 ? s_.prune_length : width);
+    const cv::Mat thickness = paper_distance(ink);
+    const double width = stroke_width(thickness, skeleton);
+    const Graph graph = prune_spurs(skeleton, s_.prune_length * width);
     JoinOptions join = s_.join;
     join.skip = s_.tangent_skip * width;
     join.merge_length = s_.merge_junctions * width;
+    join.short_branch = s_.short_branch * width;
     CornerOptions corner = s_.corner;
     corner.arm = std::max(corner.arm, width / 2);
     corner.min_piece = width;
@@ -181,8 +198,8 @@ class Skeleton final : public StrokeExtractor {
     drop_short(chains);
 
     for (auto& c : chains)
-      if (should_reverse(c)) std::reverse(c.begin(), c.end());
-    const std::vector<std::size_t> order = writing_order(chains, s_.row_tolerance);
+      if (should_reverse(c, s_.direction_thickness ? thickness : cv::Mat())) std::reverse(c.begin(), c.end());
+    const std::vector<std::size_t> order = writing_order(chains, s_.row_tolerance * width, s_.order_crossings, width);
     std::vector<std::vector<cv::Point>> ordered;
     for (std::size_t i : order) ordered.push_back(std::move(chains[i]));
 
@@ -212,15 +229,21 @@ class Skeleton final : public StrokeExtractor {
   }
 
  private:
-  /// Twice the median distance from a skeleton pixel to the paper (at least 1).
-  static double stroke_width(const cv::Mat& ink, const cv::Mat& skeleton) {
+  /// Distance (px, CV_32F) from each ink pixel to the nearest paper pixel, the image edge counting
+  /// as paper.
+  static cv::Mat paper_distance(const cv::Mat& ink) {
     cv::Mat padded, dist;
     cv::copyMakeBorder(ink, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
     cv::distanceTransform(padded, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    return dist(cv::Rect(1, 1, ink.cols, ink.rows)).clone();
+  }
+
+  /// Twice the median distance from a skeleton pixel to the paper (at least 1).
+  static double stroke_width(const cv::Mat& thickness, const cv::Mat& skeleton) {
     std::vector<float> d;
     for (int y = 0; y < skeleton.rows; ++y)
       for (int x = 0; x < skeleton.cols; ++x)
-        if (skeleton.at<uchar>(y, x)) d.push_back(dist.at<float>(y + 1, x + 1));
+        if (skeleton.at<uchar>(y, x)) d.push_back(thickness.at<float>(y, x));
     if (d.empty()) return 1.0;
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
     return std::max(1.0, 2.0 * d[d.size() / 2]);
@@ -249,7 +272,9 @@ Plugin* create(const Params& p) {
   Settings s;
   s.threshold = p.is_auto("threshold") ? 0 : static_cast<int>(p.integer("threshold"));
   s.thinning = p.string("thinning") == "guo-hall" ? cv::ximgproc::THINNING_GUOHALL : cv::ximgproc::THINNING_ZHANGSUEN;
-  s.prune_length = p.is_auto("prune_length") ? -1.0 : p.number("prune_length");
+  s.prune_length = p.number("prune_length");
+  s.short_branch = p.number("short_branch");
+  s.join.short_turn_deg = p.number("short_join_angle");
   s.join.max_turn_deg = p.number("join_angle");
   s.join.span = p.number("tangent_length");
   s.tangent_skip = p.number("tangent_skip");
@@ -258,6 +283,8 @@ Plugin* create(const Params& p) {
   s.corner.min_turn_deg = p.number("corner_angle");
   s.min_stroke_length = static_cast<std::size_t>(p.integer("min_stroke_length"));
   s.row_tolerance = p.number("row_tolerance");
+  s.order_crossings = p.string("order") == "crossings";
+  s.direction_thickness = p.string("direction") == "thickness";
   s.smooth = static_cast<int>(p.integer("smooth"));
   return new Skeleton(s);
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
@@ -81,18 +82,41 @@ TEST_CASE("十 gives a horizontal stroke (left to right) and a vertical one (top
 
 TEST_CASE("the plain UKai image of 水 (no stroke data) gives directed strokes covering the ink") {
   const GrayImage water = load_png("ukai_6c34.png");
-  const StrokeSet s = extract(water, {{"threshold", 128}});
-  CHECK(s.strokes.size() >= 3);
-  CHECK(s.strokes.size() <= 6);
+  const StrokeSet s = extract(water, {{"threshold", 128}, {"direction", "dominant"}});
+  CHECK(s.strokes.size() == 4);  // like the font's 水: vertical hook, 横撇, short 撇, 捺
   CHECK(samples(s) == ink_pixels(water, 128));
   for (const auto& st : s.strokes) {
     CHECK(st.median.allFinite());
     const Eigen::RowVector2d d = travel(st.median);
     CHECK((std::abs(d.x()) >= std::abs(d.y()) ? d.x() >= 0 : d.y() >= 0));  // method.md §1 directions
   }
+  // The first stroke is the central vertical hook, written downwards from the top.
+  const Eigen::MatrixXd& first = s.strokes[0].median;
+  CHECK(travel(first).y() > 120);
+  CHECK(first(0, 1) < 40);
   // Writing order: the tops of the strokes' boxes do not go up by more than the row tolerance.
   for (std::size_t k = 1; k < s.strokes.size(); ++k)
     CHECK(s.strokes[k].median.col(1).minCoeff() >= s.strokes[k - 1].median.col(1).minCoeff() - 8 - 2);
+}
+
+TEST_CASE("a flat stroke rising to the right starts at its thick end (提 up-right, flat 撇 down-left)") {
+  // A tapered band from (40, 150) to (210, 80): 18 px wide at one end, 4 px at the other.
+  auto tapered = [](bool thick_at_left) {
+    cv::Mat m(200, 250, CV_8UC1, cv::Scalar(255));
+    const cv::Point2d a(40, 150), b(210, 80), n = cv::Point2d(70, 170) * (1.0 / std::hypot(70.0, 170.0));
+    const double ha = thick_at_left ? 9 : 2, hb = thick_at_left ? 2 : 9;
+    const std::vector<cv::Point> poly{a + n * ha, b + n * hb, b - n * hb, a - n * ha};
+    cv::fillConvexPoly(m, poly, cv::Scalar(0), cv::LINE_AA);
+    return GrayImage{m.cols, m.rows, std::vector<std::uint8_t>(m.datastart, m.dataend)};
+  };
+  const StrokeSet ti = extract(tapered(true));
+  REQUIRE(ti.strokes.size() == 1);
+  CHECK(travel(ti.strokes[0].median).x() > 100);  // from the thick lower-left end up to the right
+  const StrokeSet pie = extract(tapered(false));
+  REQUIRE(pie.strokes.size() == 1);
+  CHECK(travel(pie.strokes[0].median).x() < -100);  // from the thick upper-right end down to the left
+  // The plain rule of method.md §1 writes both left to right.
+  CHECK(travel(extract(tapered(false), {{"direction", "dominant"}}).strokes[0].median).x() > 100);
 }
 
 TEST_CASE("bad input: blank page, uniform gray, 1x1, a one-pixel stroke, all ink") {
