@@ -1,5 +1,7 @@
 #include "inklearn/host/config.hpp"
 
+#include <cctype>
+
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
 #include "inklearn/host/schemas.hpp"
@@ -97,7 +99,13 @@ LoadedConfig load_config(const std::filesystem::path& file) {
   const nlohmann::json& schema = host::schema("config");
   require_valid_document(schema, c.document, c.file.string() + ": config");
   c.resolved = with_schema_defaults(schema, c.document);
-  if (!c.resolved.contains("name")) c.resolved["name"] = c.file.stem().string();
+  if (!c.resolved.contains("name")) {  // the file stem, made to fit the name pattern
+    std::string name = c.file.stem().string();
+    for (char& ch : name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-') ch = '-';
+    if (name.empty() || !std::isalnum(static_cast<unsigned char>(name.front()))) name = "run" + name;
+    c.resolved["name"] = name.substr(0, 80);
+  }
   return c;
 }
 

@@ -58,6 +58,8 @@ TEST_CASE("config: defaults are filled from the schema, including the pipeline's
   nlohmann::json doc = {{"schema_version", 1}, {"pipeline", "lasa"}, {"data", {{"shapes", {"CShape"}}}},
                         {"mixture", {{"plugin", "gmm"}}}, {"regressor", {{"plugin", "gmr"}}},
                         {"primitive", {{"plugin", "dmp"}}}};
+  const LoadedConfig odd = load(doc, "my config (2)");
+  CHECK(odd.resolved["name"] == "my-config--2-");  // the file stem, fitted to the name pattern
   const LoadedConfig c = load(doc, "minimal");
   CHECK(c.resolved["name"] == "minimal");
   CHECK(c.resolved["seed"] == 1);
