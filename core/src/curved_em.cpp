@@ -691,12 +691,13 @@ void fuzzy_weights(const FuzzyOptions& f, const Eigen::MatrixXd& lw, const std::
       top = std::max(top, v);
     }
     double s = 0.0;
-    for (Eigen::Index i = 0; i < K; ++i) s += (omega(i, n) = std::exp(omega(i, n) - top));
+    for (Eigen::Index i = 0; i < K; ++i) s += std::exp(omega(i, n) - top);
+    const double log_s = top + std::log(s);
     for (Eigen::Index i = 0; i < K; ++i) {
-      const double u = omega(i, n) / s;
-      const double um = std::pow(u, f.m);
+      const double log_u = omega(i, n) - log_s;  // u^m = exp(m log u): no pow
+      const double um = std::exp(f.m * log_u);
       omega(i, n) = um;
-      mixing[i] += f.mixing == FuzzyMixing::kPowered ? um : u;
+      mixing[i] += f.mixing == FuzzyMixing::kPowered ? um : std::exp(log_u);
     }
   }
 }
@@ -734,10 +735,12 @@ class Engine {
       }
       const bool have_prev = it > 0;
       const double rel = have_prev ? std::abs(L - prev) / std::max(std::abs(prev), 1e-300) : 1.0;
-      if (fuzzy && (o_.fuzzy.schedule == FuzzySchedule::kUntilTol ? have_prev && rel < o_.fuzzy.switch_tol
-                                                                  : res.fuzzy_iterations >= o_.fuzzy.iterations))
+      const FuzzySchedule schedule = o_.fuzzy.schedule;
+      if (fuzzy && schedule != FuzzySchedule::kOnly &&
+          (schedule == FuzzySchedule::kUntilTol ? have_prev && rel < o_.fuzzy.switch_tol
+                                                : res.fuzzy_iterations >= o_.fuzzy.iterations))
         fuzzy = false;
-      if (!fuzzy) {
+      if (!fuzzy || schedule == FuzzySchedule::kOnly) {
         decreases = have_prev && L < prev ? decreases + 1 : 0;
         res.converged = have_prev && rel < o_.tol;
         if (res.converged || decreases >= o_.patience || it + 1 == o_.max_iter) {
@@ -1035,8 +1038,8 @@ const ParamSpec kFuzzyParams[7] = {
      "membership exponent on the dissimilarity: 1/(m-1), or 2/(m-1)"},
     {"fuzzy_dissimilarity", ParamType::kEnum, "\"probability\"", 0, 0, "probability|neg_log|distance", false,
      "d = 1/(alpha p), d = -log(alpha p), or the squared axis Mahalanobis distance"},
-    {"fuzzy_schedule", ParamType::kEnum, "\"until_tol\"", 0, 0, "until_tol|fixed", false,
-     "fuzzy phase until the relative logL change < fuzzy_switch_tol, or for fuzzy_iterations; then EM"},
+    {"fuzzy_schedule", ParamType::kEnum, "\"until_tol\"", 0, 0, "until_tol|fixed|only", false,
+     "fuzzy phase until the relative logL change < fuzzy_switch_tol, or for fuzzy_iterations, then EM; or only fuzzy to tol"},
     {"fuzzy_switch_tol", ParamType::kNumber, "1e-3", 0, 1, nullptr, false, "relative logL change that ends the fuzzy phase"},
     {"fuzzy_iterations", ParamType::kInteger, "10", 0, 100000, nullptr, false, "length of the fuzzy phase of schedule fixed"},
     {"fuzzy_mixing", ParamType::kEnum, "\"powered\"", 0, 0, "powered|plain", false,
@@ -1082,7 +1085,7 @@ Options options_from_params(const Params& p, bool fuzzy, std::uint64_t run_seed)
     f.m = p.number("fuzzy_m");
     f.exponent = choose<FuzzyExponent>(p, "fuzzy_exponent", std::array{"inverse", "double_inverse"});
     f.dissimilarity = choose<Dissimilarity>(p, "fuzzy_dissimilarity", std::array{"probability", "neg_log", "distance"});
-    f.schedule = choose<FuzzySchedule>(p, "fuzzy_schedule", std::array{"until_tol", "fixed"});
+    f.schedule = choose<FuzzySchedule>(p, "fuzzy_schedule", std::array{"until_tol", "fixed", "only"});
     f.switch_tol = p.number("fuzzy_switch_tol");
     f.iterations = static_cast<int>(p.integer("fuzzy_iterations"));
     f.mixing = choose<FuzzyMixing>(p, "fuzzy_mixing", std::array{"powered", "plain"});

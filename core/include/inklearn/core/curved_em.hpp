@@ -67,6 +67,7 @@ enum class FuzzyExponent : int {
 enum class FuzzySchedule : int {
   kUntilTol = 0,  ///< when the relative log-likelihood change falls below `switch_tol`
   kFixed = 1,     ///< after `iterations` fuzzy iterations
+  kOnly = 2,      ///< never: fuzzy iterations to the final tol (the fuzzy fixed point, not EM's)
 };
 /// Mixing weights during the fuzzy phase.
 enum class FuzzyMixing : int {
