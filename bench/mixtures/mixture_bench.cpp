@@ -1,0 +1,218 @@
+// Mixture-model benchmarks (one JSON line per measurement, see README.md):
+//   mixture_bench fit     [--reps R]   every mixture plugin on 水 (all ink pixels), K = 7
+//   mixture_bench scaling [--reps R]   S curve: N = 1e3..1e5 at K = 7, and K = 2..20 at N = 1e4
+//   mixture_bench fuzzy                fgmm formulations vs acagmm on the 60 characters
+//   mixture_bench auto                 components "auto" (BIC) on 水 for gmm, acagmm, fgmm
+// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR.
+#include <algorithm>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_util.hpp"
+#include "ink.hpp"
+#include "inklearn/core/loader.hpp"
+
+namespace {
+
+using inklearn::FitResult;
+using inklearn::MixtureModel;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+double thread_cpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Bench {
+  inklearn::PluginRegistry registry;
+  fs::path hanzi;
+  int reps = 5;
+
+  std::vector<std::string> mixture_plugins() const {
+    std::vector<std::string> ids;
+    for (const auto& p : registry.plugins())
+      if (p.descriptor->kind == inklearn::PluginKind::kMixtureModel) ids.emplace_back(p.descriptor->id);
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  }
+
+  FitResult fit_once(const std::string& id, const json& params, const Eigen::MatrixXd& X, double* cpu = nullptr) const {
+    const auto model = registry.create_as<MixtureModel>(id, params);
+    inklearn::RunContext ctx;
+    ctx.seed = 1;
+    const double c0 = thread_cpu();
+    FitResult r = model->fit(X, ctx);
+    if (cpu != nullptr) *cpu = thread_cpu() - c0;
+    return r;
+  }
+
+  // A fit and the least CPU time of `runs` identical runs (robust to other load on the machine).
+  FitResult fit_min_cpu(const std::string& id, const json& params, const Eigen::MatrixXd& X, int runs, double& cpu) const {
+    FitResult r = fit_once(id, params, X, &cpu);
+    for (int i = 1; i < runs; ++i) {
+      double c = 0.0;
+      fit_once(id, params, X, &c);
+      cpu = std::min(cpu, c);
+    }
+    return r;
+  }
+
+  // Times repeated fits; emits wall timing, CPU median, iterations and per-iteration time.
+  void time_fit(const std::string& task, const std::string& id, const std::string& data, const json& params,
+                const Eigen::MatrixXd& X) const {
+    FitResult last;
+    std::vector<double> cpu;
+    const auto t = inklearn::bench::time_it(
+        [&] {
+          double c = 0.0;
+          last = fit_once(id, params, X, &c);
+          cpu.push_back(c);
+        },
+        reps, 1);
+    cpu.erase(cpu.begin());  // the warm-up run
+    const double cpu_med = median(cpu);
+    json f = {{"task", task}, {"impl", id}, {"data", data}, {"n", X.rows()}, {"k", params.at("components")},
+              {"iterations", last.iterations}, {"log_likelihood", last.mixture.log_likelihood(X)},
+              {"cpu_median_s", cpu_med}, {"cpu_per_iter_s", cpu_med / std::max(1, last.iterations)}};
+    if (last.details.contains("curved_components")) f["curved_components"] = last.details["curved_components"];
+    inklearn::bench::emit(f, t);
+  }
+
+  Eigen::MatrixXd water() const { return inklearn::bench::ink_pixels((hanzi / "6c34.png").string()); }
+
+  void fit_task() const {
+    const Eigen::MatrixXd X = water();
+    for (const auto& id : mixture_plugins()) time_fit("fit_water", id, "6c34", {{"components", 7}}, X);
+  }
+
+  void scaling_task() const {
+    const std::vector<std::string> ids = mixture_plugins();
+    for (const int n : {1000, 3000, 10000, 30000, 100000}) {
+      const Eigen::MatrixXd X = inklearn::bench::s_curve(n, 7);
+      for (const auto& id : ids) time_fit("scaling_n", id, "s_curve", {{"components", 7}}, X);
+    }
+    const Eigen::MatrixXd X = inklearn::bench::s_curve(10000, 7);
+    for (const int k : {2, 4, 7, 10, 14, 20})
+      for (const auto& id : ids) time_fit("scaling_k", id, "s_curve", {{"components", k}}, X);
+  }
+
+  // fgmm formulations against acagmm at K = 7, same seed; ratios where the final logL agree (1e-4
+// relative) and over all characters. CPU time: the least of 2 identical runs, acagmm timed right
+// before each fgmm fit so that drifting load on a shared machine cancels.
+  void fuzzy_task() const {
+    const std::vector<std::pair<std::string, json>> variants = {
+        {"m2_probability", {{"fuzzy_m", 2.0}}},
+        {"m1.5_probability", {{"fuzzy_m", 1.5}}},
+        {"m1.2_probability", {{"fuzzy_m", 1.2}}},
+        {"m1.5_double_inverse", {{"fuzzy_m", 1.5}, {"fuzzy_exponent", "double_inverse"}}},
+        {"m2_neg_log", {{"fuzzy_m", 2.0}, {"fuzzy_dissimilarity", "neg_log"}}},
+        {"m1.5_neg_log", {{"fuzzy_m", 1.5}, {"fuzzy_dissimilarity", "neg_log"}}},
+        {"m1.5_distance", {{"fuzzy_m", 1.5}, {"fuzzy_dissimilarity", "distance"}}},
+        {"m1.5_fixed5", {{"fuzzy_m", 1.5}, {"fuzzy_schedule", "fixed"}, {"fuzzy_iterations", 5}}},
+        {"m1.2_fixed3", {{"fuzzy_m", 1.2}, {"fuzzy_schedule", "fixed"}, {"fuzzy_iterations", 3}}},
+        {"m1.5_only", {{"fuzzy_m", 1.5}, {"fuzzy_schedule", "only"}}},
+        {"m1.8_only", {{"fuzzy_m", 1.8}, {"fuzzy_schedule", "only"}}},
+        {"m2_only", {{"fuzzy_m", 2.0}, {"fuzzy_schedule", "only"}}},
+    };
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(hanzi))
+      if (e.path().extension() == ".png") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    struct Base { Eigen::MatrixXd X; double logl; int iterations; };
+    std::vector<Base> base;
+    for (const auto& f : files) {
+      Base b{inklearn::bench::ink_pixels(f.string()), 0, 0};
+      const FitResult r = fit_once("acagmm", {{"components", 7}}, b.X);
+      b.logl = r.mixture.log_likelihood(b.X);
+      b.iterations = r.iterations;
+      base.push_back(std::move(b));
+    }
+    for (const auto& [name, extra] : variants) {
+      std::vector<double> it_all, cpu_all, it_eq, cpu_eq;
+      for (std::size_t i = 0; i < files.size(); ++i) {
+        json params = extra;
+        params["components"] = 7;
+        double cpu = 0.0, base_cpu = 0.0;
+        fit_min_cpu("acagmm", {{"components", 7}}, base[i].X, 2, base_cpu);  // timed next to fgmm
+        const FitResult r = fit_min_cpu("fgmm", params, base[i].X, 2, cpu);
+        const double logl = r.mixture.log_likelihood(base[i].X);
+        const bool equal = std::abs(logl - base[i].logl) <= 1e-4 * std::abs(base[i].logl);
+        const double ri = static_cast<double>(r.iterations) / base[i].iterations, rc = cpu / base_cpu;
+        it_all.push_back(ri);
+        cpu_all.push_back(rc);
+        if (equal) {
+          it_eq.push_back(ri);
+          cpu_eq.push_back(rc);
+        }
+        std::cout << json{{"task", "fuzzy_char"}, {"variant", name}, {"image", files[i].filename().string()},
+                          {"n", base[i].X.rows()}, {"acagmm_iterations", base[i].iterations},
+                          {"fgmm_iterations", r.iterations}, {"fuzzy_iterations", r.details.value("fuzzy_iterations", 0)},
+                          {"acagmm_cpu_s", base_cpu}, {"fgmm_cpu_s", cpu}, {"acagmm_log_likelihood", base[i].logl},
+                          {"fgmm_log_likelihood", logl}, {"equal_log_likelihood", equal}}.dump()
+                  << std::endl;
+      }
+      std::cout << json{{"task", "fuzzy_summary"}, {"variant", name}, {"params", extra}, {"characters", files.size()},
+                        {"equal_log_likelihood", it_eq.size()}, {"median_iteration_ratio_equal", median(it_eq)},
+                        {"median_cpu_ratio_equal", median(cpu_eq)}, {"median_iteration_ratio_all", median(it_all)},
+                        {"median_cpu_ratio_all", median(cpu_all)}}.dump()
+                << std::endl;
+    }
+  }
+
+  void auto_task() const {
+    const Eigen::MatrixXd X = water();
+    for (const auto& id : {"gmm", "acagmm", "fgmm"}) {
+      if (!registry.contains(id)) continue;
+      double cpu = 0.0;
+      const FitResult r = fit_once(id, {{"components", "auto"}, {"components_min", 1}, {"components_max", 30}}, X, &cpu);
+      std::cout << json{{"task", "auto_water"}, {"impl", id}, {"chosen_k", r.mixture.size()},
+                        {"bic", r.mixture.bic(X)}, {"log_likelihood", r.mixture.log_likelihood(X)}, {"cpu_s", cpu},
+                        {"details", r.details}}.dump()
+                << std::endl;
+    }
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::cerr << "usage: mixture_bench fit|scaling|fuzzy|auto [--reps R] [--plugins DIR] [--hanzi DIR]\n";
+    return 2;
+  }
+  Bench b;
+  fs::path plugins = INKLEARN_PLUGIN_DIR;
+  b.hanzi = fs::path(INKLEARN_SHARED_DIR) / "data" / "hanzi";
+  for (std::size_t i = 1; i + 1 < args.size(); i += 2) {
+    if (args[i] == "--reps") b.reps = std::stoi(args[i + 1]);
+    else if (args[i] == "--plugins") plugins = args[i + 1];
+    else if (args[i] == "--hanzi") b.hanzi = args[i + 1];
+  }
+  b.registry.add_directory(plugins);
+  const std::string task = args[0];
+  if (task == "fit") b.fit_task();
+  else if (task == "scaling") b.scaling_task();
+  else if (task == "fuzzy") b.fuzzy_task();
+  else if (task == "auto") b.auto_task();
+  else {
+    std::cerr << "unknown task '" << task << "'\n";
+    return 2;
+  }
+  return 0;
+}
