@@ -336,18 +336,24 @@ double curved_bound(const Work& k, double y1, double y2, double log_roots) {
   return k.log_norm + log_roots - 0.5 * std::max(a, h);
 }
 
+/// Samples with a non-zero posterior, per component (the M-step's sparse loops).
+using ActiveSets = std::vector<std::vector<Eigen::Index>>;
+
 /// Evaluates log(alpha_i p_i(x_n)) for all pairs with pruning; fills lw (K x N, -inf = pruned),
-/// the posteriors (K x N) and log p(x_n); returns the log-likelihood.
+/// the posteriors (K x N; 0 below e^-prune of the sample's best term), their active sets and
+/// log p(x_n); returns the log-likelihood.
 class EStep {
  public:
   EStep(curve::ProjectionRule rule, double prune) : rule_(rule), prune_(prune), log_roots_(std::log(max_roots(rule))) {}
 
   double run(const Eigen::Ref<const Eigen::MatrixXd>& X, const std::vector<Work>& comps, ProjectionCache& cache,
-             Eigen::MatrixXd& lw, Eigen::MatrixXd& post, Eigen::VectorXd& logp) {
+             Eigen::MatrixXd& lw, Eigen::MatrixXd& post, Eigen::VectorXd& logp, ActiveSets& active) {
     const int K = static_cast<int>(comps.size());
     const Eigen::Index N = X.rows();
     lw.resize(K, N);
     post.resize(K, N);
+    active.resize(static_cast<std::size_t>(K));
+    for (auto& a : active) a.clear();
     logp.resize(N);
     bound_.resize(static_cast<std::size_t>(K));
     y1_.resize(static_cast<std::size_t>(K));
@@ -390,9 +396,14 @@ class EStep {
       }
       double s = 0.0;
       for (int i = 0; i < K; ++i) {
+        if (lw(i, n) < best - prune_) {
+          post(i, n) = 0.0;
+          continue;
+        }
         const double e = std::exp(lw(i, n) - best);
         post(i, n) = e;
         s += e;
+        active[static_cast<std::size_t>(i)].push_back(n);
       }
       const double inv = 1.0 / s;
       for (int i = 0; i < K; ++i) post(i, n) *= inv;
@@ -427,6 +438,7 @@ struct MStepInput {
   const Eigen::MatrixXd* omega = nullptr;   // K x N M-step weights (posteriors or u^m)
   const Eigen::VectorXd* mixing = nullptr;  // K unnormalised mixing masses
   bool first = false;                       // first M-step: types from the test, no hysteresis
+  const ActiveSets* active = nullptr;       // samples with omega > 0 per component (nullptr: all)
 };
 
 class MStep {
@@ -454,6 +466,16 @@ class MStep {
   }
 
  private:
+  // Calls f(n) for the samples that can have a non-zero weight in component i.
+  template <class F>
+  static void for_samples(const MStepInput& in, int i, Eigen::Index N, F&& f) {
+    if (in.active != nullptr) {
+      for (const Eigen::Index n : (*in.active)[static_cast<std::size_t>(i)]) f(n);
+    } else {
+      for (Eigen::Index n = 0; n < N; ++n) f(n);
+    }
+  }
+
   double frame_weight(const MStepInput& in, int i, Eigen::Index n) const {
     if (o_.lsfm_assignment == LsfmAssignment::kHard) return hard_[n] == i ? 1.0 : 0.0;
     return (*in.omega)(i, n);
@@ -465,9 +487,9 @@ class MStep {
     // Steps 2-3: weighted mean, covariance (one pass, sums taken about the previous T) and PCA frame.
     const double o0 = k.T[0], o1 = k.T[1];
     double w0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-    for (Eigen::Index n = 0; n < N; ++n) {
+    for_samples(in, i, N, [&](Eigen::Index n) {
       const double w = frame_weight(in, i, n);
-      if (w <= 0.0) continue;
+      if (w <= 0.0) return;
       const double dx = X(n, 0) - o0, dy = X(n, 1) - o1;
       w0 += w;
       sx += w * dx;
@@ -475,7 +497,7 @@ class MStep {
       sxx += w * dx * dx;
       sxy += w * dx * dy;
       syy += w * dy * dy;
-    }
+    });
     if (!(w0 > 0.0)) return;  // an empty component: handled by the caller's empty policy
     const double mx = sx / w0, my = sy / w0;
     k.T = Eigen::Vector2d(o0 + mx, o1 + my);
@@ -487,9 +509,9 @@ class MStep {
     k.lambda_major = f.lambda_major;
     // Step 4: parabola least squares in the new frame.
     double s40 = 0, s20 = 0, s21 = 0, s01 = 0;
-    for (Eigen::Index n = 0; n < N; ++n) {
+    for_samples(in, i, N, [&](Eigen::Index n) {
       const double w = frame_weight(in, i, n);
-      if (w <= 0.0) continue;
+      if (w <= 0.0) return;
       const double d0 = X(n, 0) - k.T[0], d1 = X(n, 1) - k.T[1];
       const double y1 = k.Q(0, 0) * d0 + k.Q(0, 1) * d1, y2 = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
       const double q = y1 * y1;
@@ -497,7 +519,7 @@ class MStep {
       s20 += w * q;
       s21 += w * q * y2;
       s01 += w * y2;
-    }
+    });
     Eigen::Matrix2d A;
     A << s40, s20, s20, w0;
     const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(Eigen::Vector2d(s21, s01));
@@ -530,14 +552,14 @@ class MStep {
     k.b = cb[1];
     k.version = fresh_version();
     double a1 = 0, a2 = 0, wt = 0;
-    for (Eigen::Index n = 0; n < N; ++n) {
+    for_samples(in, i, N, [&](Eigen::Index n) {
       const double w = (*in.omega)(i, n);
-      if (w <= 0.0) continue;
+      if (w <= 0.0) return;
       const double d0 = X(n, 0) - k.T[0], d1 = X(n, 1) - k.T[1];
       const double y1 = k.Q(0, 0) * d0 + k.Q(0, 1) * d1, y2 = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
       add_second_moments(cache.get(i, n, k, y1, y2, o_.projection), w, prev1, prev2, o_.root_weights, a1, a2);
       wt += w;
-    }
+    });
     k.s1 = std::max(a1 / wt, floor) + o_.reg_covar;
     k.s2 = std::max(a2 / wt, floor) + o_.reg_covar;
   }
@@ -727,7 +749,7 @@ class Engine {
     std::vector<Work> best_comps = comps_;
     for (int it = 0; it < o_.max_iter; ++it) {
       const auto t0 = Clock::now();
-      const double L = estep_.run(X_, comps_, cache_, lw_, post_, logp_);
+      const double L = estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
       res.trace.push_back(L);
       if (it == 0 || L > best) {
         best = L;
@@ -755,7 +777,7 @@ class Engine {
         mstep_.run(X_, comps_, cache_, {&omega_, &mass_, false});
       } else {
         mass_ = post_.rowwise().sum();
-        mstep_.run(X_, comps_, cache_, {&post_, &mass_, false});
+        mstep_.run(X_, comps_, cache_, {&post_, &mass_, false, &active_});
       }
       handle_empty(mass_, &logp_, res);
       res.iteration_seconds.push_back(seconds_since(t0));
@@ -828,7 +850,7 @@ class Engine {
     res.mixture = Mixture(2, std::move(out));
     // Axis coordinates at the returned parameters: one more pruned evaluation (cache entries
     // stamped with their curve versions are still exact).
-    estep_.run(X_, comps_, cache_, lw_, post_, logp_);
+    estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
     res.axes = axes_from(post_);
   }
 
@@ -876,6 +898,7 @@ class Engine {
   std::vector<Work> comps_;
   Eigen::MatrixXd lw_, post_, omega_;
   Eigen::VectorXd logp_, mass_;
+  ActiveSets active_;
 };
 
 void check_input(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o) {
@@ -961,7 +984,8 @@ double log_likelihood(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>&
   cache.reset(m.size(), X.rows());
   Eigen::MatrixXd lw, post;
   Eigen::VectorXd logp;
-  return EStep(rule, std::numeric_limits<double>::infinity()).run(X, comps, cache, lw, post, logp);
+  ActiveSets active;
+  return EStep(rule, std::numeric_limits<double>::infinity()).run(X, comps, cache, lw, post, logp, active);
 }
 
 AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X, curve::ProjectionRule rule) {
