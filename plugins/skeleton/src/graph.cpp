@@ -108,7 +108,7 @@ Graph build_graph(const cv::Mat& skeleton) {
     return b;
   };
   for (std::size_t n = 0; n < g.nodes.size(); ++n) {
-    for (const cv::Point& p : std::vector<cv::Point>(g.nodes[n].pixels)) {
+    for (const cv::Point& p : g.nodes[n].pixels) {
       for (const cv::Point& q : px.neighbours(p)) {
         const int qi = index(q);
         if (interior[static_cast<std::size_t>(qi)]) {

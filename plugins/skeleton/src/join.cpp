@@ -81,7 +81,8 @@ std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const Join
       is_short.push_back(!graph.nodes[static_cast<std::size_t>(far)].junction &&
                          static_cast<double>(br.pixels.size()) <= options.short_branch);
     }
-    // Scores: straight pairs in [-1, 0), then short branches at a wider angle in [1, 2), then hooks (2).
+    // Scores, lowest joined first: a straight pair -s, a short branch at a wider angle 2 - s, a hook 2
+    // (s = cosine of the turn through the junction).
     std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
     for (std::size_t a = 0; a < ends.size(); ++a)
       for (std::size_t b = a + 1; b < ends.size(); ++b) {

@@ -180,7 +180,7 @@ class Skeleton final : public StrokeExtractor {
     cv::copyMakeBorder(ink, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
     cv::ximgproc::thinning(padded, thin, s_.thinning);
     cv::Mat skeleton = thin(cv::Rect(1, 1, ink.cols, ink.rows)).clone();
-    if (cv::countNonZero(skeleton) == 0) skeleton = ink.clone();  // defensive: thinning removed everything
+    if (cv::countNonZero(skeleton) == 0) skeleton = ink.clone();  // Zhang-Suen can erase a 2x2 blob whole
 
     const cv::Mat thickness = paper_distance(ink);
     const double width = stroke_width(thickness, skeleton);
