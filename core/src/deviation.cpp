@@ -42,6 +42,8 @@ void check_inputs(const Trajectory& tr, const Eigen::Ref<const Eigen::MatrixXd>&
       (l2.size() != samples.rows() || !l2.allFinite() || (l2.size() > 0 && l2.minCoeff() < 0.0)))
     throw DataError("deviation analysis: l2_source \"component\" needs one finite L2 >= 0 per sample");
   if (!(o.window >= 0.0) || !std::isfinite(o.window)) throw ConfigError("deviation analysis: window must be >= 0");
+  if (!(o.l2_search >= 0.0) || !std::isfinite(o.l2_search))
+    throw ConfigError("deviation analysis: l2_search must be >= 0");
   if (o.smoothing < 1 || o.smoothing % 2 == 0) throw ConfigError("deviation analysis: smoothing must be an odd number >= 1");
   if (!(o.percentile >= 0.0 && o.percentile <= 100.0))
     throw ConfigError("deviation analysis: percentile must be in [0, 100]");
@@ -61,14 +63,35 @@ std::optional<Eigen::Vector2d> direction_around(const Eigen::MatrixXd& pos, Eige
   }
 }
 
-// Distance of each sample from the trajectory across its tangent at the sample's time.
+// L2 of each sample measured on the trajectory, and the time it is binned at. search > 0: the
+// nearest point of the trajectory polyline among its segments within [t_n - search, t_n + search]
+// (and that point's time); search = 0: the distance across the tangent at F(t_n) (and t_n).
 Eigen::VectorXd l2_to_trajectory(const Trajectory& tr, const Eigen::Ref<const Eigen::MatrixXd>& samples,
-                                 const Eigen::Ref<const Eigen::VectorXd>& time) {
+                                 const Eigen::Ref<const Eigen::VectorXd>& time, double search,
+                                 Eigen::VectorXd* sample_time) {
   const Eigen::Index steps = tr.steps();
   const double* t_begin = tr.time.data();
   Eigen::VectorXd out(samples.rows());
+  sample_time->resize(samples.rows());
   for (Eigen::Index n = 0; n < samples.rows(); ++n) {
+    const Eigen::Vector2d x = samples.row(n).transpose();
     const double t = std::clamp(time[n], tr.time[0], tr.time[steps - 1]);
+    if (search > 0.0) {
+      const Eigen::Index lo = std::max<Eigen::Index>(std::upper_bound(t_begin, t_begin + steps, t - search) - t_begin - 1, 0);
+      const Eigen::Index hi =
+          std::min<Eigen::Index>(std::lower_bound(t_begin, t_begin + steps, t + search) - t_begin, steps - 1);
+      double best = (x - tr.position.row(lo).transpose()).norm(), best_t = tr.time[lo];
+      for (Eigen::Index j = lo; j < hi; ++j) {
+        const Eigen::Vector2d a = tr.position.row(j).transpose(), e = tr.position.row(j + 1).transpose() - a;
+        const double len2 = e.squaredNorm();
+        const double w = len2 > 0.0 ? std::clamp((x - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+        const double dist = (a + w * e - x).norm();
+        if (dist < best) best = dist, best_t = tr.time[j] + w * (tr.time[j + 1] - tr.time[j]);
+      }
+      out[n] = best;
+      (*sample_time)[n] = best_t;
+      continue;
+    }
     Eigen::Index j = std::upper_bound(t_begin, t_begin + steps, t) - t_begin - 1;
     j = std::clamp<Eigen::Index>(j, 0, std::max<Eigen::Index>(steps - 2, 0));
     Eigen::Vector2d f = tr.position.row(j).transpose();
@@ -76,9 +99,10 @@ Eigen::VectorXd l2_to_trajectory(const Trajectory& tr, const Eigen::Ref<const Ei
       const double w = (t - tr.time[j]) / (tr.time[j + 1] - tr.time[j]);
       f += w * (tr.position.row(j + 1) - tr.position.row(j)).transpose();
     }
-    const Eigen::Vector2d d = samples.row(n).transpose() - f;
+    const Eigen::Vector2d d = x - f;
     const auto tangent = direction_around(tr.position, j, j + 1);
     out[n] = tangent ? std::abs(d[0] * (*tangent)[1] - d[1] * (*tangent)[0]) : d.norm();
+    (*sample_time)[n] = time[n];
   }
   return out;
 }
@@ -206,11 +230,11 @@ DeviationOptions DeviationOptions::from_json(const nlohmann::json& j) {
       if (v == "consistent") o.convention = WidthConvention::kConsistent;
       else if (v == "paper") o.convention = WidthConvention::kPaper;
       else throw bad("\"consistent\" or \"paper\"");
-    } else if (key == "percentile" || key == "window") {
+    } else if (key == "percentile" || key == "window" || key == "l2_search") {
       if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0 ||
           (key == "percentile" && value.get<double>() > 100.0))
         throw bad(key == "percentile" ? "a number in [0, 100]" : "a finite number >= 0");
-      (key == "percentile" ? o.percentile : o.window) = value.get<double>();
+      (key == "percentile" ? o.percentile : key == "window" ? o.window : o.l2_search) = value.get<double>();
     } else if (key == "smoothing") {
       if (!value.is_number_integer() || value.get<long>() < 1 || value.get<long>() % 2 == 0 || value.get<long>() > 1001)
         throw bad("an odd integer in [1, 1001]");
@@ -220,7 +244,8 @@ DeviationOptions DeviationOptions::from_json(const nlohmann::json& j) {
       o.cap_along = value.get<bool>();
     } else {
       throw ConfigError("unknown " + where +
-                        " (known: l2_source, statistic, percentile, window, smoothing, width_convention, da_cap_along)");
+                        " (known: l2_source, l2_search, statistic, percentile, window, smoothing, width_convention, "
+                        "da_cap_along)");
     }
   }
   return o;
@@ -231,9 +256,13 @@ DeviationResult deviation_analysis(const Trajectory& trajectory, const Eigen::Re
                                    const Eigen::Ref<const Eigen::VectorXd>& l2, const DeviationOptions& options) {
   check_inputs(trajectory, samples, time, l2, options);
   DeviationResult r;
-  r.sample_l2 = options.l2_source == L2Source::kComponent ? Eigen::VectorXd(l2)
-                                                           : l2_to_trajectory(trajectory, samples, time);
-  r.half_width = moving_average(windowed_l2(trajectory.time, time, r.sample_l2, options, &r.filled_steps),
+  if (options.l2_source == L2Source::kComponent) {
+    r.sample_l2 = l2;
+    r.sample_time = time;
+  } else {
+    r.sample_l2 = l2_to_trajectory(trajectory, samples, time, options.l2_search, &r.sample_time);
+  }
+  r.half_width = moving_average(windowed_l2(trajectory.time, r.sample_time, r.sample_l2, options, &r.filled_steps),
                                 options.smoothing);
   r.width_variance = options.convention == WidthConvention::kConsistent
                          ? Eigen::VectorXd(r.half_width.array().square() / 3.0)

@@ -133,6 +133,20 @@ TEST_CASE("L2 measured to the trajectory equals the distance to the centre line"
   CHECK((r.sample_l2 - s.distance).cwiseAbs().maxCoeff() < 0.01);
 }
 
+TEST_CASE("with a search window, L2 is the distance to the nearest trajectory point and the sample is re-timed") {
+  const Stroke s = drawn_arc();
+  Eigen::VectorXd shifted = s.time;
+  for (Eigen::Index n = 0; n < shifted.size(); ++n) shifted[n] += (n % 2 == 0 ? 3.0 : -3.0);  // along-track error
+  DeviationOptions o;
+  o.l2_search = 8.0;
+  const DeviationResult r = inklearn::deviation_analysis(centre_line(), s.pixels, shifted, Eigen::VectorXd(), o);
+  CHECK((r.sample_l2 - s.distance).cwiseAbs().maxCoeff() < 0.01);
+  CHECK((r.sample_time - s.time).cwiseAbs().maxCoeff() < 0.05);  // time interpolated along 0.5-px chords
+  const DeviationResult at_tn = inklearn::deviation_analysis(centre_line(), s.pixels, shifted, Eigen::VectorXd());
+  CHECK(at_tn.sample_time == shifted);
+  CHECK((at_tn.sample_l2 - s.distance).cwiseAbs().maxCoeff() > 0.05);  // the tangent at the wrong place
+}
+
 TEST_CASE("component L2 source uses the given distances") {
   const Stroke s = drawn_arc();
   DeviationOptions o;
@@ -229,6 +243,7 @@ TEST_CASE("deviation options from JSON") {
                                               {"statistic", "percentile"},
                                               {"percentile", 90},
                                               {"window", 2.0},
+                                              {"l2_search", 6.0},
                                               {"smoothing", 3},
                                               {"width_convention", "paper"},
                                               {"da_cap_along", false}});
@@ -236,6 +251,7 @@ TEST_CASE("deviation options from JSON") {
   CHECK(o.statistic == inklearn::WidthStatistic::kPercentile);
   CHECK(o.percentile == 90.0);
   CHECK(o.window == 2.0);
+  CHECK(o.l2_search == 6.0);
   CHECK(o.smoothing == 3);
   CHECK(o.convention == inklearn::WidthConvention::kPaper);
   CHECK_FALSE(o.cap_along);
@@ -243,4 +259,5 @@ TEST_CASE("deviation options from JSON") {
   CHECK_THROWS_AS(DeviationOptions::from_json({{"smoothing", 4}}), inklearn::ConfigError);
   CHECK_THROWS_AS(DeviationOptions::from_json({{"statistic", "mean"}}), inklearn::ConfigError);
   CHECK_THROWS_AS(DeviationOptions::from_json({{"cap_along", true}}), inklearn::ConfigError);
+  CHECK_THROWS_AS(DeviationOptions::from_json({{"l2_search", -1.0}}), inklearn::ConfigError);
 }

@@ -14,8 +14,10 @@ namespace inklearn {
 
 /// Which distance of a sample is its L2.
 enum class L2Source : int {
-  /// Default (§10): the distance of the sample x_n from the regressed trajectory across its
-  /// tangent, |(x_n - F(t_n)) x tangent(t_n)|, with F interpolated linearly in time.
+  /// Default (§10): the distance of the sample x_n from the regressed trajectory F: to the
+  /// nearest point of F among its steps within `l2_search` of t_n (the sample is then binned at
+  /// that point's time), or, with `l2_search` = 0, across the tangent at F(t_n),
+  /// |(x_n - F(t_n)) x tangent(t_n)|, F interpolated linearly in time.
   kTrajectory = 0,
   /// The mixture's own L2_n: the distance to the axis of the sample's argmax component.
   kComponent = 1,
@@ -41,6 +43,11 @@ enum class WidthConvention : int {
 /// Options of deviation_analysis().
 struct INKLEARN_CORE_EXPORT DeviationOptions {
   L2Source l2_source = L2Source::kTrajectory;
+  /// For kTrajectory: half-width of the time window around t_n searched for the nearest point of
+  /// the trajectory, in time units; 0 (default) = across the tangent at F(t_n). A search absorbs
+  /// the time encoding's along-track error at corners (on 水 it helps GMR trajectories and hurts
+  /// fgmr ones: docs/time-and-deviation.md).
+  double l2_search = 0.0;
   WidthStatistic statistic = WidthStatistic::kMax;
   double percentile = 95.0;  ///< for kPercentile, in [0, 100]
   double window = 1.0;       ///< Δ, half-width of the time window, in time units (px of arc length)
@@ -50,7 +57,7 @@ struct INKLEARN_CORE_EXPORT DeviationOptions {
   /// ellipses are never longer than wide (the literal Eq. 28 keeps it and draws blobs).
   bool cap_along = true;
 
-  /// Reads "l2_source" ("trajectory" | "component"), "statistic" ("max" | "percentile" |
+  /// Reads "l2_source" ("trajectory" | "component"), "l2_search", "statistic" ("max" | "percentile" |
   /// "rms"), "percentile", "window", "smoothing", "width_convention" ("consistent" | "paper")
   /// and "da_cap_along" (boolean) from a JSON object (missing keys keep their defaults).
   /// \throws ConfigError naming the key on an unknown key, a wrong type or a bad value.
@@ -63,6 +70,7 @@ struct DeviationResult {
   Eigen::VectorXd half_width;     ///< L2(t) per step, after smoothing, px
   Eigen::VectorXd width_variance; ///< the new width eigenvalue per step, px^2
   Eigen::VectorXd sample_l2;      ///< the L2 used for each sample
+  Eigen::VectorXd sample_time;    ///< the time each sample was binned at (t_n, or its nearest point's)
   int filled_steps = 0;           ///< steps whose window held no sample (nearest window used)
 };
 
