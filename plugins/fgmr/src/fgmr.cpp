@@ -1,6 +1,6 @@
 // Plugin "fgmr" (kind regressor): FGMM regression along the components' axes, method.md §4.2 /
 // paper Eqs. 25-26, with the §10 fixes (each axis clipped to its own time interval and continued
-// along its end tangent; blend weights that follow the components' time intervals).
+// along its end tangent; the time-marginal blend weights windowed by the components' intervals).
 //
 // The model is the joint (t, u, v) mixture of inklearn::joint_time_mixture(spatial, timeline):
 // dim 0 holds each component's time marginal N(t; mu_t, var_t), its axis fields the spatial
@@ -10,7 +10,8 @@
 //   z_i     = abscissa_at_arc_length(c_i, s_i)           (z = s for a straight axis)
 //   A'_i(t) = Q_i^T (z_i, c_i z_i^2 + b_i) + T_i + (t - t_c) direction_i g_i   (Eq. 25, g_i the
 //             unit axis tangent at z_i: beyond its interval the axis continues straight)
-//   w'_i(t) = alpha_i k_i(t) / sum_j alpha_j k_j(t)        (Eq. 26), k_i from the `weights` option
+//   w'_i(t) = alpha_i k_i(t) / sum_j alpha_j k_j(t)        (Eq. 26), k_i from the `weights` option:
+//             N(t; mu_t, var_t) times exp(-d^2 / (2 blend^2)), d = distance of t from the interval
 //   F(t)    = sum_i w'_i A'_i(t)
 //   S(t)    = sum_i w'_i (S_i(t) + (A'_i - F)(A'_i - F)^T)   (law of total variance)
 // with S_i(t) the component's covariance in the axis frame at z_i: sigma1 along the axis tangent
@@ -39,14 +40,16 @@ using inklearn::ParamSpec;
 using inklearn::ParamType;
 
 constexpr ParamSpec kParams[] = {
-    {"weights", ParamType::kEnum, "\"interval\"", 0, 0, "interval|marginal", false,
-     "Blend weights of the components at time t: 'interval' gives each component full weight alpha_i inside its "
-     "own time interval and Gaussian shoulders of standard deviation 'blend' outside it (the trajectory follows one "
-     "axis at a time and blends only across the overlaps, method.md §10); 'marginal' is Eq. 26 as printed, "
-     "alpha_i N(t; time_mean_i, time_var_i)."},
-    {"blend", ParamType::kNumber, "2", 1e-6, 1e6, nullptr, false,
-     "Standard deviation of the shoulders of the 'interval' weights, in time units (px of arc length unless time was "
-     "normalised); larger values blend neighbouring axes over a longer stretch."},
+    {"weights", ParamType::kEnum, "\"windowed\"", 0, 0, "windowed|marginal|interval", false,
+     "Blend weights k_i(t) of the components (w'_i = alpha_i k_i / sum): 'marginal' is Eq. 26 as printed, the time "
+     "marginal N(t; time_mean_i, time_var_i); 'interval' is 1 inside the component's own time interval with Gaussian "
+     "shoulders of standard deviation 'blend' outside it; 'windowed' (default) is their product: the time marginal "
+     "picks the best-centred of overlapping components, the window stops a long component from pulling on its "
+     "neighbours' stretches (method.md §10, docs/time-and-deviation.md)."},
+    {"blend", ParamType::kNumber, "4", 1e-6, 1e6, nullptr, false,
+     "Standard deviation of the shoulders of the 'windowed' and 'interval' weights outside a component's time "
+     "interval, in time units (px of arc length unless time was normalised); larger values blend neighbouring axes "
+     "over a longer stretch."},
     {"extrapolation", ParamType::kEnum, "\"tangent\"", 0, 0, "tangent|clamp|axis", false,
      "Where a component's axis point is for t outside its own time interval: 'tangent' clips the axis to the interval "
      "and continues straight along the end tangent at the same speed (no curling parabola, no standing still); "
@@ -71,7 +74,8 @@ struct Axis {
 class Fgmr final : public inklearn::Regressor {
  public:
   explicit Fgmr(const inklearn::Params& p)
-      : interval_(p.string("weights") == "interval"),
+      : window_(p.string("weights") != "marginal"),
+        marginal_(p.string("weights") != "interval"),
         blend_(p.number("blend")),
         extrapolation_(p.string("extrapolation") == "tangent" ? Extrapolation::kTangent
                        : p.string("extrapolation") == "clamp" ? Extrapolation::kClamp
@@ -128,12 +132,16 @@ class Fgmr final : public inklearn::Regressor {
 
   /// log(alpha_i k_i(t)) up to a constant shared by all components.
   double log_weight(const Axis& a, double t) const {
-    if (interval_) {
+    double lw = a.log_alpha;
+    if (window_) {
       const double d = std::max({0.0, a.start - t, t - a.end}) / blend_;
-      return a.log_alpha - 0.5 * d * d;
+      lw -= 0.5 * d * d;
     }
-    const double d = t - a.time_mean;
-    return a.log_alpha - 0.5 * d * d / a.time_var - 0.5 * std::log(a.time_var);
+    if (marginal_) {
+      const double d = t - a.time_mean;
+      lw -= 0.5 * d * d / a.time_var + 0.5 * std::log(a.time_var);
+    }
+    return lw;
   }
 
   /// Checks the query's conventions and reads the ordered components with weight > 0.
@@ -202,7 +210,8 @@ class Fgmr final : public inklearn::Regressor {
 
   enum class Extrapolation { kTangent, kClamp, kAxis };
 
-  bool interval_;
+  bool window_;    ///< multiply by the interval window (weights 'windowed', 'interval')
+  bool marginal_;  ///< multiply by the time marginal (weights 'windowed', 'marginal')
   double blend_;
   Extrapolation extrapolation_;
   bool axis_covariance_;

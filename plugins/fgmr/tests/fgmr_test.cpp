@@ -196,7 +196,7 @@ TEST_CASE("two overlapping components with offset axes give a smooth, continuous
   const Mixture m(2, {linear(0.5, {50.0, 50.0}, 0.0, 300.0, 4.0), linear(0.5, {100.0, 51.5}, 0.0, 300.0, 4.0)});
   const ComponentTimeline tl = timeline({{{0.0, 60.0, -30.0, 1.0}}, {{50.0, 60.0, -30.0, 1.0}}});
   const Eigen::MatrixXd t = times(0.0, 110.0, 0.5);
-  for (const char* weights : {"interval", "marginal"}) {
+  for (const char* weights : {"windowed", "interval", "marginal"}) {
     const RegressionResult r = predict(*make_fgmr({{"weights", weights}}), m, tl, t);
     const auto [step, bend] = roughness(r.mean);
     INFO(weights << ": largest step " << step << ", largest second difference " << bend);
@@ -207,7 +207,7 @@ TEST_CASE("two overlapping components with offset axes give a smooth, continuous
     for (Eigen::Index i = 1; i < t.rows(); ++i) CHECK(r.mean(i, 0) > r.mean(i - 1, 0));  // never goes back
   }
   // Interval weights follow each axis exactly outside the overlap.
-  const RegressionResult r = predict(*make_fgmr(), m, tl, t);
+  const RegressionResult r = predict(*make_fgmr({{"weights", "interval"}, {"blend", 2.0}}), m, tl, t);
   CHECK((r.mean.row(40) - Eigen::RowVector2d(40.0, 50.0)).norm() < 1e-9);   // t = 20
   CHECK((r.mean.row(180) - Eigen::RowVector2d(110.0, 51.5)).norm() < 1e-9);  // t = 90
 }
@@ -377,7 +377,8 @@ TEST_CASE("report: fgmr options and DA L2 source on drawn strokes", "[.report]")
       {"arc, axes +-2", arc_stroke(5, 2.0)}, {"turn", turn_stroke()}};
   const std::vector<nlohmann::json> variants = {
       nlohmann::json::object(),
-      {{"blend", 4.0}},
+      {{"blend", 2.0}},
+      {{"weights", "interval"}, {"blend", 2.0}},
       {{"weights", "marginal"}},
       {{"weights", "marginal"}, {"extrapolation", "clamp"}},
       {{"weights", "marginal"}, {"extrapolation", "axis"}},
