@@ -22,6 +22,8 @@ const ParamSpec kCeresParams[] = {
      "Levenberg-Marquardt iterations per component"},
     {"refine_min_weight", ParamType::kNumber, "1e-3", 0, 1, nullptr, false,
      "samples with a posterior below this take no part in a component's refinement"},
+    {"refine_max_kappa", ParamType::kNumber, "1.0", 0, 100, nullptr, false,
+     "bound on the refined |c| 2 sqrt(sigma1) (sagitta / half-length of the arc over +-1 sigma)"},
 };
 
 const auto kParams = curved::join_params(curved::kEmParams, curved::kFuzzyParams, kCeresParams);
@@ -48,6 +50,7 @@ class FgmmCeres final : public MixtureModel {
     refine_.loss = p.string("loss") == "cauchy" ? fgmm_ceres::Loss::kCauchy : fgmm_ceres::Loss::kHuber;
     refine_.loss_scale = p.number("loss_scale");
     refine_.max_iterations = static_cast<int>(p.integer("ceres_max_iterations"));
+    refine_.max_kappa = p.number("refine_max_kappa");
     min_weight_ = p.number("refine_min_weight");
   }
 

@@ -14,12 +14,14 @@ struct RefineOptions {
   Loss loss = Loss::kHuber;
   double loss_scale = 1.0;  ///< px: residuals beyond it are down-weighted
   int max_iterations = 50;  ///< Levenberg-Marquardt iterations
+  double max_kappa = 1.0;   ///< bound on |c| 2 sqrt(sigma1): the arc's sagitta / half-length over +-1 sigma
 };
 
 /// Returns `k` with a refined axis (c, Q, T, b; variances and weight untouched, derived fields
-/// recomputed). Samples with weight w[n] > 0 take part, each with its weight. The gauge freedom
-/// of (T, b) along the normal is removed by optimising the vertex V = T + Q^T [0, b]; afterwards
-/// T is put back on the symmetry axis at the weighted mean's height.
+/// recomputed). Samples with weight w[n] > 0 take part, each with its weight. Optimised: c
+/// (bounded by max_kappa), the rotation angle, and the vertex V = T + Q^T [0, b] moved along the
+/// initial normal only (the (T, b) gauge freedom is removed and the arc origin kept); afterwards T
+/// is put back on the symmetry axis at the weighted mean's height.
 Component refine_axis(const Component& k, const Eigen::Ref<const Eigen::MatrixXd>& X,
                       const Eigen::Ref<const Eigen::VectorXd>& w, const RefineOptions& options);
 

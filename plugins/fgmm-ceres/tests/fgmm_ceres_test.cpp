@@ -52,19 +52,23 @@ Eigen::MatrixXd arcs_with_outliers() {
 
 TEST_CASE("fgmm-ceres is never worse than fgmm in log-likelihood or mean orthogonal residual") {
   const Eigen::MatrixXd X = arcs_with_outliers();
+  int refined_total = 0;
   for (const json& params : {json{{"components", 2}}, json{{"components", 4}},
-                             json{{"components", 4}, {"loss", "cauchy"}, {"loss_scale", 0.5}}}) {
+                             json{{"components", 4}, {"loss", "cauchy"}, {"loss_scale", 0.5}},
+                             json{{"components", 3}, {"refine_max_kappa", 5.0}}}) {
     INFO(params.dump());
     json common = params;
     common.erase("loss");
     common.erase("loss_scale");
+    common.erase("refine_max_kappa");
     const FitResult base = fit("fgmm", common, X);
     const FitResult refined = fit("fgmm-ceres", params, X);
     const double l0 = base.mixture.log_likelihood(X), l1 = refined.mixture.log_likelihood(X);
     CHECK(l1 >= l0);
     CHECK(refined.axes.l2.mean() <= base.axes.l2.mean());
     CHECK(refined.details["fgmm_log_likelihood"].get<double>() == Approx(l0).epsilon(1e-12));
-    CHECK(refined.details["refined_components"].get<int>() >= 0);
+    refined_total += refined.details["refined_components"].get<int>();
     CHECK(refined.axes.l1.size() == X.rows());
   }
+  CHECK(refined_total > 0);  // the refinement does act, not only the guard
 }
