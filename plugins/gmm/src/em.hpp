@@ -119,12 +119,11 @@ class Em {
         first_(d_, k_),
         second_(static_cast<std::size_t>(components), Eigen::MatrixXd(d_, d_)) {}
 
-  /// Runs EM from `start` (K components) with the given options.
+  /// Runs EM from `theta` (the K starting components) with the given options.
   /// \throws DataError when a degenerate component cannot be re-seeded (samples spanning fewer
   /// than D dimensions with reg_covar = 0).
-  EmOutcome run(std::vector<Gaussian> start, const EmOptions& options, const RunContext& ctx) {
+  EmOutcome run(std::vector<Gaussian> theta, const EmOptions& options, const RunContext& ctx) {
     EmOutcome out;
-    std::vector<Gaussian>& theta = start;
     bool reseeded = prepare(theta, out.reseeded);
     double previous = 0.0;
     for (int t = 0;; ++t) {

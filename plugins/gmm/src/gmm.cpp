@@ -195,11 +195,10 @@ class Gmm final : public MixtureModel {
     const std::uint64_t seed = s_.seed != 0 ? s_.seed : ctx.seed;
     std::vector<Candidate> candidates;
     if (s_.auto_components) {
-      const int n = static_cast<int>(std::min<Eigen::Index>(x.rows(), 1000));  // 1000 = the largest K
-      if (s_.components_min > n)
+      if (s_.components_min > x.rows())
         throw DataError("gmm: components_min is " + std::to_string(s_.components_min) + " but there are only " +
                         std::to_string(x.rows()) + " samples (a mixture needs at least one per component)");
-      const int k_max = std::min(s_.components_max, n);
+      const int k_max = static_cast<int>(std::min<Eigen::Index>(s_.components_max, x.rows()));
       for (int k = s_.components_min; k <= k_max; ++k) {
         ctx.report("model-selection", static_cast<double>(k - s_.components_min) / (k_max - s_.components_min + 1),
                    "K = " + std::to_string(k));
