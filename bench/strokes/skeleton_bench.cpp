@@ -2,12 +2,13 @@
 /// The skeleton stroke extractor against the true medians of the hanzi data (see
 /// stroke_metrics.hpp for the matching and the metrics).
 ///
-///   skeleton_bench [--data DIR] [--images DIR] [--params JSON] [--match PX] [--summary FILE.md]
-///                  [--overlay DIR]
+///   skeleton_bench [--data DIR] [--images DIR] [--every N] [--params JSON] [--match PX]
+///                  [--summary FILE.md] [--overlay DIR]
 ///
 /// DIR (default shared/data/hanzi) holds the documents (<hex>.json or <char>.json), --images
 /// (default: DIR) the <hex>.png images, e.g. renders of render_check --out; only the image is given
-/// to the extractor. One JSON line per character, then a summary line; --summary also writes the
+/// to the extractor; --every N takes every N-th character (by code point) for a sample of a large
+/// set. One JSON line per character, then a summary line; --summary also writes the
 /// figures as a Markdown table; --overlay draws each character's extracted medians (numbered in
 /// writing order, a dot at the start) over its image, 3x enlarged, as <hex>.png for inspection.
 #include <chrono>
@@ -57,8 +58,10 @@ int main(int argc, char** argv) {
   CLI::App app{"Measure the skeleton stroke extractor against the true medians"};
   std::string data = std::string(INKLEARN_SHARED_DIR) + "/data/hanzi", images, params = "{}", summary, overlay;
   double match = 10.0;
+  int every = 1;
   app.add_option("--data", data, "folder of <hex>.png + <hex>.json");
   app.add_option("--images", images, "folder of <hex>.png (default: --data)");
+  app.add_option("--every", every, "take every N-th character")->check(CLI::Range(1, 1000000));
   app.add_option("--params", params, "skeleton parameters as a JSON object");
   app.add_option("--match", match, "Chamfer distance (px) below which a pair of strokes is a match");
   app.add_option("--summary", summary, "write a Markdown summary to this file");
@@ -78,7 +81,9 @@ int main(int argc, char** argv) {
   int chars = 0, count_ok = 0, errors = 0;
   long true_strokes = 0, pred_strokes = 0, matches = 0, dir_right = 0, order_pairs = 0, order_agree = 0;
   double chamfer_sum = 0, glyph_chamfer_sum = 0, seconds = 0;
-  for (const auto& file : inklearn::bench::list_characters(data)) {
+  const auto files = inklearn::bench::list_characters(data);
+  for (std::size_t k = 0; k < files.size(); k += static_cast<std::size_t>(every)) {
+    const auto& file = files[k];
     const fs::path png = fs::path(images) / (file.hex + ".png");
     if (!fs::exists(png)) continue;
     nlohmann::json line{{"task", "skeleton"}, {"char", file.hex}};

@@ -20,8 +20,10 @@ struct Corner {
   double turn;  // degrees
 };
 
-// Disallowed corners of `c` (open chain), as local maxima of the turn, sorted by position.
-std::vector<Corner> find_corners(const std::vector<cv::Point>& c, const CornerOptions& o, bool closed) {
+// Disallowed corners of `c` (`closed`: its first pixel repeats as its last), as local maxima of the
+// turn, sorted by position; none within min_piece of an index in `joins`.
+std::vector<Corner> find_corners(const std::vector<cv::Point>& c, const std::vector<std::size_t>& joins,
+                                 const CornerOptions& o, bool closed) {
   const int n = static_cast<int>(c.size()) - (closed ? 1 : 0);
   const int k = std::max(2, static_cast<int>(std::lround(o.arm)));
   if (n < 2 * k + 1 && !closed) return {};
@@ -49,6 +51,11 @@ std::vector<Corner> find_corners(const std::vector<cv::Point>& c, const CornerOp
     if (!peak) continue;
     const cv::Point2d a = in[static_cast<std::size_t>(i)], b = out[static_cast<std::size_t>(i)];
     if (turn_allowed(a, b) || turn_allowed(-b, -a)) continue;
+    const bool near_join = std::any_of(joins.begin(), joins.end(), [&](std::size_t j) {
+      const int d = std::abs(static_cast<int>(j) - i);
+      return (closed ? std::min(d, n - d) : d) < o.min_piece;
+    });
+    if (near_join) continue;
     if (!closed) {
       const double before = i, after = n - 1 - i;  // px of chain on each side
       if (std::min(before, after) < o.min_piece) continue;
@@ -75,26 +82,30 @@ bool hook_turn(const cv::Point2d& d1, const cv::Point2d& d2) {
   return (d1.y > 0.5 && d2.x < 0.2 && d2.y < 0.35) || d2.y < -0.3;
 }
 
-std::vector<std::vector<cv::Point>> split_at_corners(const std::vector<std::vector<cv::Point>>& chains,
-                                                     const CornerOptions& options) {
+std::vector<std::vector<cv::Point>> split_at_corners(const std::vector<Chain>& chains, const CornerOptions& options) {
   std::vector<std::vector<cv::Point>> out;
-  for (std::vector<cv::Point> c : chains) {
+  for (const Chain& chain : chains) {
+    std::vector<cv::Point> c = chain.pixels;
+    std::vector<std::size_t> joins = chain.joins;
     const bool closed = c.size() > 3 && c.front() == c.back();
     if (closed) {
-      const std::vector<Corner> corners = find_corners(c, options, true);
+      const std::vector<Corner> corners = find_corners(c, joins, options, true);
       if (corners.empty()) {
         out.push_back(std::move(c));
         continue;
       }
       // Open the loop at its sharpest disallowed corner.
-      const auto sharpest = std::max_element(corners.begin(), corners.end(),
-                                             [](const Corner& a, const Corner& b) { return a.turn < b.turn; });
-      std::vector<cv::Point> open(c.begin() + static_cast<std::ptrdiff_t>(sharpest->at), c.end() - 1);
-      open.insert(open.end(), c.begin(), c.begin() + static_cast<std::ptrdiff_t>(sharpest->at) + 1);
+      const std::size_t at = std::max_element(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
+                               return a.turn < b.turn;
+                             })->at;
+      const std::size_t n = c.size() - 1;
+      std::vector<cv::Point> open(c.begin() + static_cast<std::ptrdiff_t>(at), c.end() - 1);
+      open.insert(open.end(), c.begin(), c.begin() + static_cast<std::ptrdiff_t>(at) + 1);
       c = std::move(open);
+      for (std::size_t& j : joins) j = (j + n - at) % n;
     }
     std::size_t first = 0;
-    for (const Corner& k : find_corners(c, options, false)) {
+    for (const Corner& k : find_corners(c, joins, options, false)) {
       out.emplace_back(c.begin() + static_cast<std::ptrdiff_t>(first), c.begin() + static_cast<std::ptrdiff_t>(k.at) + 1);
       first = k.at;
     }

@@ -7,10 +7,12 @@
 
 #include <opencv2/core.hpp>
 
+#include "join.hpp"
+
 namespace inklearn::skeleton {
 
 struct CornerOptions {
-  double min_turn_deg = 55.0;  ///< a sharper turn than this is a corner
+  double min_turn_deg = 50.0;  ///< a sharper turn than this is a corner
   double arm = 6.0;            ///< px on each side of a point over which its turn is measured
   double min_piece = 6.0;      ///< no split leaving a piece shorter than this (px): an end curl
   double max_hook = 30.0;      ///< an upward last piece up to this long (px) is a hook (钩)
@@ -27,9 +29,10 @@ bool hook_turn(const cv::Point2d& d1, const cv::Point2d& d2);
 
 /// Splits every chain at its corners (local maxima of the turn above min_turn_deg) where
 /// turn_allowed() holds in neither direction of travel, the piece on either side is at least
-/// min_piece long, and neither end piece is a hook (it goes upward and is at most max_hook long). A closed chain (first pixel = last) is
+/// min_piece long, neither end piece is a hook (hook_turn() and at most max_hook long), and no
+/// junction the chain was joined through lies within min_piece (a join was chosen on purpose;
+/// the skeleton kinks inside junctions). A closed chain (first pixel = last) is
 /// first opened at its sharpest disallowed corner, if any.
-std::vector<std::vector<cv::Point>> split_at_corners(const std::vector<std::vector<cv::Point>>& chains,
-                                                     const CornerOptions& options);
+std::vector<std::vector<cv::Point>> split_at_corners(const std::vector<Chain>& chains, const CornerOptions& options);
 
 }  // namespace inklearn::skeleton

@@ -38,7 +38,7 @@ cv::Point2d leaving_direction(const std::vector<cv::Point>& pixels, double skip,
   return len > 0 ? d * (1.0 / len) : cv::Point2d(0, 0);
 }
 
-std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const JoinOptions& options) {
+std::vector<Chain> join_branches(const Graph& graph, const JoinOptions& options) {
   // Merge junctions joined by short branches (union-find over nodes).
   std::vector<int> root(graph.nodes.size());
   std::iota(root.begin(), root.end(), 0);
@@ -67,6 +67,7 @@ std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const Join
   std::map<End, End> partner;
   const double cos_max = std::cos(options.max_turn_deg * M_PI / 180.0);
   const double cos_short = std::cos(options.short_turn_deg * M_PI / 180.0);
+  const double cos_cross = std::cos(options.cross_turn_deg * M_PI / 180.0);
   for (const auto& [node, ends] : at_node) {
     if (!graph.nodes[static_cast<std::size_t>(node)].junction) continue;
     std::vector<cv::Point2d> dir;
@@ -99,23 +100,33 @@ std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const Join
       }
     std::sort(pairs.begin(), pairs.end());
     std::vector<char> used(ends.size(), 0);
-    for (const auto& [score, a, b] : pairs) {
-      if (used[a] || used[b]) continue;
+    auto join = [&](std::size_t a, std::size_t b) {
       used[a] = used[b] = 1;
       partner[ends[a]] = ends[b];
       partner[ends[b]] = ends[a];
-    }
+    };
+    for (const auto& [score, a, b] : pairs)
+      if (!used[a] && !used[b]) join(a, b);
+    // A crossing (four or more ends) whose other two ends are left: the second stroke through it.
+    std::vector<std::size_t> left;
+    for (std::size_t a = 0; a < ends.size(); ++a)
+      if (!used[a]) left.push_back(a);
+    if (ends.size() >= 4 && left.size() == 2 && ends[left[0]].branch != ends[left[1]].branch &&
+        -dir[left[0]].dot(dir[left[1]]) >= cos_cross)
+      join(left[0], left[1]);
   }
 
-  std::vector<std::vector<cv::Point>> strokes;
+  std::vector<Chain> strokes;
   // Walks from `start` (entering its branch at that end) through partnered junctions.
   auto walk = [&](End start) {
-    std::vector<cv::Point> chain;
+    Chain chain;
     End e = start;
     while (!done[static_cast<std::size_t>(e.branch)]) {
       done[static_cast<std::size_t>(e.branch)] = 1;
       const std::vector<cv::Point> p = oriented(graph.branches[static_cast<std::size_t>(e.branch)], e.end);
-      chain.insert(chain.end(), chain.empty() || chain.back() != p.front() ? p.begin() : p.begin() + 1, p.end());
+      auto& px = chain.pixels;
+      if (!px.empty()) chain.joins.push_back(px.size() - 1);
+      px.insert(px.end(), px.empty() || px.back() != p.front() ? p.begin() : p.begin() + 1, p.end());
       const End out{e.branch, 1 - e.end};
       const auto it = partner.find(out);
       if (it == partner.end()) break;
@@ -132,7 +143,7 @@ std::vector<std::vector<cv::Point>> join_branches(const Graph& graph, const Join
     if (!done[i]) walk({static_cast<int>(i), 0});
   const std::vector<int> deg = graph.degree();
   for (std::size_t n = 0; n < graph.nodes.size(); ++n)
-    if (deg[n] == 0) strokes.push_back({graph.nodes[n].pixels.front()});
+    if (deg[n] == 0) strokes.push_back({{graph.nodes[n].pixels.front()}, {}});
   return strokes;
 }
 

@@ -43,6 +43,9 @@ constexpr ParamSpec kParams[] = {
     {"join_angle", ParamType::kNumber, "35", 0, 180, nullptr, false,
      "Two branches meeting at a junction are one stroke when the path through the junction turns "
      "by at most this many degrees (the straightest pair is joined first)."},
+    {"cross_join_angle", ParamType::kNumber, "60", 0, 180, nullptr, false,
+     "At a junction of four or more branch ends, the two left after the other joins are one stroke "
+     "(the second stroke of a crossing) when the path between them turns by at most this many degrees."},
     {"tangent_length", ParamType::kNumber, "8", 1, 1000, nullptr, false,
      "Pixels of a branch over which its direction at a junction is measured (after tangent_skip)."},
     {"tangent_skip", ParamType::kNumber, "0.5", 0, 10, nullptr, false,
@@ -54,7 +57,7 @@ constexpr ParamSpec kParams[] = {
     {"split_corners", ParamType::kBoolean, "true", 0, 0, nullptr, false,
      "Split chains at sharp corners that no single stroke makes (any turn but right-then-down, "
      "down-then-right, down-left-then-right), e.g. around the frame of 口."},
-    {"corner_angle", ParamType::kNumber, "55", 0, 180, nullptr, false,
+    {"corner_angle", ParamType::kNumber, "50", 0, 180, nullptr, false,
      "A chain turning by more than this many degrees (measured over half a stroke width or more "
      "on each side) has a corner there."},
     {"min_stroke_length", ParamType::kInteger, "3", 1, 10000, nullptr, false,
@@ -193,8 +196,13 @@ class Skeleton final : public StrokeExtractor {
     corner.arm = std::max(corner.arm, width / 2);
     corner.min_piece = width;
     corner.max_hook = 3 * width;
-    std::vector<std::vector<cv::Point>> chains = join_branches(graph, join);
-    if (s_.split_corners) chains = split_at_corners(chains, corner);
+    const std::vector<Chain> joined = join_branches(graph, join);
+    std::vector<std::vector<cv::Point>> chains;
+    if (s_.split_corners) {
+      chains = split_at_corners(joined, corner);
+    } else {
+      for (const Chain& c : joined) chains.push_back(c.pixels);
+    }
     drop_short(chains);
 
     for (auto& c : chains)
@@ -275,6 +283,7 @@ Plugin* create(const Params& p) {
   s.prune_length = p.number("prune_length");
   s.short_branch = p.number("short_branch");
   s.join.short_turn_deg = p.number("short_join_angle");
+  s.join.cross_turn_deg = p.number("cross_join_angle");
   s.join.max_turn_deg = p.number("join_angle");
   s.join.span = p.number("tangent_length");
   s.tangent_skip = p.number("tangent_skip");

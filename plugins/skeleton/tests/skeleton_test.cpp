@@ -67,9 +67,14 @@ TEST_CASE("一 gives one horizontal stroke written left to right, holding all th
   }
 }
 
-TEST_CASE("十 gives a horizontal stroke (left to right) and a vertical one (top to bottom)") {
+TEST_CASE("十 gives a horizontal stroke (left to right), then the vertical one (top to bottom)") {
   const StrokeSet s = extract(load_png("5341.png"));
   REQUIRE(s.strokes.size() == 2);
+  // 横 before 竖 where they cross (order "crossings"); by the tops of their boxes alone the vertical
+  // would come first.
+  CHECK(std::abs(travel(s.strokes[0].median).x()) > std::abs(travel(s.strokes[0].median).y()));
+  const StrokeSet by_box = extract(load_png("5341.png"), {{"order", "bbox"}});
+  CHECK(std::abs(travel(by_box.strokes[0].median).y()) > std::abs(travel(by_box.strokes[0].median).x()));
   int horizontal = 0, vertical = 0;
   for (const auto& st : s.strokes) {
     const Eigen::RowVector2d d = travel(st.median);
