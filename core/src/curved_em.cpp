@@ -91,22 +91,34 @@ Frame principal_frame(const Eigen::Matrix2d& covariance, const Eigen::Vector2d* 
   return f;
 }
 
+namespace {
+
+// Sums of the weighted normal equations of y2 = c y1^2 + b (method.md §2.4.4).
+struct ParabolaSums {
+  double s40 = 0, s20 = 0, s00 = 0, s21 = 0, s01 = 0;
+  void add(double y1, double y2, double w) {
+    const double q = y1 * y1;
+    s40 += w * q * q;
+    s20 += w * q;
+    s00 += w;
+    s21 += w * q * y2;
+    s01 += w * y2;
+  }
+  Parabola solve() const {  // pseudo-inverse: all y1 = 0 gives c = 0
+    Eigen::Matrix2d A;
+    A << s40, s20, s20, s00;
+    const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(Eigen::Vector2d(s21, s01));
+    return {cb[0], cb[1]};
+  }
+};
+
+}  // namespace
+
 Parabola fit_parabola(const Eigen::Ref<const Eigen::VectorXd>& y1, const Eigen::Ref<const Eigen::VectorXd>& y2,
                       const Eigen::Ref<const Eigen::VectorXd>& w) {
-  double s40 = 0, s20 = 0, s00 = 0, s21 = 0, s01 = 0;
-  for (Eigen::Index n = 0; n < y1.size(); ++n) {
-    const double q = y1[n] * y1[n];
-    s40 += w[n] * q * q;
-    s20 += w[n] * q;
-    s00 += w[n];
-    s21 += w[n] * q * y2[n];
-    s01 += w[n] * y2[n];
-  }
-  Eigen::Matrix2d A;
-  A << s40, s20, s20, s00;
-  const Eigen::Vector2d rhs(s21, s01);
-  const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(rhs);
-  return {cb[0], cb[1]};
+  ParabolaSums sums;
+  for (Eigen::Index n = 0; n < y1.size(); ++n) sums.add(y1[n], y2[n], w[n]);
+  return sums.solve();
 }
 
 RootSet project_roots(double c, double b, double y1, double y2, curve::ProjectionRule rule) {
@@ -508,23 +520,16 @@ class MStep {
     k.Q = f.rotation;
     k.lambda_major = f.lambda_major;
     // Step 4: parabola least squares in the new frame.
-    double s40 = 0, s20 = 0, s21 = 0, s01 = 0;
+    ParabolaSums sums;
     for_samples(in, i, N, [&](Eigen::Index n) {
       const double w = frame_weight(in, i, n);
       if (w <= 0.0) return;
       const double d0 = X(n, 0) - k.T[0], d1 = X(n, 1) - k.T[1];
-      const double y1 = k.Q(0, 0) * d0 + k.Q(0, 1) * d1, y2 = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
-      const double q = y1 * y1;
-      s40 += w * q * q;
-      s20 += w * q;
-      s21 += w * q * y2;
-      s01 += w * y2;
+      sums.add(k.Q(0, 0) * d0 + k.Q(0, 1) * d1, k.Q(1, 0) * d0 + k.Q(1, 1) * d1, w);
     });
-    Eigen::Matrix2d A;
-    A << s40, s20, s20, w0;
-    const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(Eigen::Vector2d(s21, s01));
+    const Parabola cb = sums.solve();
     // §2.5: degenerate rule with hysteresis.
-    const bool test_curved = o_.curved && curvature_test(cb[0], f.lambda_major);
+    const bool test_curved = o_.curved && curvature_test(cb.c, f.lambda_major);
     const bool is_curved = k.type == AxisType::kCurved;
     if (in.first) {
       k.type = test_curved ? AxisType::kCurved : AxisType::kLinear;
@@ -548,8 +553,8 @@ class MStep {
     // Steps 5-6: second moments on the updated axis, root weights from the previous variances.
     const double prev1 = in.first || !(k.s1 > 0.0) ? std::max(f.lambda_major, floor) : k.s1;
     const double prev2 = in.first || !(k.s2 > 0.0) ? std::max(f.lambda_minor, floor) : k.s2;
-    k.c = cb[0];
-    k.b = cb[1];
+    k.c = cb.c;
+    k.b = cb.b;
     k.version = fresh_version();
     double a1 = 0, a2 = 0, wt = 0;
     for_samples(in, i, N, [&](Eigen::Index n) {
