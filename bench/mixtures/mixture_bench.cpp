@@ -3,12 +3,14 @@
 //   mixture_bench scaling [--reps R]   S curve: N = 1e3..1e5 at K = 7, and K = 2..20 at N = 1e4
 //   mixture_bench fuzzy                fgmm formulations vs acagmm on the 60 characters
 //   mixture_bench auto                 components "auto" (BIC) on 水 for gmm, acagmm, fgmm
-// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR.
+// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR; for fuzzy also
+// --variants a,b (names below) and --cpu-runs R (CPU time = least of R runs, default 2).
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,8 @@ struct Bench {
   inklearn::PluginRegistry registry;
   fs::path hanzi;
   int reps = 5;
+  int cpu_runs = 2;                 // fuzzy study: CPU time = least of this many runs
+  std::vector<std::string> only;    // fuzzy study: variant names to run (empty: all)
 
   std::vector<std::string> mixture_plugins() const {
     std::vector<std::string> ids;
@@ -86,9 +90,15 @@ struct Bench {
         reps, 1);
     cpu.erase(cpu.begin());  // the warm-up run
     const double cpu_med = median(cpu);
+    // Initialisation + one iteration + final evaluation: a fit with max_iter = 1 (least of 2).
+    json one = params;
+    one["max_iter"] = 1;
+    double init_cpu = 0.0;
+    fit_min_cpu(id, one, X, 2, init_cpu);
     json f = {{"task", task}, {"impl", id}, {"data", data}, {"n", X.rows()}, {"k", params.at("components")},
               {"iterations", last.iterations}, {"log_likelihood", last.mixture.log_likelihood(X)},
-              {"cpu_median_s", cpu_med}, {"cpu_per_iter_s", cpu_med / std::max(1, last.iterations)}};
+              {"cpu_median_s", cpu_med}, {"cpu_init_s", init_cpu},
+              {"cpu_per_iter_s", (cpu_med - init_cpu) / std::max(1, last.iterations - 1)}};
     if (last.details.contains("curved_components")) f["curved_components"] = last.details["curved_components"];
     inklearn::bench::emit(f, t);
   }
@@ -143,13 +153,14 @@ struct Bench {
       base.push_back(std::move(b));
     }
     for (const auto& [name, extra] : variants) {
+      if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
       std::vector<double> it_all, cpu_all, it_eq, cpu_eq;
       for (std::size_t i = 0; i < files.size(); ++i) {
         json params = extra;
         params["components"] = 7;
         double cpu = 0.0, base_cpu = 0.0;
-        fit_min_cpu("acagmm", {{"components", 7}}, base[i].X, 2, base_cpu);  // timed next to fgmm
-        const FitResult r = fit_min_cpu("fgmm", params, base[i].X, 2, cpu);
+        fit_min_cpu("acagmm", {{"components", 7}}, base[i].X, cpu_runs, base_cpu);  // timed next to fgmm
+        const FitResult r = fit_min_cpu("fgmm", params, base[i].X, cpu_runs, cpu);
         const double logl = r.mixture.log_likelihood(base[i].X);
         const bool equal = std::abs(logl - base[i].logl) <= 1e-4 * std::abs(base[i].logl);
         const double ri = static_cast<double>(r.iterations) / base[i].iterations, rc = cpu / base_cpu;
@@ -193,7 +204,8 @@ struct Bench {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
-    std::cerr << "usage: mixture_bench fit|scaling|fuzzy|auto [--reps R] [--plugins DIR] [--hanzi DIR]\n";
+    std::cerr << "usage: mixture_bench fit|scaling|fuzzy|auto [--reps R] [--plugins DIR] [--hanzi DIR]"
+                 " [--variants a,b] [--cpu-runs R]\n";
     return 2;
   }
   Bench b;
@@ -203,6 +215,11 @@ int main(int argc, char** argv) {
     if (args[i] == "--reps") b.reps = std::stoi(args[i + 1]);
     else if (args[i] == "--plugins") plugins = args[i + 1];
     else if (args[i] == "--hanzi") b.hanzi = args[i + 1];
+    else if (args[i] == "--cpu-runs") b.cpu_runs = std::stoi(args[i + 1]);
+    else if (args[i] == "--variants") {
+      std::stringstream list(args[i + 1]);
+      for (std::string v; std::getline(list, v, ',');) b.only.push_back(v);
+    }
   }
   b.registry.add_directory(plugins);
   const std::string task = args[0];
