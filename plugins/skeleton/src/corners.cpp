@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace inklearn::skeleton {
 namespace {
 
-double angle_deg(const cv::Point2d& d) { return std::atan2(d.y, d.x) * 180.0 / M_PI; }
+double angle_deg(const cv::Point2d& d) { return std::atan2(d.y, d.x) * 180.0 / std::numbers::pi; }
 
 bool within(double a, double lo, double hi) { return a >= lo && a <= hi; }
 
@@ -34,7 +35,7 @@ std::vector<Corner> find_corners(const std::vector<cv::Point>& c, const std::vec
     in[static_cast<std::size_t>(i)] = unit(at(i) - at(i - k));
     out[static_cast<std::size_t>(i)] = unit(at(i + k) - at(i));
     const double cosine = std::clamp(in[static_cast<std::size_t>(i)].dot(out[static_cast<std::size_t>(i)]), -1.0, 1.0);
-    turn[static_cast<std::size_t>(i)] = std::acos(cosine) * 180.0 / M_PI;
+    turn[static_cast<std::size_t>(i)] = std::acos(cosine) * 180.0 / std::numbers::pi;
   }
   std::vector<Corner> corners;
   for (int i = 0; i < n; ++i) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <numeric>
 #include <tuple>
@@ -65,9 +66,9 @@ std::vector<Chain> join_branches(const Graph& graph, const JoinOptions& options)
   }
   // Pair ends at junctions, straightest pair first.
   std::map<End, End> partner;
-  const double cos_max = std::cos(options.max_turn_deg * M_PI / 180.0);
-  const double cos_short = std::cos(options.short_turn_deg * M_PI / 180.0);
-  const double cos_cross = std::cos(options.cross_turn_deg * M_PI / 180.0);
+  const double cos_max = std::cos(options.max_turn_deg * std::numbers::pi / 180.0);
+  const double cos_short = std::cos(options.short_turn_deg * std::numbers::pi / 180.0);
+  const double cos_cross = std::cos(options.cross_turn_deg * std::numbers::pi / 180.0);
   for (const auto& [node, ends] : at_node) {
     if (!graph.nodes[static_cast<std::size_t>(node)].junction) continue;
     std::vector<cv::Point2d> dir;
