@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs the mixture benchmarks and writes their JSON lines to bench/mixtures/results/.
-# Usage: bench/mixtures/run.sh [BUILD_DIR]   (default: build). Single-threaded; takes ~10 min.
+# Usage: bench/mixtures/run.sh [BUILD_DIR]   (default: build). Single-threaded; the fuzzy study
+# (12 variants x 61 characters) dominates: ~20 min on an idle core.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-$here/../../build}"
