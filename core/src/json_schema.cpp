@@ -34,6 +34,30 @@ std::string to_pointer(const std::vector<std::string>& context) {
   return out;
 }
 
+// valijson also reports every enclosing schema that failed because of a nested violation
+// ("Failed to validate against schema associated with property name 'x'"); those add no
+// information, so only the violations themselves are listed.
+bool is_enclosing_failure(const std::string& message) {
+  for (const char* prefix : {"Failed to validate against schema associated with property name",
+                             "Failed to validate against schema associated with item",
+                             "Failed to validate against a conditional schema", "Failed to validate against child schema",
+                             "Failed to validate item #"})
+    if (message.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+// "Object contains a property that could not be validated ...: 'sede'." -> pointer /sede.
+SchemaViolation readable(SchemaViolation v) {
+  const std::string marker = "could not be validated using 'properties' or 'additionalProperties' constraints: '";
+  const auto at = v.message.find(marker);
+  if (at != std::string::npos) {
+    const std::string key = v.message.substr(at + marker.size(), v.message.rfind('\'') - at - marker.size());
+    v.pointer += "/" + key;
+    v.message = "unknown key '" + key + "' (not allowed here: check the spelling)";
+  }
+  return v;
+}
+
 }  // namespace
 
 std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schema_json,
@@ -52,10 +76,14 @@ std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schem
   std::vector<SchemaViolation> out;
   if (!validator.validate(schema, doc_adapter, &results)) {
     valijson::ValidationResults::Error error;
-    while (results.popError(error)) out.push_back({to_pointer(error.context), error.description});
+    std::vector<SchemaViolation> enclosing;
+    while (results.popError(error)) {
+      SchemaViolation v{to_pointer(error.context), error.description};
+      (is_enclosing_failure(v.message) ? enclosing : out).push_back(readable(std::move(v)));
+    }
+    if (out.empty()) out = std::move(enclosing);  // never report "valid" for an invalid document
   }
-  // valijson reports the chain of enclosing failures too ("Failed to validate against schema
-  // associated with property name 'x'"): keep the most specific (deepest pointer) messages first.
+  // Most specific (deepest pointer) first.
   std::stable_sort(out.begin(), out.end(), [](const SchemaViolation& a, const SchemaViolation& b) {
     return a.pointer.size() > b.pointer.size();
   });

@@ -106,7 +106,7 @@ void print_schema(const std::string& name, const PathList& plugin_dirs, std::ost
 void validate_file(const std::filesystem::path& file, const std::string& schema_name, const PathList& plugin_dirs,
                    std::ostream& out) {
   if (schema_name != "config") {
-    require_valid_document(schema(schema_name), read_json_file(file.string()), file.string() + ": " + schema_name + " document");
+    require_valid(schema(schema_name), read_json_file(file.string()), file.string() + ": " + schema_name + " document");
     out << file.string() << ": valid " << schema_name << " document\n";
     return;
   }

@@ -49,43 +49,7 @@ nlohmann::json fill(const nlohmann::json& root, const nlohmann::json& node, cons
   return out;
 }
 
-// valijson also reports every enclosing schema that failed because of a nested violation
-// ("Failed to validate against schema associated with property name 'x'"); those add no
-// information, so only the violations themselves are listed.
-bool is_enclosing_failure(const std::string& message) {
-  for (const char* prefix : {"Failed to validate against schema associated with property name",
-                             "Failed to validate against schema associated with item",
-                             "Failed to validate against a conditional schema", "Failed to validate against child schema",
-                             "Failed to validate item #"})
-    if (message.rfind(prefix, 0) == 0) return true;
-  return false;
-}
-
-// "Object contains a property that could not be validated ...: 'sede'." -> pointer /sede.
-SchemaViolation readable(SchemaViolation v) {
-  const std::string marker = "could not be validated using 'properties' or 'additionalProperties' constraints: '";
-  const auto at = v.message.find(marker);
-  if (at != std::string::npos) {
-    const std::string key = v.message.substr(at + marker.size(), v.message.rfind('\'') - at - marker.size());
-    v.pointer += "/" + key;
-    v.message = "unknown key '" + key + "' (additionalProperties is false here: check the spelling in docs/configs.md)";
-  }
-  return v;
-}
-
 }  // namespace
-
-void require_valid_document(const nlohmann::json& schema, const nlohmann::json& document, const std::string& what) {
-  const auto violations = validate_against_schema(schema, document);
-  if (violations.empty()) return;
-  std::string text = what + " is invalid:";
-  for (const auto& raw : violations) {
-    if (is_enclosing_failure(raw.message)) continue;
-    const SchemaViolation v = readable(raw);
-    text += "\n  " + (v.pointer.empty() ? std::string("/") : v.pointer) + ": " + v.message;
-  }
-  throw ConfigError(text);
-}
 
 nlohmann::json with_schema_defaults(const nlohmann::json& schema, const nlohmann::json& document) {
   return fill(schema, schema, document);
@@ -97,7 +61,7 @@ LoadedConfig load_config(const std::filesystem::path& file) {
   c.dir = c.file.parent_path();
   c.document = read_json_file(c.file.string());
   const nlohmann::json& schema = host::schema("config");
-  require_valid_document(schema, c.document, c.file.string() + ": config");
+  require_valid(schema, c.document, c.file.string() + ": config");
   c.resolved = with_schema_defaults(schema, c.document);
   if (!c.resolved.contains("name")) {  // the file stem, made to fit the name pattern
     std::string name = c.file.stem().string();

@@ -16,7 +16,9 @@ struct SchemaViolation {
   std::string message;  ///< e.g. "Value 0 is less than the minimum of 1"
 };
 
-/// Validates `document` against `schema` (draft 7). Empty result = valid.
+/// Validates `document` against `schema` (draft 7). Empty result = valid. Only the violations
+/// themselves are listed (not the chain of enclosing schemas that failed because of them), an
+/// unknown key (additionalProperties: false) at its own pointer, the deepest pointers first.
 INKLEARN_CORE_EXPORT std::vector<SchemaViolation> validate_against_schema(
     const nlohmann::json& schema, const nlohmann::json& document);
 

@@ -23,10 +23,6 @@ struct LoadedConfig {
 /// fills the defaults. Plugin slots are not checked here (see resolve_slots in pipeline.hpp).
 LoadedConfig load_config(const std::filesystem::path& file);
 
-/// Validates `document` against `schema`; throws ConfigError "<what> is invalid:" with one line
-/// "<pointer>: <rule>" per violation (an unknown key is reported at its own pointer; the generic
-/// "enclosing schema failed" lines valijson adds are left out).
-void require_valid_document(const nlohmann::json& schema, const nlohmann::json& document, const std::string& what);
 
 /// `document` completed with the `default` of every absent property, recursively, following
 /// `$ref` ("#/definitions/..."), `allOf` and the `then` branch of an `if` the document meets.
