@@ -204,3 +204,52 @@ TEST_CASE("parameter tables resolve with defaults and map to Options") {
   const inklearn::Params bad = inklearn::Params::resolve(t, {{"components_min", 5}, {"components_max", 2}});
   CHECK_THROWS_AS(curved::options_from_params(bad, true, 1), inklearn::ConfigError);
 }
+
+TEST_CASE("every engine option gives a valid mixture on two curved strokes") {
+  Eigen::MatrixXd X(1200, 2);
+  X << curved_samples(600, 0.02, 0.0, rotation(0.2), Eigen::Vector2d(0, 0), 300.0, 1.5, 13),
+      curved_samples(600, -0.015, 0.0, rotation(1.3), Eigen::Vector2d(30, 20), 400.0, 2.0, 14);
+  std::vector<std::pair<const char*, curved::Options>> cases;
+  auto add = [&](const char* name, auto&& set) {
+    curved::Options o;
+    o.components = 4;
+    o.max_iter = 60;
+    set(o);
+    cases.emplace_back(name, o);
+  };
+  add("chunks", [](curved::Options& o) { o.init = curved::Init::kChunks; });
+  add("fcm", [](curved::Options& o) { o.init = curved::Init::kFcm; });
+  add("all_roots", [](curved::Options& o) { o.projection = inklearn::curve::ProjectionRule::kAllRoots; });
+  add("nearest", [](curved::Options& o) { o.projection = inklearn::curve::ProjectionRule::kNearest; });
+  add("hard", [](curved::Options& o) { o.lsfm_assignment = curved::LsfmAssignment::kHard; });
+  add("per_coordinate", [](curved::Options& o) { o.root_weights = curved::RootWeights::kPerCoordinate; });
+  add("absolute", [](curved::Options& o) { o.curvature_test = curved::CurvatureTest::kAbsolute; });
+  add("drop", [](curved::Options& o) { o.empty_policy = curved::EmptyPolicy::kDrop; o.components = 12; });
+  add("linear only", [](curved::Options& o) { o.curved = false; });
+  add("fuzzy neg_log", [](curved::Options& o) {
+    o.fuzzy.enabled = true;
+    o.fuzzy.dissimilarity = curved::Dissimilarity::kNegLog;
+  });
+  add("fuzzy distance fixed", [](curved::Options& o) {
+    o.fuzzy.enabled = true;
+    o.fuzzy.dissimilarity = curved::Dissimilarity::kDistance;
+    o.fuzzy.schedule = curved::FuzzySchedule::kFixed;
+    o.fuzzy.exponent = curved::FuzzyExponent::kDoubleInverse;
+    o.fuzzy.mixing = curved::FuzzyMixing::kPlain;
+  });
+  add("fuzzy only", [](curved::Options& o) {
+    o.fuzzy.enabled = true;
+    o.fuzzy.schedule = curved::FuzzySchedule::kOnly;
+  });
+  for (const auto& [name, o] : cases) {
+    INFO(name);
+    const curved::Result r = curved::fit(X, o);
+    CHECK_NOTHROW(r.mixture.validate());
+    CHECK(std::isfinite(r.log_likelihood));
+    CHECK(r.iterations <= o.max_iter);
+    CHECK(r.axes.l2.size() == X.rows());
+    if (!o.curved) CHECK(r.curved_components() == 0);
+    if (o.fuzzy.enabled) CHECK(r.fuzzy_iterations >= 1);
+    if (o.empty_policy == curved::EmptyPolicy::kDrop) CHECK(r.mixture.size() <= o.components);
+  }
+}
