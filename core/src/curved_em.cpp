@@ -155,9 +155,14 @@ double monotone_root(double c2x2, double k, double y1, double start) {
     const double f = (c2x2 * z * z + k) * z - y1;
     if (f == 0.0) return z;
     if (f > 0.0) hi = z; else lo = z;
-    double next = z - f / (3.0 * c2x2 * z * z + k);
-    if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - z) <= 1e-15 * (1.0 + std::abs(z))) return next;
+    const double step = f / (3.0 * c2x2 * z * z + k);
+    double next = z - step;
+    if (!(next >= lo && next <= hi)) {
+      next = 0.5 * (lo + hi);
+    } else if (std::abs(step) <= 1e-8 * (1.0 + std::abs(z))) {
+      // Quadratic convergence: a Newton step this small leaves an error of order step^2 ~ 1e-16.
+      return next;
+    }
     z = next;
   }
   return z;
