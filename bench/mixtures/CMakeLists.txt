@@ -7,10 +7,12 @@ target_include_directories(mixture_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench/com
 target_compile_definitions(mixture_bench PRIVATE
   INKLEARN_PLUGIN_DIR="${INKLEARN_PLUGIN_DIR}"
   INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-add_dependencies(mixture_bench acagmm fgmm fgmm-ceres)
-function(mixture_bench_depend_on_gmm)
-  if(TARGET gmm)
-    add_dependencies(mixture_bench gmm)
-  endif()
+# Build the mixture plugins that exist in this configuration (known once every folder is read).
+function(mixture_bench_depend_on_plugins)
+  foreach(plugin gmm acagmm fgmm fgmm-ceres)
+    if(TARGET ${plugin})
+      add_dependencies(mixture_bench ${plugin})
+    endif()
+  endforeach()
 endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL mixture_bench_depend_on_gmm)
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL mixture_bench_depend_on_plugins)
