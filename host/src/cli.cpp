@@ -1,11 +1,15 @@
 // The command line of `inklearn` (CLI11): parses arguments and dispatches to commands.hpp.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
+#include <iostream>
 #include <ostream>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/commands.hpp"
+#include "inklearn/host/compare.hpp"
 #include "inklearn/host/progress.hpp"
+#include "inklearn/host/study.hpp"
 #include "inklearn/host/version.hpp"
 
 namespace inklearn::host {
@@ -22,6 +26,9 @@ struct Args {
   std::filesystem::path out;
   std::vector<std::string> params;
   FitOptions fit;
+  CompareOptions compare;
+  study::StudyOptions bench;
+  std::filesystem::path bench_data;
 };
 
 void add_plugin_path(CLI::App* cmd, Args& a) {
@@ -58,7 +65,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   schema->add_option("name", a.id, "Plugin id or document format")->required();
   add_plugin_path(schema, a);
 
-  CLI::App* validate = app.add_subcommand("validate", "Check a config (schema, plugins, parameters) without running it");
+  CLI::App* validate = app.add_subcommand("validate", "Check a config or a study (schema, plugins, parameters) without running it");
   validate->add_option("file", a.file, "Config file (or a document, with --schema)")->required();
   validate->add_option("--schema", a.schema, "Validate against this document schema instead of as a config")
       ->capture_default_str();
@@ -81,6 +88,26 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   fit->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
   add_plugin_path(fit, a);
 
+  CLI::App* compare = app.add_subcommand("compare", "Every image-quality metric (metric plugins) for a reference image "
+                                                    "(the demonstration) and a test image (the rendering)");
+  compare->add_option("reference", a.compare.reference, "Reference image (PNG, ...; converted to 8-bit gray)")->required();
+  compare->add_option("test", a.compare.test, "Test image, same size")->required();
+  compare->add_option("--metrics", a.compare.metrics, "Metric plugin ids, comma-separated (default: every metric plugin)")
+      ->delimiter(',');
+  compare->add_flag("--json", a.compare.json, "Print JSON instead of text");
+  add_plugin_path(compare, a);
+
+  CLI::App* bench = app.add_subcommand("bench", "Run a comparison study (items x variants x seeds) into a folder: "
+                                                "runs.jsonl, summary.md, summary.csv, figures (docs/studies.md)");
+  bench->add_option("study", a.bench.study_file, "Study file")->required();
+  bench->add_option("--out", a.bench.out, "Study folder")->required();
+  bench->add_option("--data", a.bench_data, "Run the study on the items of this folder instead");
+  bench->add_option("--jobs", a.bench.jobs, "Runs in parallel")->capture_default_str();
+  bench->add_flag("--resume", a.bench.resume, "Continue the study in --out: skip the runs already in runs.jsonl");
+  bench->add_option("--stop-after", a.bench.stop_after, "Stop after this many new runs, before the summary (0 = no limit)");
+  bench->add_flag("-q,--quiet", a.bench.quiet, "No progress on stderr");
+  add_plugin_path(bench, a);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,11 +118,20 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (plugins->parsed()) list_plugins(a.plugin_paths, a.json, out);
     else if (describe->parsed()) describe_plugin(a.id, a.plugin_paths, a.json, out);
     else if (schema->parsed()) print_schema(a.id, a.plugin_paths, out);
+    else if (validate->parsed() && a.schema == "config" && study::is_study_file(a.file))
+      study::validate_study(a.file, a.plugin_paths, out);
     else if (validate->parsed()) validate_file(a.file, a.schema, a.plugin_paths, out);
     else if (run->parsed()) run_config(a.file, a.out, a.force, a.plugin_paths, progress, out);
     else if (fit->parsed()) {
       for (const auto& p : a.params) parse_param_assignment(p, a.fit.params);
       fit_points(a.fit, a.plugin_paths, progress, out);
+    } else if (compare->parsed()) {
+      compare_images(a.compare, a.plugin_paths, out, err);
+    } else if (bench->parsed()) {
+      a.bench.plugin_dirs = a.plugin_paths;
+      if (!a.bench_data.empty()) a.bench.data = a.bench_data;
+      a.bench.terminal = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
+      study::run_study(a.bench, out, err);
     }
     return 0;
   } catch (const Error& e) {

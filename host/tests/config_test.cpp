@@ -8,6 +8,7 @@
 #include "inklearn/host/config.hpp"
 #include "inklearn/host/pipeline.hpp"
 #include "inklearn/host/schemas.hpp"
+#include "inklearn/host/study.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -38,7 +39,7 @@ TEST_CASE("config: every example config validates, and its plugins resolve when 
   const auto registry = make_registry({});
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kConfigs)) {
-    if (entry.path().extension() != ".json") continue;
+    if (entry.path().extension() != ".json" || inklearn::host::study::is_study_file(entry.path())) continue;  // studies: e2e
     INFO(entry.path());
     LoadedConfig c = load_config(entry.path());
     CHECK(c.resolved.at("schema_version") == kConfigSchemaVersion);
