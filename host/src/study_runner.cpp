@@ -103,7 +103,7 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, const Task& t, const fs
     for (const auto& [stage, seconds] : report.stages) stages[stage] = seconds;
     const auto metrics_start = Clock::now();
     measure(plan, worker, report, values, unavailable);
-    stages["metrics"] = since(metrics_start);
+    stages["study_metrics"] = since(metrics_start);
     row["status"] = "ok";
   } catch (const std::exception& e) {
     row["status"] = "failed";

@@ -295,7 +295,7 @@ std::string timings(const Plan& plan, const Results& r) {
     for (const auto* row : r.rows[v])
       if (row != nullptr && (*row)["status"] == "ok") {
         for (const auto& [stage, s] : (*row)["stages"].items()) stages[stage].push_back(s.get<double>());
-        stages["total"].push_back((*row)["seconds"].get<double>());
+        stages["wall"].push_back((*row)["seconds"].get<double>());
       }
     for (const auto& [stage, values] : stages) {
       const Describe d = describe(values);
