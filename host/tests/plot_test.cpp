@@ -49,3 +49,32 @@ TEST_CASE("a figure with every element kind writes a PNG of the requested size")
   CHECK_THROWS_AS(fig.add_ellipse_band(line, {}, 1.0, palette(0), 0.1, ""), inklearn::DataError);
   CHECK_THROWS_AS(fig.save_png("/nonexistent/dir/x.png"), inklearn::DataError);
 }
+
+TEST_CASE("scatter colours, arrows, an image frame and a grid of panels") {
+  CHECK(sequential(0.0).r == 68);   // viridis ends
+  CHECK(sequential(1.0).g == 231);
+  CHECK(sequential(2.0).b == sequential(1.0).b);  // clamped
+  Figure fig(300, 240);
+  fig.set_y_down(true);
+  Eigen::MatrixXd pts(3, 2);
+  pts << 0, 0, 10, 5, 20, 10;
+  fig.add_points(pts, {sequential(0.0), sequential(0.5), sequential(1.0)}, 2.0, "samples");
+  fig.add_points(pts, {palette(1)}, 1.0, "");
+  fig.add_arrow(Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 5), palette(2), 1.0, "direction");
+  CHECK(fig.elements().size() == 3);
+  CHECK(fig.elements()[0].colors.size() == 3);
+  CHECK(fig.elements()[1].colors.empty());  // one colour for all points
+  CHECK(fig.elements()[2].kind == Figure::Kind::kArrow);
+  CHECK_THROWS_AS(fig.add_points(pts, {palette(0), palette(1)}, 1.0, ""), inklearn::DataError);
+  CHECK_THROWS_AS(fig.add_points(pts, {}, 1.0, ""), inklearn::DataError);
+
+  const fs::path png = inklearn::test::scratch("plot_grid_test.png");
+  save_png_grid({fig, fig, fig}, 2, png);
+  std::ifstream in(png, std::ios::binary);
+  unsigned char header[24] = {};
+  in.read(reinterpret_cast<char*>(header), sizeof(header));
+  CHECK(((header[16] << 24) | (header[17] << 16) | (header[18] << 8) | header[19]) == 600);  // 2 columns
+  CHECK(((header[20] << 24) | (header[21] << 16) | (header[22] << 8) | header[23]) == 480);  // 2 rows
+  CHECK_THROWS_AS(save_png_grid({}, 2, png), inklearn::DataError);
+  CHECK_THROWS_AS(save_png_grid({fig}, 0, png), inklearn::DataError);
+}

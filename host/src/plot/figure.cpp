@@ -25,12 +25,14 @@ const cv::Scalar kBlack(0, 0, 0), kGrid(225, 225, 225), kFrame(90, 90, 90);
 
 cv::Scalar bgr(Color c) { return {static_cast<double>(c.b), static_cast<double>(c.g), static_cast<double>(c.r)}; }
 
-// Data bounds -> pixel mapping of the plot rectangle.
+// Data bounds -> pixel mapping of the plot rectangle (y up, or down for image frames).
 struct Mapping {
   cv::Rect area;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  bool y_down = false;
   cv::Point2d px(double x, double y) const {
-    return {area.x + (x - x0) / (x1 - x0) * area.width, area.y + area.height - (y - y0) / (y1 - y0) * area.height};
+    const double fy = (y - y0) / (y1 - y0) * area.height;
+    return {area.x + (x - x0) / (x1 - x0) * area.width, y_down ? area.y + fy : area.y + area.height - fy};
   }
   cv::Point fixed(double x, double y) const {
     const cv::Point2d p = px(x, y);
@@ -66,9 +68,10 @@ Bounds data_bounds(const std::vector<Figure::Element>& elements) {
   return b;
 }
 
-Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect) {
+Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_down) {
   Mapping m;
   m.area = area;
+  m.y_down = y_down;
   double w = std::max(b.x1 - b.x0, 1e-12), h = std::max(b.y1 - b.y0, 1e-12);
   if (equal_aspect) {  // grow the tighter axis so one data unit is as long on both
     const double scale = std::max(w / area.width, h / area.height);
@@ -128,15 +131,22 @@ void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
   switch (e.kind) {
     case Figure::Kind::kLine: draw_polyline(img, pts, bgr(e.color), thickness, e.style); break;
     case Figure::Kind::kPoint:
-      for (const auto& p : pts)
-        cv::circle(img, p, static_cast<int>(std::lround(e.size * kSub)), bgr(e.color), cv::FILLED, cv::LINE_AA, kShift);
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        cv::circle(img, pts[i], static_cast<int>(std::lround(e.size * kSub)),
+                   bgr(e.colors.empty() ? e.color : e.colors[i]), cv::FILLED, cv::LINE_AA, kShift);
       break;
+    case Figure::Kind::kArrow: {
+      const double length = cv::norm(cv::Point2d(pts[1] - pts[0])) / kSub;  // pixels
+      if (length > 0.5)
+        cv::arrowedLine(img, pts[0], pts[1], bgr(e.color), thickness, cv::LINE_AA, kShift, std::min(0.9, 7.0 / length));
+      break;
+    }
     case Figure::Kind::kEllipses: {
       cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
       const double sx = m.area.width / (m.x1 - m.x0), sy = m.area.height / (m.y1 - m.y0);
       for (std::size_t i = 0; i < e.covariances.size(); ++i) {
         Eigen::Matrix2d c = e.covariances[i].topLeftCorner<2, 2>();
-        c(0, 0) *= sx * sx; c(1, 1) *= sy * sy; c(0, 1) *= -sx * sy; c(1, 0) = c(0, 1);  // pixel frame (y down)
+        c(0, 0) *= sx * sx; c(1, 1) *= sy * sy; c(0, 1) *= (m.y_down ? sx : -sx) * sy; c(1, 0) = c(0, 1);  // pixel frame
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c);
         const Eigen::Vector2d major = es.eigenvectors().col(1);
         const double a = e.n_sigma * std::sqrt(std::max(es.eigenvalues()[1], 0.0));
@@ -254,11 +264,12 @@ void draw_legend(cv::Mat& img, const Legend& legend, const cv::Rect& box) {
     const auto& e = *legend.entries[i];
     const int y = box.y + kPad + kRowH * static_cast<int>(i) + kRowH / 2;
     const int x = box.x + kPad;
-    if (e.kind == Figure::Kind::kLine) {
+    if (e.kind == Figure::Kind::kLine || e.kind == Figure::Kind::kArrow) {
       draw_polyline(img, {cv::Point(x * kSubInt, y * kSubInt), cv::Point((x + kSampleW) * kSubInt, y * kSubInt)},
                     bgr(e.color), std::max(1, static_cast<int>(std::lround(e.size))), e.style);
     } else if (e.kind == Figure::Kind::kPoint) {
-      cv::circle(img, {x + kSampleW / 2, y}, std::max(2, static_cast<int>(e.size)), bgr(e.color), cv::FILLED, cv::LINE_AA);
+      cv::circle(img, {x + kSampleW / 2, y}, std::max(2, static_cast<int>(e.size)),
+                 bgr(e.colors.empty() ? e.color : e.colors.front()), cv::FILLED, cv::LINE_AA);
     } else {
       cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
       cv::rectangle(mask, cv::Rect(x, y - 6, kSampleW, 12), 255, cv::FILLED);
@@ -268,7 +279,22 @@ void draw_legend(cv::Mat& img, const Legend& legend, const cv::Rect& box) {
   }
 }
 
+void write_png(const cv::Mat& img, const std::filesystem::path& file) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.string(), img);
+  } catch (const cv::Exception& e) {
+    throw DataError(file.string() + ": cannot write the PNG: " + e.what());
+  }
+  if (!ok) throw DataError(file.string() + ": cannot write the PNG");
+}
+
 }  // namespace
+
+// Draws a Figure onto a new BGR image (a friend of Figure: it reads the private settings).
+struct FigureRenderer {
+  static cv::Mat render(const Figure& f);
+};
 
 Figure::Figure(int width, int height) : width_(width), height_(height) {
   if (width < 200 || height < 150) throw DataError("figure: size " + std::to_string(width) + " x " +
@@ -281,11 +307,28 @@ void Figure::set_labels(std::string x_label, std::string y_label) {
 }
 
 void Figure::add_line(const Eigen::MatrixXd& xy, Color color, double thickness, std::string label, LineStyle style) {
-  elements_.push_back({Kind::kLine, color, thickness, 1.0, 1.0, style, std::move(label), xy.leftCols(2), {}, {}});
+  elements_.push_back({Kind::kLine, color, thickness, 1.0, 1.0, style, std::move(label), xy.leftCols(2), {}, {}, {}});
 }
 
 void Figure::add_point(const Eigen::Vector2d& xy, Color color, double radius, std::string label) {
-  elements_.push_back({Kind::kPoint, color, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.transpose(), {}, {}});
+  elements_.push_back({Kind::kPoint, color, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.transpose(), {}, {}, {}});
+}
+
+void Figure::add_points(const Eigen::MatrixXd& xy, std::vector<Color> colors, double radius, std::string label) {
+  if (colors.empty() || (colors.size() != 1 && static_cast<Eigen::Index>(colors.size()) != xy.rows()))
+    throw DataError("figure: " + std::to_string(colors.size()) + " colours for " + std::to_string(xy.rows()) +
+                    " points (give 1 or one per point)");
+  const Color first = colors.front();
+  if (colors.size() == 1) colors.clear();
+  elements_.push_back({Kind::kPoint, first, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.leftCols(2), {}, {},
+                       std::move(colors)});
+}
+
+void Figure::add_arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, Color color, double thickness,
+                       std::string label) {
+  Eigen::MatrixXd xy(2, 2);
+  xy << from.transpose(), to.transpose();
+  elements_.push_back({Kind::kArrow, color, thickness, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy, {}, {}, {}});
 }
 
 void Figure::add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<Eigen::MatrixXd>& covariances,
@@ -294,51 +337,70 @@ void Figure::add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<
     throw DataError("figure: " + std::to_string(covariances.size()) + " covariances for " +
                     std::to_string(centres.rows()) + " band centres");
   elements_.push_back({Kind::kEllipses, color, 1.0, alpha, n_sigma, LineStyle::kSolid, std::move(label),
-                       centres.leftCols(2), {}, covariances});
+                       centres.leftCols(2), {}, covariances, {}});
 }
 
 void Figure::add_band(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& upper, Color color, double alpha,
                       std::string label) {
   elements_.push_back({Kind::kBand, color, 1.0, alpha, 1.0, LineStyle::kSolid, std::move(label), lower.leftCols(2),
-                       upper.leftCols(2), {}});
+                       upper.leftCols(2), {}, {}});
 }
 
-void Figure::save_png(const std::filesystem::path& file) const {
-  cv::Mat img(height_, width_, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::Rect area(84, title_.empty() ? 16 : 40, width_ - 84 - 20, height_ - (title_.empty() ? 16 : 40) - 60);
-  const Bounds bounds = data_bounds(elements_);
-  Mapping m = make_mapping(bounds, area, equal_aspect_);
+cv::Mat FigureRenderer::render(const Figure& f) {
+  const int width = f.width_, height = f.height_;
+  const std::string& title = f.title_;
+  const std::vector<Figure::Element>& elements = f.elements_;
+  cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Rect area(84, title.empty() ? 16 : 40, width - 84 - 20, height - (title.empty() ? 16 : 40) - 60);
+  const Bounds bounds = data_bounds(elements);
+  Mapping m = make_mapping(bounds, area, f.equal_aspect_, f.y_down_);
   // The legend sits in an empty plot corner, or else to the right of a narrowed plot area.
-  const Legend legend = legend_layout(elements_);
+  const Legend legend = legend_layout(elements);
   std::optional<cv::Rect> legend_box;
   if (!legend.entries.empty()) {
-    legend_box = free_corner(legend, elements_, m);
+    legend_box = free_corner(legend, elements, m);
     if (!legend_box && area.width - legend.box.width - 12 >= 100) {
       area.width -= legend.box.width + 12;
-      m = make_mapping(bounds, area, equal_aspect_);
+      m = make_mapping(bounds, area, f.equal_aspect_, f.y_down_);
       legend_box = cv::Rect(cv::Point(area.x + area.width + 12, area.y), legend.box);
     } else if (!legend_box) {
       legend_box = cv::Rect(cv::Point(area.x + area.width - legend.box.width - 8, area.y + 8), legend.box);
     }
   }
   draw_grid(img, m);
-  for (const auto& e : elements_) draw_element(img, e, m);
+  for (const auto& e : elements) draw_element(img, e, m);
   // Clip: clear everything drawn outside the plot area, then draw the frame and text.
   const cv::Scalar white(255, 255, 255);
-  cv::rectangle(img, cv::Rect(0, 0, width_, area.y), white, cv::FILLED);
-  cv::rectangle(img, cv::Rect(0, area.y + area.height, width_, height_ - area.y - area.height), white, cv::FILLED);
-  cv::rectangle(img, cv::Rect(0, 0, area.x, height_), white, cv::FILLED);
-  cv::rectangle(img, cv::Rect(area.x + area.width, 0, width_ - area.x - area.width, height_), white, cv::FILLED);
-  draw_axes(img, m, x_label_, y_label_);
-  if (!title_.empty()) put_text(img, title_, {width_ / 2 - text_size(title_, 0.6).width / 2, 26}, 0.6);
+  cv::rectangle(img, cv::Rect(0, 0, width, area.y), white, cv::FILLED);
+  cv::rectangle(img, cv::Rect(0, area.y + area.height, width, height - area.y - area.height), white, cv::FILLED);
+  cv::rectangle(img, cv::Rect(0, 0, area.x, height), white, cv::FILLED);
+  cv::rectangle(img, cv::Rect(area.x + area.width, 0, width - area.x - area.width, height), white, cv::FILLED);
+  draw_axes(img, m, f.x_label_, f.y_label_);
+  if (!title.empty()) put_text(img, title, {width / 2 - text_size(title, 0.6).width / 2, 26}, 0.6);
   if (legend_box) draw_legend(img, legend, *legend_box);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(file.string(), img);
-  } catch (const cv::Exception& e) {
-    throw DataError(file.string() + ": cannot write the PNG: " + e.what());
+  return img;
+}
+
+void Figure::save_png(const std::filesystem::path& file) const { write_png(FigureRenderer::render(*this), file); }
+
+void save_png_grid(const std::vector<Figure>& panels, int columns, const std::filesystem::path& file) {
+  if (panels.empty() || columns < 1)
+    throw DataError(file.string() + ": a figure grid needs at least one panel and one column");
+  std::vector<cv::Mat> images;
+  int cell_w = 0, cell_h = 0;
+  for (const auto& p : panels) {
+    images.push_back(FigureRenderer::render(p));
+    cell_w = std::max(cell_w, images.back().cols);
+    cell_h = std::max(cell_h, images.back().rows);
   }
-  if (!ok) throw DataError(file.string() + ": cannot write the PNG");
+  const int n = static_cast<int>(images.size());
+  const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
+  cv::Mat grid(rows * cell_h, cols * cell_w, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int i = 0; i < n; ++i)
+    images[static_cast<std::size_t>(i)].copyTo(grid(cv::Rect((i % cols) * cell_w, (i / cols) * cell_h,
+                                                              images[static_cast<std::size_t>(i)].cols,
+                                                              images[static_cast<std::size_t>(i)].rows)));
+  write_png(grid, file);
 }
 
 }  // namespace inklearn::host::plot

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "inklearn/host/plot.hpp"
@@ -10,6 +11,20 @@ Color palette(int index) {
                                   {204, 121, 167}, {86, 180, 233}, {240, 228, 66}};
   constexpr int n = static_cast<int>(sizeof(kColors) / sizeof(kColors[0]));
   return kColors[((index % n) + n) % n];
+}
+
+Color sequential(double f) {
+  // viridis (matplotlib) at 9 evenly spaced stops, interpolated linearly.
+  static const Color kStops[] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
+                                 {39, 173, 129}, {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+  constexpr int n = static_cast<int>(sizeof(kStops) / sizeof(kStops[0]));
+  const double x = (std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : 0.0) * (n - 1);
+  const int i = std::min(static_cast<int>(x), n - 2);
+  const double w = x - i;
+  const auto mix = [w](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(std::lround((1.0 - w) * a + w * b));
+  };
+  return {mix(kStops[i].r, kStops[i + 1].r), mix(kStops[i].g, kStops[i + 1].g), mix(kStops[i].b, kStops[i + 1].b)};
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {

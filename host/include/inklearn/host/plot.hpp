@@ -1,8 +1,9 @@
 #pragma once
 /// \file plot.hpp
 /// Small figure module for result PNGs: one set of axes with ticks and labels, polylines, points,
-/// translucent bands (a tube of covariance ellipses along a 2-D trajectory, or a 1-D band
-/// between a lower and an upper curve) and a legend. Drawing uses OpenCV inside the .cpp only.
+/// translucent bands (a tube of covariance ellipses along a 2-D trajectory, or a band between a
+/// lower and an upper curve), scatter plots with a colour per point, arrows and a legend; several
+/// figures can be written side by side as one PNG. Drawing uses OpenCV inside the .cpp only.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -19,6 +20,9 @@ struct Color {
 /// A qualitative palette (colour-blind safe, Okabe-Ito): index modulo its size.
 Color palette(int index);
 
+/// A sequential colour map (viridis: dark blue at 0, green, yellow at 1); `f` is clamped to [0, 1].
+Color sequential(double f);
+
 enum class LineStyle { kSolid, kDashed };
 
 class Figure {
@@ -29,17 +33,27 @@ class Figure {
   void set_labels(std::string x_label, std::string y_label);
   /// Equal scale on both axes (for 2-D shapes). Off by default.
   void set_equal_aspect(bool equal) { equal_aspect_ = equal; }
+  /// y grows downward, as the rows of an image (u = col, v = row). Off by default (y up).
+  void set_y_down(bool down) { y_down_ = down; }
 
   /// A polyline through the rows of `xy` (N x 2). An empty label keeps it out of the legend.
   void add_line(const Eigen::MatrixXd& xy, Color color, double thickness, std::string label,
                 LineStyle style = LineStyle::kSolid);
   /// A marker (filled circle) at `xy`.
   void add_point(const Eigen::Vector2d& xy, Color color, double radius, std::string label);
+  /// A scatter plot: a marker at each row of `xy` (N x 2), row i in `colors[i]` (or all in
+  /// `colors[0]` when it holds one colour). The legend shows the first colour.
+  /// \throws DataError when `colors` is empty or holds neither 1 nor N colours.
+  void add_points(const Eigen::MatrixXd& xy, std::vector<Color> colors, double radius, std::string label);
+  /// An arrow from `from` to `to` with a head of about 7 pixels.
+  void add_arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, Color color, double thickness,
+                 std::string label);
   /// The union of the n_sigma covariance ellipses centred on the rows of `centres` (N x 2),
   /// drawn with opacity `alpha` (0..1). `covariances` has one 2 x 2 matrix per row.
   void add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<Eigen::MatrixXd>& covariances,
                         double n_sigma, Color color, double alpha, std::string label);
-  /// The area between lower(x) and upper(x) (1-D plots; each N x 2 rows (x, y)).
+  /// The area between two curves (each N x 2 rows (x, y)): the polygon along `lower` and back
+  /// along `upper` (1-D plots: lower(x) and upper(x); 2-D: the two sides of a band along a curve).
   void add_band(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& upper, Color color, double alpha,
                 std::string label);
 
@@ -47,7 +61,7 @@ class Figure {
   void save_png(const std::filesystem::path& file) const;
 
   /// What has been added, in drawing order (later elements are drawn on top).
-  enum class Kind { kLine, kPoint, kEllipses, kBand };
+  enum class Kind { kLine, kPoint, kEllipses, kBand, kArrow };
   struct Element {
     Kind kind;
     Color color;
@@ -56,19 +70,27 @@ class Figure {
     double n_sigma = 1.0;
     LineStyle style = LineStyle::kSolid;
     std::string label;
-    Eigen::MatrixXd xy;    ///< line / centres / point / lower
+    Eigen::MatrixXd xy;    ///< line / centres / points / lower / arrow (from, to)
     Eigen::MatrixXd upper; ///< band upper curve
     std::vector<Eigen::MatrixXd> covariances;
+    std::vector<Color> colors;  ///< kPoint: one per row of xy, or empty (all in `color`)
   };
   const std::vector<Element>& elements() const { return elements_; }
 
  private:
+  friend struct FigureRenderer;
   int width_;
   int height_;
   std::string title_, x_label_, y_label_;
   bool equal_aspect_ = false;
+  bool y_down_ = false;
   std::vector<Element> elements_;
 };
+
+/// Writes `panels` as one PNG, `columns` per row (left to right, then top to bottom), each panel
+/// in a cell the size of the largest one. \throws DataError when `panels` is empty, `columns` < 1
+/// or the file cannot be written.
+void save_png_grid(const std::vector<Figure>& panels, int columns, const std::filesystem::path& file);
 
 /// "Nice" tick positions covering [lo, hi]: about `target` steps of 1, 2 or 5 times a power of ten.
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
