@@ -139,11 +139,12 @@ TEST_CASE("config: unknown plugins, wrong kinds and bad plugin params are reject
 }
 
 TEST_CASE("schemas: every embedded schema parses and unknown names are listed") {
-  for (const auto& name : {"config", "fit-result", "lasa-metrics", "lasa-summary", "resolved-config"}) {
+  for (const auto& name : {"config", "fit-result", "lasa-metrics", "lasa-summary", "resolved-config", "character-summary",
+                            "character-metrics", "character-stroke"}) {
     INFO(name);
     CHECK(has_schema(name));
     CHECK(schema(name).at("$schema") == "http://json-schema.org/draft-07/schema#");
   }
   CHECK_THROWS_WITH(schema("nope"), Contains("unknown schema 'nope'") && Contains("fit-result"));
-  CHECK_THROWS_WITH(find_pipeline("nope"), Contains("/pipeline: unknown pipeline 'nope'; known pipelines: lasa"));
+  CHECK_THROWS_WITH(find_pipeline("nope"), Contains("/pipeline: unknown pipeline 'nope'; known pipelines: character lasa"));
 }

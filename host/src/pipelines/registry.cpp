@@ -13,6 +13,7 @@ const std::vector<std::unique_ptr<Pipeline>>& all_pipelines() {
   static const std::vector<std::unique_ptr<Pipeline>> pipelines = [] {
     std::vector<std::unique_ptr<Pipeline>> v;
     v.push_back(make_lasa_pipeline());
+    v.push_back(make_character_pipeline());
     return v;
   }();
   return pipelines;

@@ -7,5 +7,6 @@
 namespace inklearn::host {
 
 std::unique_ptr<Pipeline> make_lasa_pipeline();
+std::unique_ptr<Pipeline> make_character_pipeline();
 
 }  // namespace inklearn::host
