@@ -22,3 +22,17 @@ foreach(case compare_pairs compare_inputs bench_resume bench_failure bench_bad_c
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/study_driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
 endforeach()
+
+# The character pipeline (character_driver.cmake): 水 with each mixture plugin, a plain image
+# through skeleton, swapped variants, converted inputs, bad inputs and config errors. The checker
+# recomputes ink IoUs and DMP end points from the results' files.
+add_executable(inklearn_character_check character_check_main.cpp)
+target_link_libraries(inklearn_character_check PRIVATE inklearn_host_lib opencv_core opencv_imgcodecs opencv_imgproc)
+foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres character_skeleton character_swaps
+             character_inputs character_bad_inputs character_validate)
+  add_test(NAME e2e.${case}
+    COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
+            -DCHECK=$<TARGET_FILE:inklearn_character_check> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/character_driver.cmake)
+  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120)
+endforeach()

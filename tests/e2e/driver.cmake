@@ -6,76 +6,7 @@ cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-# ---- helpers --------------------------------------------------------------------------------
-# inklearn(<prefix> args...): runs the program; sets <prefix>_rc, <prefix>_out, <prefix>_err.
-function(inklearn prefix)
-  execute_process(COMMAND ${INKLEARN} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 100)
-  set(${prefix}_rc "${rc}" PARENT_SCOPE)
-  set(${prefix}_out "${out}" PARENT_SCOPE)
-  set(${prefix}_err "${err}" PARENT_SCOPE)
-endfunction()
-
-function(expect_ok prefix)
-  if(NOT "${${prefix}_rc}" STREQUAL "0")
-    message(FATAL_ERROR "${prefix}: expected success, got exit '${${prefix}_rc}'\nstdout: ${${prefix}_out}\nstderr: ${${prefix}_err}")
-  endif()
-endfunction()
-
-# expect_fail(<prefix> <needle>...): non-zero exit, one error paragraph containing every needle.
-function(expect_fail prefix)
-  if("${${prefix}_rc}" STREQUAL "0")
-    message(FATAL_ERROR "${prefix}: expected a failure, got exit 0\nstdout: ${${prefix}_out}")
-  endif()
-  string(FIND "${${prefix}_err}" "inklearn: error: " at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "${prefix}: stderr has no 'inklearn: error:' paragraph: ${${prefix}_err}")
-  endif()
-  foreach(needle ${ARGN})
-    string(FIND "${${prefix}_err}" "${needle}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "${prefix}: stderr lacks '${needle}':\n${${prefix}_err}")
-    endif()
-  endforeach()
-endfunction()
-
-function(expect_files dir)
-  foreach(f ${ARGN})
-    if(NOT EXISTS ${dir}/${f})
-      message(FATAL_ERROR "missing output ${dir}/${f}")
-    endif()
-  endforeach()
-endfunction()
-
-# expect_no_results(<dir>): neither the folder nor a temporary <dir>.tmp-* beside it exists.
-function(expect_no_results dir)
-  file(GLOB leftovers ${dir} ${dir}.tmp-*)
-  if(leftovers)
-    message(FATAL_ERROR "a failed run left results behind: ${leftovers}")
-  endif()
-endfunction()
-
-function(expect_valid file schema)
-  inklearn(v validate --schema ${schema} ${file})
-  expect_ok(v)
-endfunction()
-
-# json_get(<var> <file> <path>...): the value at the path (numbers as text).
-function(json_get var file)
-  file(READ ${file} text)
-  string(JSON value GET "${text}" ${ARGN})
-  set(${var} "${value}" PARENT_SCOPE)
-endfunction()
-
-# expect_number(<file> <LESS|GREATER_EQUAL> <bound> <path>...)
-function(expect_number file op bound)
-  json_get(value ${file} ${ARGN})
-  if(NOT value ${op} ${bound})
-    string(REPLACE ";" "/" path "${ARGN}")
-    message(FATAL_ERROR "${file}: ${path} = ${value}, expected ${op} ${bound}")
-  endif()
-  string(REPLACE ";" "/" path "${ARGN}")
-  message(STATUS "${path} = ${value} (bound: ${op} ${bound})")
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
 # The LASA folder the example configs resolve to, or skip.
 function(require_lasa shape)

@@ -1,0 +1,222 @@
+# End-to-end cases of the character pipeline (docs/character-pipeline.md):
+#   cmake -DCASE=<case> -DINKLEARN=<bin> -DCHECK=<inklearn_character_check> -DSOURCE_DIR=<src>
+#         -DWORK=<scratch folder> -P character_driver.cmake
+# Runs `inklearn run` on the example configs and on bad inputs; the outputs are checked by
+# inklearn_character_check, which recomputes the ink IoUs and DMP end points from the files.
+# FATAL_ERROR = failure. Each case takes a few seconds; the data is committed (tests/data/hanzi).
+cmake_minimum_required(VERSION 3.25)
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
+set(HANZI ${SOURCE_DIR}/tests/data/hanzi)
+
+# check_results(<dir> <min ink IoU> <min half-size ink IoU>): recomputed by the checker; every DMP
+# reproduction must end within 0.5 % of its stroke's length of the learnt end point.
+function(check_results dir min_iou min_half)
+  execute_process(COMMAND ${CHECK} check ${dir} --min-iou ${min_iou} --min-half-iou ${min_half} --max-end-error 0.005
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${dir}: the outputs miss a bound:\n${out}${err}")
+  endif()
+endfunction()
+
+# run_config(<config file> <results dir> <min ink IoU> <min half IoU>): a full run with every output.
+function(run_config config out min_iou min_half)
+  inklearn(r run ${config} --out ${out} -q)
+  expect_ok(r)
+  expect_files(${out} config.resolved.json summary.json metrics.json demonstration.png simulated.png generalised.png
+               generalised_reference.png figures/time_encoding.png figures/x_y_time.png figures/generalisation.png
+               figures/components.png strokes/01/samples.csv strokes/01/learnt.csv strokes/01/reproduction.csv
+               strokes/01/generalised.csv strokes/01/mixture.json strokes/01/stroke.json)
+  expect_valid(${out}/config.resolved.json resolved-config)
+  expect_valid(${out}/summary.json character-summary)
+  expect_valid(${out}/metrics.json character-metrics)
+  expect_valid(${out}/strokes/01/stroke.json character-stroke)
+  expect_valid(${out}/strokes/01/mixture.json fit-result)
+  file(STRINGS ${out}/strokes/01/learnt.csv lines LIMIT_COUNT 1)
+  if(NOT lines STREQUAL "t,u,v,cov_uu,cov_uv,cov_vv")
+    message(FATAL_ERROR "learnt.csv header: '${lines}'")
+  endif()
+  file(GLOB_RECURSE csvs ${out}/*.csv)
+  foreach(csv ${csvs})
+    file(READ ${csv} text)
+    if(text MATCHES "nan|inf")
+      message(FATAL_ERROR "${csv} holds a non-finite number")
+    endif()
+  endforeach()
+  expect_number(${out}/summary.json GREATER_EQUAL ${min_iou} metrics ink_iou)
+  expect_number(${out}/metrics.json LESS 0.005 dmp max_relative_error)
+  expect_number(${out}/summary.json GREATER 0 stage_seconds learning)
+  check_results(${out} ${min_iou} ${min_half})
+endfunction()
+
+# A config for one input (figures and the slow metrics off, for speed).
+function(input_config file data extractor)
+  file(WRITE ${file} "{\"schema_version\": 1, \"pipeline\": \"character\", \"data\": ${data},
+  \"stroke_extractor\": {\"plugin\": \"${extractor}\"}, \"metrics\": [\"psnr\", \"ssim\"], \"outputs\": {\"figures\": false}}\n")
+endfunction()
+
+# ---- cases ----------------------------------------------------------------------------------
+# 水 with each mixture plugin; the bounds are those of docs/character-pipeline.md ("Tests").
+if(CASE STREQUAL "character_fgmm")
+  run_config(${SOURCE_DIR}/configs/default.json ${WORK}/results 0.90 0.85)
+  json_get(mixture ${WORK}/results/summary.json variant mixture)
+  json_get(regressor ${WORK}/results/summary.json variant regressor)
+  if(NOT mixture STREQUAL "fgmm" OR NOT regressor STREQUAL "fgmr")
+    message(FATAL_ERROR "default.json ran ${mixture} + ${regressor}")
+  endif()
+  json_get(n ${WORK}/results/summary.json strokes learnt)
+  json_get(psnr ${WORK}/results/metrics.json image psnr available)
+  if(NOT n EQUAL 4 OR NOT psnr STREQUAL "ON")
+    message(FATAL_ERROR "水: ${n} strokes learnt, psnr available: ${psnr}")
+  endif()
+elseif(CASE STREQUAL "character_gmm")
+  run_config(${SOURCE_DIR}/configs/water-gmm-da.json ${WORK}/results 0.88 0.85)
+elseif(CASE STREQUAL "character_acagmm")
+  run_config(${SOURCE_DIR}/configs/water-acagmm-da.json ${WORK}/results 0.88 0.85)
+elseif(CASE STREQUAL "character_fgmm_ceres")
+  run_config(${SOURCE_DIR}/configs/water-fgmm-ceres-da.json ${WORK}/results 0.88 0.85)
+elseif(CASE STREQUAL "character_skeleton")  # a plain image: strokes, order and direction from the skeleton
+  run_config(${SOURCE_DIR}/configs/ukai-water-skeleton.json ${WORK}/results 0.88 0.85)
+  json_get(n ${WORK}/results/summary.json strokes learnt)
+  json_get(extractor ${WORK}/results/summary.json variant stroke_extractor)
+  if(NOT n EQUAL 4 OR NOT extractor STREQUAL "skeleton")
+    message(FATAL_ERROR "UKai 水: ${n} strokes learnt by ${extractor}")
+  endif()
+
+elseif(CASE STREQUAL "character_swaps")  # the whole run swapped by editing the config only
+  file(READ ${SOURCE_DIR}/configs/default.json base)
+  string(JSON base SET "${base}" data hanzi_dir "\"${HANZI}\"")
+  string(JSON base SET "${base}" metrics "[\"psnr\"]")
+  string(JSON base SET "${base}" outputs figures false)
+  # name | JSON path | value | joint model | ink IoU bound (without deviation analysis fgmr's
+  # along-axis covariance draws long ellipses at the stroke ends: a lower bound)
+  foreach(item "gmm-fgmr|mixture|{\"plugin\": \"gmm\"}|timeline|0.85"
+               "fgmm-gmr|regressor|{\"plugin\": \"gmr\", \"params\": {\"reg\": 0.01}}|posterior|0.85"
+               "slices|regressor|{\"plugin\": \"gmr\", \"params\": {\"reg\": 0.01}}|time_slices|0.85"
+               "no-da|character/deviation/enabled|false|timeline|0.75")
+    string(REPLACE "|" ";" parts "${item}")
+    list(GET parts 0 name)
+    list(GET parts 1 path)
+    list(GET parts 2 value)
+    list(GET parts 3 model)
+    list(GET parts 4 bound)
+    string(REPLACE "/" ";" path "${path}")
+    string(JSON doc SET "${base}" ${path} "${value}")
+    if(name STREQUAL "slices")
+      string(JSON doc SET "${doc}" character regression "{\"model\": \"time_slices\", \"em_iterations\": 10}")
+    endif()
+    file(WRITE ${WORK}/${name}.json "${doc}")
+    inklearn(r run ${WORK}/${name}.json --out ${WORK}/out-${name} -q)
+    expect_ok(r)
+    expect_valid(${WORK}/out-${name}/summary.json character-summary)
+    json_get(got ${WORK}/out-${name}/summary.json variant joint_model)
+    if(NOT got STREQUAL model)
+      message(FATAL_ERROR "${name}: joint model ${got}, expected ${model}")
+    endif()
+    expect_number(${WORK}/out-${name}/summary.json GREATER_EQUAL ${bound} metrics ink_iou)
+  endforeach()
+  json_get(da ${WORK}/out-no-da/summary.json variant deviation)
+  if(EXISTS ${WORK}/out-no-da/strokes/01/regression.csv OR NOT da STREQUAL "OFF")
+    message(FATAL_ERROR "no-da: deviation ${da}, or a regression.csv written beside learnt.csv")
+  endif()
+
+elseif(CASE STREQUAL "character_inputs")  # converted or rendered inputs run, with a note
+  execute_process(COMMAND ${CHECK} fixtures ${WORK}/img ${HANZI}/6c34.png)
+  foreach(item "colour|colour image converted to gray" "alpha|colour image with alpha converted to gray"
+               "gray16|16-bit image (256x256) scaled to 8 bits")
+    string(REPLACE "|" ";" item "${item}")
+    list(GET item 0 name)
+    list(GET item 1 note)
+    input_config(${WORK}/${name}.json "{\"image\": \"img/${name}.png\", \"stroke_data\": \"${HANZI}/6c34.json\"}" hanzi-strokes)
+    inklearn(r run ${WORK}/${name}.json --out ${WORK}/out-${name} -q)
+    expect_ok(r)
+    json_get(notes ${WORK}/out-${name}/summary.json input notes)
+    string(FIND "${notes}" "${note}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "${name}: no note '${note}' in summary.json: ${notes}")
+    endif()
+    expect_number(${WORK}/out-${name}/summary.json GREATER_EQUAL 0.85 metrics ink_iou)
+  endforeach()
+  # Stroke data alone: the demonstration is rendered from the outlines; the character by itself.
+  input_config(${WORK}/rendered.json "{\"stroke_data\": \"${HANZI}/5341.json\", \"render_size\": 128}" hanzi-strokes)
+  inklearn(r run ${WORK}/rendered.json --out ${WORK}/out-rendered -q)
+  expect_ok(r)
+  json_get(width ${WORK}/out-rendered/summary.json input width)
+  if(NOT width EQUAL 128)
+    message(FATAL_ERROR "rendered input: width ${width}, expected 128")
+  endif()
+  input_config(${WORK}/utf8.json "{\"hanzi_dir\": \"${HANZI}\", \"character\": \"十\"}" hanzi-strokes)
+  inklearn(r run ${WORK}/utf8.json --out ${WORK}/out-utf8 -q)
+  expect_ok(r)
+  json_get(image ${WORK}/out-utf8/summary.json input image)
+  if(NOT image MATCHES "5341.png$")
+    message(FATAL_ERROR "character 十 read '${image}'")
+  endif()
+
+elseif(CASE STREQUAL "character_bad_inputs")  # a clear error, non-zero exit and no results folder
+  execute_process(COMMAND ${CHECK} fixtures ${WORK}/img ${HANZI}/6c34.png)
+  set(water "\"stroke_data\": \"${HANZI}/6c34.json\"")
+  foreach(item "missing|{\"image\": \"img/nope.png\", ${water}}|hanzi-strokes|/data/image|does not exist"
+               "corrupt|{\"image\": \"img/corrupt.png\", ${water}}|hanzi-strokes|corrupt.png|cannot read the image"
+               "blank|{\"image\": \"img/blank.png\", ${water}}|hanzi-strokes|no ink"
+               "blank_skeleton|{\"image\": \"img/blank.png\"}|skeleton|no ink"
+               "ink_1x1|{\"image\": \"img/ink_1x1.png\", ${water}}|hanzi-strokes|does not match the image"
+               "ink_1x1_skeleton|{\"image\": \"img/ink_1x1.png\"}|skeleton|no ink"
+               "one_pixel|{\"image\": \"img/one_pixel.png\"}|skeleton|no stroke has at least"
+               "mismatch|{\"image\": \"${HANZI}/6c34.png\", \"stroke_data\": \"${HANZI}/4e00.json\"}|hanzi-strokes|does not match the image"
+               "no_stroke_data|{\"image\": \"${HANZI}/6c34.png\"}|hanzi-strokes|skeleton"
+               "unknown_char|{\"hanzi_dir\": \"${HANZI}\", \"character\": \"6c35\"}|hanzi-strokes|/data/character|no stroke data"
+               "bad_char|{\"hanzi_dir\": \"${HANZI}\", \"character\": \"water\"}|hanzi-strokes|/data/character|single character")
+    string(REPLACE "|" ";" item "${item}")
+    list(GET item 0 name)
+    list(GET item 1 data)
+    list(GET item 2 extractor)
+    list(SUBLIST item 3 -1 needles)
+    input_config(${WORK}/${name}.json "${data}" ${extractor})
+    inklearn(r run ${WORK}/${name}.json --out ${WORK}/out-${name} -q)
+    expect_fail(r ${needles})
+    expect_no_results(${WORK}/out-${name})
+  endforeach()
+  # A one-pixel stroke that is not left out (min_stroke_samples 1) has no time span: an error.
+  file(WRITE ${WORK}/dot.json "{\"schema_version\": 1, \"pipeline\": \"character\", \"data\": {\"image\": \"img/one_pixel.png\"},
+    \"stroke_extractor\": {\"plugin\": \"skeleton\"}, \"character\": {\"min_stroke_samples\": 1}, \"outputs\": {\"figures\": false}}")
+  inklearn(r run ${WORK}/dot.json --out ${WORK}/out-dot -q)
+  expect_fail(r "stroke 1")
+  expect_no_results(${WORK}/out-dot)
+
+elseif(CASE STREQUAL "character_validate")  # config errors name the JSON pointer
+  file(READ ${SOURCE_DIR}/configs/default.json base)
+  foreach(item "typo|character;generalise;scal|0.5|/character/generalise/scal: unknown key"
+               "range|character;generalise;scale|0|/character/generalise/scale"
+               "lasa_key|lasa|{}|/lasa"
+               "metric|metrics|[\"psnx\"]|/metrics/0: unknown metric plugin 'psnx'"
+               "metric_kind|metrics|[\"gmm\"]|/metrics/0: plugin 'gmm' is a mixture-model plugin"
+               "slot_kind|renderer;plugin|\"dmp\"|/renderer/plugin: plugin 'dmp' is a movement-primitive plugin"
+               "data|data|{\"hanzi_dir\": \"x\"}|/data")
+    string(REPLACE "|" ";" parts "${item}")
+    list(GET parts 0 name)
+    list(GET parts -1 needle)
+    list(GET parts -2 value)
+    list(SUBLIST parts 1 -1 path)
+    list(REMOVE_AT path -1 -2)
+    string(JSON doc SET "${base}" ${path} "${value}")
+    file(WRITE ${WORK}/bad-${name}.json "${doc}")
+    if(name MATCHES "^metric")
+      inklearn(r run ${WORK}/bad-${name}.json --out ${WORK}/out-${name} -q)
+      expect_no_results(${WORK}/out-${name})
+    else()
+      inklearn(r validate ${WORK}/bad-${name}.json)
+    endif()
+    expect_fail(r "${needle}")
+  endforeach()
+  file(READ ${SOURCE_DIR}/configs/lasa-cshape.json lasa)
+  string(JSON lasa SET "${lasa}" renderer "{\"plugin\": \"brush\"}")
+  file(WRITE ${WORK}/lasa-renderer.json "${lasa}")
+  inklearn(r validate ${WORK}/lasa-renderer.json)
+  expect_fail(r "/renderer")
+
+else()
+  message(FATAL_ERROR "unknown character e2e case '${CASE}'")
+endif()
