@@ -1,0 +1,141 @@
+// The character pipeline on every character of a data folder (default: the 60 of
+// ../shared/data/hanzi): one JSON line per character (image metrics, ink IoU, half-size IoU, DMP
+// errors, CPU time of the learning), then a summary line with the medians. Exits 1 when a DMP
+// reproduction misses --max-dmp-error (relative to its stroke's length) or a character fails,
+// 77 when the data folder is missing.
+//   character_sweep configs/water.json [--data DIR] [--chars 6c34,4e00] [--set /pointer=value]...
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/host/trajectory_metrics.hpp"
+#include "run_support.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+constexpr int kSkip = 77;  // no data: CTest reports the test as skipped
+using inklearn::bench::PreparedRun;
+
+std::vector<std::string> hex_characters(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string stem = e.path().stem().string();
+    if (e.path().extension() == ".json" && stem.size() >= 4 && stem.size() <= 6 &&
+        std::all_of(stem.begin(), stem.end(), [](unsigned char c) { return std::isxdigit(c) != 0; }))
+      out.push_back(stem);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"The character pipeline on every character of a folder (JSON lines)"};
+  std::string config, data, chars;
+  std::vector<std::string> sets;
+  double max_dmp_error = 0.005;
+  app.add_option("config", config, "character config (its data is replaced per character)")->required();
+  app.add_option("--data", data, "folder of <hex>.json (+ <hex>.png); default ../shared/data/hanzi");
+  app.add_option("--chars", chars, "comma-separated hex code points (default: every one of the folder)");
+  app.add_option("--set", sets, "patch the config: /json/pointer=value (repeatable)");
+  app.add_option("--max-dmp-error", max_dmp_error, "bound on every stroke's DMP reproduction error / stroke length");
+  CLI11_PARSE(app, argc, argv);
+
+  const fs::path dir = data.empty() ? inklearn::bench::shared_hanzi_dir() : fs::path(data);
+  if (dir.empty() || !fs::is_directory(dir)) {
+    std::cerr << "character_sweep: SKIP: no data folder (give --data; ../shared/data/hanzi is absent)\n";
+    return kSkip;
+  }
+  std::vector<std::string> list;
+  if (chars.empty()) {
+    list = hex_characters(dir);
+  } else {
+    std::stringstream ss(chars);
+    for (std::string c; std::getline(ss, c, ',');) list.push_back(c);
+  }
+  std::map<std::string, std::vector<double>> columns;
+  double worst_dmp = 0.0;
+  int over_bound = 0, strokes = 0;
+  std::vector<std::string> failed;
+  try {
+    const nlohmann::json base = inklearn::bench::patched_config(config, sets);
+    for (const auto& hex : list) {
+      nlohmann::json line = {{"task", "character"}, {"char", hex}};
+      try {
+        PreparedRun run = inklearn::bench::prepare(inklearn::bench::on_character(base, dir, hex));
+        const inklearn::RunContext ctx{run.options.seed, nullptr};
+        auto result = inklearn::host::character::learn_character(run.options, run.plugins, ctx);
+        const double cpu = result.seconds.cpu.at("learning");
+        const nlohmann::json m = inklearn::host::character::evaluate(result, run.options, run.plugins);
+        nlohmann::json metrics = nlohmann::json::object();
+        for (const auto& [id, e] : m["image"].items()) {
+          metrics[id] = e["value"];
+          if (e["value"].is_number()) columns[id].push_back(e["value"].get<double>());
+        }
+        int k = 0;
+        nlohmann::json over = nlohmann::json::array();
+        for (const auto& s : result.strokes) {
+          k += s.fit.mixture.size();
+          const double rel = s.dmp_max_error / std::max(s.length, 1e-12);
+          worst_dmp = std::max(worst_dmp, rel);
+          ++strokes;
+          if (rel < max_dmp_error) continue;
+          ++over_bound;
+          const Eigen::MatrixXd at = inklearn::host::interpolate(s.reproduction.time, s.reproduction.position, s.learnt.time);
+          Eigen::Index worst_step = 0;
+          (at - s.learnt.position).rowwise().norm().maxCoeff(&worst_step);
+          over.push_back({{"stroke", s.index + 1}, {"length", s.length}, {"relative_error", rel},
+                          {"at", s.learnt.time[worst_step] / s.learnt.time[s.learnt.steps() - 1]}});
+        }
+        if (!over.empty()) line["dmp_over_bound"] = over;
+        columns["ink_iou"].push_back(result.ink_iou);
+        columns["generalised_ink_iou"].push_back(result.generalised_ink_iou);
+        columns["learning_cpu_s"].push_back(cpu);
+        line.update({{"strokes", result.strokes.size()},
+                     {"skipped", result.skipped.size()},
+                     {"components", k},
+                     {"metrics", metrics},
+                     {"ink_iou", result.ink_iou},
+                     {"generalised_ink_iou", result.generalised_ink_iou},
+                     {"dmp_max_relative_error", m["dmp"]["max_relative_error"]},
+                     {"dmp_max_relative_end_error", m["dmp"]["max_relative_end_error"]},
+                     {"learning_cpu_s", cpu},
+                     {"stage_cpu_seconds", result.seconds.cpu}});
+      } catch (const std::exception& e) {
+        line["error"] = e.what();
+        failed.push_back(hex);
+      }
+      std::printf("%s\n", line.dump().c_str());
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "character_sweep: " << e.what() << "\n";
+    return 2;
+  }
+  nlohmann::json medians = nlohmann::json::object();
+  for (const auto& [id, v] : columns) medians[id] = median(v);
+  std::printf("%s\n", nlohmann::json{{"task", "summary"},
+                                     {"characters", list.size()},
+                                     {"failed", failed},
+                                     {"strokes", strokes},
+                                     {"median", medians},
+                                     {"dmp_max_relative_error", worst_dmp},
+                                     {"dmp_bound", max_dmp_error},
+                                     {"strokes_over_dmp_bound", over_bound}}
+                          .dump()
+                          .c_str());
+  return failed.empty() && over_bound == 0 ? 0 : 1;
+}
