@@ -15,7 +15,7 @@ foreach(case ${INKLEARN_E2E_CASES})
 endforeach()
 
 # `inklearn compare` and `inklearn bench` (study_driver.cmake).
-foreach(case compare_pairs compare_inputs bench_resume bench_failure bench_bad_configs)
+foreach(case compare_pairs compare_inputs bench_resume bench_failure bench_bad_configs bench_table2)
   add_test(NAME e2e.${case}
     COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
             -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

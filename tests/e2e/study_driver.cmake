@@ -5,31 +5,7 @@ cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-function(inklearn prefix)
-  execute_process(COMMAND ${INKLEARN} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 100)
-  set(${prefix}_rc "${rc}" PARENT_SCOPE)
-  set(${prefix}_out "${out}" PARENT_SCOPE)
-  set(${prefix}_err "${err}" PARENT_SCOPE)
-endfunction()
-
-function(expect_ok prefix)
-  if(NOT "${${prefix}_rc}" STREQUAL "0")
-    message(FATAL_ERROR "${prefix}: expected success, got exit '${${prefix}_rc}'\nstdout: ${${prefix}_out}\nstderr: ${${prefix}_err}")
-  endif()
-endfunction()
-
-# expect_fail(<prefix> <needle>...): non-zero exit and an error paragraph containing every needle.
-function(expect_fail prefix)
-  if("${${prefix}_rc}" STREQUAL "0")
-    message(FATAL_ERROR "${prefix}: expected a failure, got exit 0\nstdout: ${${prefix}_out}")
-  endif()
-  foreach(needle "inklearn: error: " ${ARGN})
-    string(FIND "${${prefix}_err}" "${needle}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "${prefix}: stderr lacks '${needle}':\n${${prefix}_err}")
-    endif()
-  endforeach()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
 function(expect_contains text)
   foreach(needle ${ARGN})
@@ -40,25 +16,12 @@ function(expect_contains text)
   endforeach()
 endfunction()
 
-function(expect_files dir)
-  foreach(f ${ARGN})
-    if(NOT EXISTS ${dir}/${f})
-      message(FATAL_ERROR "missing output ${dir}/${f}")
-    endif()
-  endforeach()
-endfunction()
-
 function(expect_same a b)
   file(READ ${a} ta)
   file(READ ${b} tb)
   if(NOT ta STREQUAL tb)
     message(FATAL_ERROR "${a} and ${b} differ:\n--- ${a}\n${ta}\n--- ${b}\n${tb}")
   endif()
-endfunction()
-
-function(expect_valid file schema)
-  inklearn(v validate --schema ${schema} ${file})
-  expect_ok(v)
 endfunction()
 
 function(line_count var file)
@@ -281,6 +244,25 @@ elseif(CASE STREQUAL "bench_bad_configs")  # rejected with the JSON pointer, bef
   expect_fail(r "--data: " "no LASA .mat files")
   inklearn(r bench ${WORK}/tiny.json --out ${WORK}/out-jobs --jobs 0)
   expect_fail(r "--jobs")
+
+elseif(CASE STREQUAL "bench_table2")  # the paper's Table II on 水: ten metrics, the claim, Fig. 5
+  set(up ${SOURCE_DIR})
+  while(NOT EXISTS ${up}/shared/data/hanzi/6c34.json AND NOT up STREQUAL "/")
+    get_filename_component(up ${up} DIRECTORY)
+  endwhile()
+  if(NOT EXISTS ${up}/shared/data/hanzi/6c34.json)
+    message("E2E-SKIP: no ../shared/data/hanzi beside the checkout")
+    return()
+  endif()
+  inklearn(r bench ${SOURCE_DIR}/configs/table2.json --out ${WORK}/table2 --data ${up}/shared/data/hanzi --jobs 2)
+  expect_ok(r)
+  expect_files(${WORK}/table2 summary.md summary.csv figures/panel.png figures/grid.png)
+  file(READ ${WORK}/table2/summary.md md)
+  expect_contains("${md}" "runs: 3 ok, 0 failed" "## Beside the paper's Table II" "## Claimed ordering: FGMM+DA ≥ GMM+DA ≥ GMM"
+                  "| GMM here | GMM published | GMM+DA here | GMM+DA published | FGMM+DA here | FGMM+DA published |"
+                  "| PSNR↑ |" "| FSIM↑ |" "| SSIM↑ |" "| VSI↑ |" "| VIF↑ |" "| IFC↑ |" "| VOI↓ |" "| MSE↓ |"
+                  "| DISTS↓ | unavailable | 0.3535 |" "| LPIPS↓ | unavailable | 0.3354 |" "| PSNR↑ | 1 |"
+                  "| lpips | 3 | no ONNX model configured")
 
 else()
   message(FATAL_ERROR "unknown e2e case '${CASE}'")
