@@ -3,13 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <ostream>
 
 #include "compare_image.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/host/csv.hpp"
 #include "inklearn/host/pipeline.hpp"
 
 namespace inklearn::host {
@@ -20,7 +20,9 @@ constexpr const char* kPaperOrder[] = {"psnr", "fsim", "ssim", "vsi", "vif", "if
 std::string value_text(double value, bool available) {
   if (!available || std::isnan(value)) return "n/a";
   if (std::isinf(value)) return value > 0 ? "+inf" : "-inf";
-  return format_number(value);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", value);  // the table; --json has every digit
+  return text;
 }
 
 std::vector<std::string> chosen_metrics(const CompareOptions& options, const PluginRegistry& registry) {
