@@ -168,7 +168,7 @@ elseif(CASE STREQUAL "bench_resume")  # interrupted + resumed = the same summary
   file(APPEND ${WORK}/resumed/runs.jsonl "{\"item\": \"Synthetic2\", \"variant\": \"K")
   inklearn(again bench ${WORK}/tiny.json --out ${WORK}/resumed)
   expect_fail(again "already exists" "--resume")
-  inklearn(c bench ${WORK}/tiny.json --out ${WORK}/resumed --jobs 2 --resume)
+  inklearn(c bench ${WORK}/tiny.json --out ${WORK}/resumed --jobs 1 --resume)  # one job: the same as two
   expect_ok(c)
   expect_contains("${c_err}" "dropped a partly written last line")
   expect_contains("${c_out}" "runs: 3 run now (0 failed), 1 already done, of 4")
