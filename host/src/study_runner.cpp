@@ -75,6 +75,14 @@ void measure(const Plan& plan, Worker& worker, const RunReport& report, nlohmann
   }
 }
 
+// Removes what a killed earlier attempt at this run left: ResultsDir's "<folder>.tmp-XXXXXX".
+void remove_leftovers(const fs::path& folder) {
+  std::error_code ec;
+  const std::string prefix = folder.filename().string() + ".tmp-";
+  for (const auto& e : fs::directory_iterator(folder.parent_path(), ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(e.path(), ec);
+}
+
 nlohmann::json run_one(const Plan& plan, Worker& worker, const Task& t, const fs::path& out_dir) {
   const auto start = Clock::now();
   const Item& item = plan.items[t.item];
@@ -92,6 +100,7 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, const Task& t, const fs
     config.resolved["seed"] = seed;
     const auto run_start = Clock::now();
     {
+      remove_leftovers(out_dir / folder);
       ResultsDir results(out_dir / folder, true);
       results.write_json("config.resolved.json", resolved_config_document(config, prepared.slots));
       SilentProgress silent;

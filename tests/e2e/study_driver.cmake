@@ -166,6 +166,7 @@ elseif(CASE STREQUAL "bench_resume")  # interrupted + resumed = the same summary
     message(FATAL_ERROR "a stopped study wrote its summary")
   endif()
   file(APPEND ${WORK}/resumed/runs.jsonl "{\"item\": \"Synthetic2\", \"variant\": \"K")
+  file(MAKE_DIRECTORY ${WORK}/resumed/runs/Synthetic2/K4/seed-1.tmp-killed)  # a run killed half-way
   inklearn(again bench ${WORK}/tiny.json --out ${WORK}/resumed)
   expect_fail(again "already exists" "--resume")
   inklearn(c bench ${WORK}/tiny.json --out ${WORK}/resumed --jobs 1 --resume)  # one job: the same as two
@@ -178,6 +179,9 @@ elseif(CASE STREQUAL "bench_resume")  # interrupted + resumed = the same summary
   endif()
   expect_same(${WORK}/straight/summary.md ${WORK}/resumed/summary.md)
   expect_same(${WORK}/straight/summary.csv ${WORK}/resumed/summary.csv)
+  if(EXISTS ${WORK}/resumed/runs/Synthetic2/K4/seed-1.tmp-killed)
+    message(FATAL_ERROR "the resumed run left the killed run's temporary folder behind")
+  endif()
   # Resuming a finished study runs nothing and gives the same summary again.
   inklearn(d bench ${WORK}/tiny.json --out ${WORK}/resumed --resume -q)
   expect_ok(d)
