@@ -178,31 +178,36 @@ void check_names(const Plan& plan, const Checker& check) {
   }
 }
 
-std::size_t item_index(const Plan& plan, const std::string& spec, const fs::path& study_dir, const std::string& where,
-                       const Checker& check) {
+// The index of the study item a figure names. With --data the folder may lack it: then none.
+std::optional<std::size_t> figure_item(const Plan& plan, const std::string& spec, const fs::path& study_dir,
+                                       const std::string& where, bool data_override, const Checker& check) {
   std::string key;
   try {
     key = plan.adapter->find_item(spec, plan.data_dir, study_dir).key;
   } catch (const DataError& e) {
+    if (data_override) return std::nullopt;
     check.fail(where, e.what());
   }
   for (std::size_t i = 0; i < plan.items.size(); ++i)
     if (plan.items[i].key == key) return i;
+  if (data_override) return std::nullopt;
   check.fail(where, "item '" + spec + "' is not one of the study's items");
 }
 
-void choose_figure_items(Plan& plan, const fs::path& study_dir, const Checker& check) {
+// The grid and panel items; items of another --data folder that lack them are left out.
+void choose_figure_items(Plan& plan, const fs::path& study_dir, bool data_override, const Checker& check) {
   const nlohmann::json& f = plan.study.at("figures");
-  if (f.contains("grid")) {
+  if (f.contains("grid"))
     for (std::size_t i = 0; i < f["grid"].size(); ++i)
-      plan.grid_items.push_back(item_index(plan, f["grid"][i].get<std::string>(), study_dir, "/figures/grid/" + std::to_string(i), check));
-  } else {
+      if (const auto k = figure_item(plan, f["grid"][i].get<std::string>(), study_dir,
+                                     "/figures/grid/" + std::to_string(i), data_override, check))
+        plan.grid_items.push_back(*k);
+  if (plan.grid_items.empty())
     for (std::size_t i = 0; i < std::min<std::size_t>(4, plan.items.size()); ++i) plan.grid_items.push_back(i);
-  }
   if (!f.contains("panel")) return;
   if (!plan.adapter->gives_images())
     check.fail("/figures/panel", "the panel needs images; runs of the " + plan.adapter->pipeline() + " pipeline give none");
-  plan.panel_item = item_index(plan, f["panel"].get<std::string>(), study_dir, "/figures/panel", check);
+  plan.panel_item = figure_item(plan, f["panel"].get<std::string>(), study_dir, "/figures/panel", data_override, check);
 }
 
 // The config of one run, checked against the config schema and resolved against the plugins.
@@ -306,7 +311,7 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
   for (const auto& s : plan.study.at("seeds")) plan.seeds.push_back(s.get<std::uint64_t>());
   plan.metrics = make_metrics(plan.study, *plan.adapter, *plan.registry, check);
   check_names(plan, check);
-  choose_figure_items(plan, study_dir, check);
+  choose_figure_items(plan, study_dir, data_override.has_value(), check);
 
   plan.runs.resize(plan.items.size());
   for (std::size_t i = 0; i < plan.items.size(); ++i)
