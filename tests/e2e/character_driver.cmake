@@ -195,13 +195,7 @@ elseif(CASE STREQUAL "character_validate")  # config errors name the JSON pointe
                "metric_kind|metrics|[\"gmm\"]|/metrics/0: plugin 'gmm' is a mixture-model plugin"
                "slot_kind|renderer;plugin|\"dmp\"|/renderer/plugin: plugin 'dmp' is a movement-primitive plugin"
                "data|data|{\"hanzi_dir\": \"x\"}|/data")
-    string(REPLACE "|" ";" parts "${item}")
-    list(GET parts 0 name)
-    list(GET parts -1 needle)
-    list(GET parts -2 value)
-    list(SUBLIST parts 1 -1 path)
-    list(REMOVE_AT path -1 -2)
-    string(JSON doc SET "${base}" ${path} "${value}")
+    patched_case("${item}" "${base}" name doc needle)
     file(WRITE ${WORK}/bad-${name}.json "${doc}")
     if(name MATCHES "^metric")
       inklearn(r run ${WORK}/bad-${name}.json --out ${WORK}/out-${name} -q)

@@ -71,3 +71,18 @@ function(expect_number file op bound)
   string(REPLACE ";" "/" path "${ARGN}")
   message(STATUS "${path} = ${value} (bound: ${op} ${bound})")
 endfunction()
+
+# patched_case(ITEM BASE NAME_VAR DOC_VAR NEEDLE_VAR): ITEM is "name|key;key;...|json value|expected
+# message"; sets NAME_VAR, DOC_VAR (BASE with the value set at the key path) and NEEDLE_VAR.
+function(patched_case item base name_var doc_var needle_var)
+  string(REPLACE "|" ";" parts "${item}")
+  list(GET parts 0 name)
+  list(GET parts -1 needle)
+  list(GET parts -2 value)
+  list(SUBLIST parts 1 -1 path)
+  list(REMOVE_AT path -1 -2)
+  string(JSON doc SET "${base}" ${path} "${value}")
+  set(${name_var} "${name}" PARENT_SCOPE)
+  set(${doc_var} "${doc}" PARENT_SCOPE)
+  set(${needle_var} "${needle}" PARENT_SCOPE)
+endfunction()

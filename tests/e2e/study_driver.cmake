@@ -227,13 +227,7 @@ elseif(CASE STREQUAL "bench_bad_configs")  # rejected with the JSON pointer, bef
                "duplicate|variants;1;name|\"K4\"|/variants/1/name: duplicate variant name 'K4'"
                "typo|variants;0;patchh|{}|patchh"
                "ordering|ordering;1|\"K9\"|/ordering/1: unknown variant 'K9'")
-    string(REPLACE "|" ";" parts "${item}")
-    list(GET parts 0 name)
-    list(GET parts -1 needle)
-    list(GET parts -2 value)
-    list(SUBLIST parts 1 -1 path)
-    list(REMOVE_AT path -1 -2)
-    string(JSON doc SET "${base}" ${path} "${value}")
+    patched_case("${item}" "${base}" name doc needle)
     if(name STREQUAL "empty_data")
       string(JSON doc SET "${doc}" items "\"all\"")
     endif()
