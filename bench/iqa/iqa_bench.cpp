@@ -2,14 +2,18 @@
 // line per metric and pair ({task: "iqa-metric", impl: id, pair, ...}), then one per pair for all
 // eight metrics in a row ({task: "iqa-all", impl: "iqa", pair, ...}). OpenCV runs single-threaded.
 // Besides the wall-clock fields of bench_util, "cpu_mean_s" is the thread CPU time per run (less
-// sensitive to other processes sharing the core).
+// sensitive to other processes sharing the core); the metric lines also give the "value" computed.
 //
-//   iqa_bench [--reps N] [--plugin-dir DIR] [--data DIR]
+//   iqa_bench [--reps N] [--plugin-dir DIR] [--data DIR] [--metrics ID,ID,...]
+//
+// --metrics times only the listed metrics (default: all eight), and the "iqa" line those in a row,
+// e.g. to profile one of them.
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,20 +59,24 @@ void measure(nlohmann::json fields, F&& body, int reps) {
 int main(int argc, char** argv) {
   int reps = 20;
   std::filesystem::path plugin_dir = INKLEARN_BENCH_PLUGIN_DIR, data = INKLEARN_BENCH_DATA_DIR;
+  std::vector<std::string> ids = {"psnr", "mse", "ssim", "fsim", "vsi", "vif", "ifc", "voi"};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--reps") reps = std::atoi(argv[i + 1]);
     else if (flag == "--plugin-dir") plugin_dir = argv[i + 1];
     else if (flag == "--data") data = argv[i + 1];
-    else {
-      std::fprintf(stderr, "usage: iqa_bench [--reps N] [--plugin-dir DIR] [--data DIR]\n");
+    else if (flag == "--metrics") {
+      ids.clear();
+      std::stringstream list(argv[i + 1]);
+      for (std::string id; std::getline(list, id, ',');) ids.push_back(id);
+    } else {
+      std::fprintf(stderr, "usage: iqa_bench [--reps N] [--plugin-dir DIR] [--data DIR] [--metrics ID,ID,...]\n");
       return 2;
     }
   }
   cv::setNumThreads(1);
   inklearn::PluginRegistry registry;
   registry.load_file(plugin_dir / "inklearn_plugin_iqa.so");
-  const std::vector<std::string> ids = {"psnr", "mse", "ssim", "fsim", "vsi", "vif", "ifc", "voi"};
   std::vector<std::shared_ptr<inklearn::Metric>> metrics;
   for (const auto& id : ids) metrics.push_back(registry.create_as<inklearn::Metric>(id, nullptr));
 
@@ -77,7 +85,8 @@ int main(int argc, char** argv) {
     const inklearn::GrayImage dist = read_gray(data / ("dist_" + pair + ".png"));
     const nlohmann::json size = {ref.width, ref.height};
     for (std::size_t k = 0; k < ids.size(); ++k) {
-      measure({{"task", "iqa-metric"}, {"impl", ids[k]}, {"pair", pair}, {"size", size}},
+      const inklearn::MetricValue v = metrics[k]->evaluate(ref, dist);
+      measure({{"task", "iqa-metric"}, {"impl", ids[k]}, {"pair", pair}, {"size", size}, {"value", v.value}},
               [&] { metrics[k]->evaluate(ref, dist); }, reps);
     }
     measure({{"task", "iqa-all"}, {"impl", "iqa"}, {"pair", pair}, {"size", size}},
