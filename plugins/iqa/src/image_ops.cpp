@@ -2,11 +2,9 @@
 
 #include <cfenv>
 #include <cmath>
-#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
-#include "simd.hpp"
 
 namespace inklearn::iqa {
 
@@ -16,32 +14,10 @@ cv::Mat view_u8(const GrayImage& im) {
 
 void to_double(const GrayImage& im, cv::Mat& out) { view_u8(im).convertTo(out, CV_64F); }
 
-INKLEARN_IQA_CLONES
-void correlate_reflect(const cv::Mat& src, const cv::Mat& kernel, cv::Mat& out, int step) {
-  CV_Assert(src.type() == CV_64F && kernel.type() == CV_64F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
-  CV_Assert(out.data != src.data);
-  const int ry = kernel.rows / 2, rx = kernel.cols / 2;
-  thread_local cv::Mat padded;
-  thread_local std::vector<double> acc;
-  cv::copyMakeBorder(src, padded, ry, ry, rx, rx, cv::BORDER_REFLECT_101);
-  const int width = src.cols;
-  out.create((src.rows + step - 1) / step, (src.cols + step - 1) / step, CV_64F);
-  acc.resize(static_cast<std::size_t>(width));
-  double* a = acc.data();
-  for (int yo = 0; yo < out.rows; ++yo) {
-    std::fill(acc.begin(), acc.end(), 0.0);
-    for (int i = 0; i < kernel.rows; ++i) {
-      const double* k = kernel.ptr<double>(i);
-      const double* in = padded.ptr<double>(yo * step + i);
-      for (int j = 0; j < kernel.cols; ++j) {
-        const double w = k[j];
-        const double* p = in + j;
-        for (int x = 0; x < width; ++x) a[x] += w * p[x];
-      }
-    }
-    double* o = out.ptr<double>(yo);
-    for (int xo = 0; xo < out.cols; ++xo) o[xo] = a[static_cast<std::size_t>(xo * step)];
-  }
+cv::Mat plane(std::vector<double>& buffer, int rows, int cols) {
+  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  if (buffer.size() < n) buffer.resize(n);
+  return cv::Mat(rows, cols, CV_64F, buffer.data());
 }
 
 void scharr_magnitude(const cv::Mat& src, cv::Mat& out) {

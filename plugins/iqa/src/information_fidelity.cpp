@@ -2,11 +2,14 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
+#include "image_ops.hpp"
 #include "inklearn/core/errors.hpp"
 #include "simd.hpp"
 #include "steerable_pyramid.hpp"
@@ -44,111 +47,164 @@ struct SubbandStats {
   Vector9 lambda;
 };
 
-/// Sums over win x win windows whose centres are the block centres (1 + M*b) of the cropped
-/// subband; `padded` is the subband reflected by (win - 1) / 2 on every side.
-cv::Mat block_window_sums(const cv::Mat& padded, int win, int blocks_y, int blocks_x) {
-  const int start = kM / 2;
-  cv::Mat horizontal(padded.rows, blocks_x, CV_64F);
-  for (int r = 0; r < padded.rows; ++r) {
-    const double* in = padded.ptr<double>(r);
-    double* out = horizontal.ptr<double>(r);
-    for (int b = 0; b < blocks_x; ++b) {
-      double s = 0.0;
-      for (int j = 0; j < win; ++j) s += in[start + kM * b + j];
-      out[b] = s;
-    }
-  }
-  cv::Mat out(blocks_y, blocks_x, CV_64F, cv::Scalar(0));
-  for (int b = 0; b < blocks_y; ++b) {
-    double* o = out.ptr<double>(b);
-    for (int i = 0; i < win; ++i) {
-      const double* in = horizontal.ptr<double>(start + kM * b + i);
-      for (int x = 0; x < blocks_x; ++x) o[x] += in[x];
-    }
-  }
-  return out;
-}
-
-/// vifsub_est_M: least-squares gain g and residual variance vv of dist = g * ref + v per block.
-void estimate_channel(const cv::Mat& y, const cv::Mat& yn, int win, cv::Mat& g, cv::Mat& vv) {
-  const int h = (win - 1) / 2;
-  const int by = y.rows / kM, bx = y.cols / kM;
-  cv::Mat py, pn;
-  cv::copyMakeBorder(y, py, h, h, h, h, cv::BORDER_REFLECT_101);
-  cv::copyMakeBorder(yn, pn, h, h, h, h, cv::BORDER_REFLECT_101);
-  const double n = static_cast<double>(win) * win;
-  const cv::Mat sx = block_window_sums(py, win, by, bx), sy = block_window_sums(pn, win, by, bx);
-  const cv::Mat sxy = block_window_sums(py.mul(pn), win, by, bx);
-  const cv::Mat sxx = block_window_sums(py.mul(py), win, by, bx), syy = block_window_sums(pn.mul(pn), win, by, bx);
-  g.create(by, bx, CV_64F);
-  vv.create(by, bx, CV_64F);
-  for (std::size_t k = 0; k < sx.total(); ++k) {
-    const double mx = sx.ptr<double>()[k] / n, my = sy.ptr<double>()[k] / n;
-    const double cov = sxy.ptr<double>()[k] - n * mx * my;
-    const double ssx = std::max(sxx.ptr<double>()[k] - n * mx * mx, 0.0);
-    const double ssy = std::max(syy.ptr<double>()[k] - n * my * my, 0.0);
-    double gk = cov / (ssx + kTol);
-    double vk = (ssy - gk * cov) / n;
-    if (ssx < kTol) {
-      gk = 0.0;
-      vk = ssy;
-    }
-    if (ssy < kTol) {
-      gk = 0.0;
-      vk = 0.0;
-    }
-    if (gk < 0.0) {
-      vk = ssy;
-      gk = 0.0;
-    }
-    if (vk <= kTol) vk = kTol;
-    g.ptr<double>()[k] = gk;
-    vv.ptr<double>()[k] = vk;
-  }
-}
-
 }  // namespace
 
-// External linkage keeps the SIMD clones of reference_gsm dispatched (simd.hpp).
+// External linkage keeps the SIMD clones dispatched (simd.hpp).
 namespace detail {
+
+/// vifsub_est_M: least-squares gain g and residual variance vv of dist = g * ref + v per block,
+/// from the sums of x, y, xy, xx, yy over the win x win windows centred on the block centres
+/// (1 + M b) of the subbands reflected by (win - 1) / 2 (reflect1). The sums run down the window's
+/// rows first (vectorised over the columns), then along each block row.
+INKLEARN_IQA_CLONES
+void estimate_channel(const cv::Mat& y, const cv::Mat& yn, int win, cv::Mat& g, cv::Mat& vv) {
+  const int h = (win - 1) / 2, start = kM / 2;
+  const int by = y.rows / kM, bx = y.cols / kM;
+  thread_local std::vector<double> px_buffer, py_buffer, column_buffer;
+  cv::Mat px = plane(px_buffer, y.rows + 2 * h, y.cols + 2 * h);
+  cv::Mat py = plane(py_buffer, y.rows + 2 * h, y.cols + 2 * h);
+  cv::copyMakeBorder(y, px, h, h, h, h, cv::BORDER_REFLECT_101);
+  cv::copyMakeBorder(yn, py, h, h, h, h, cv::BORDER_REFLECT_101);
+  const int width = px.cols;
+  // Column sums over one block row's window of x, y, xy, xx, yy.
+  cv::Mat columns = plane(column_buffer, 5, width);
+  double* cx = columns.ptr<double>(0);
+  double* cy = columns.ptr<double>(1);
+  double* cxy = columns.ptr<double>(2);
+  double* cxx = columns.ptr<double>(3);
+  double* cyy = columns.ptr<double>(4);
+  const double n = static_cast<double>(win) * win;
+  g.create(by, bx, CV_64F);
+  vv.create(by, bx, CV_64F);
+  for (int b = 0; b < by; ++b) {
+    columns.setTo(0.0);
+    for (int i = 0; i < win; ++i) {
+      const double* a = px.ptr<double>(start + kM * b + i);
+      const double* d = py.ptr<double>(start + kM * b + i);
+#pragma GCC ivdep
+      for (int c = 0; c < width; ++c) {
+        cx[c] += a[c];
+        cy[c] += d[c];
+        cxy[c] += a[c] * d[c];
+        cxx[c] += a[c] * a[c];
+        cyy[c] += d[c] * d[c];
+      }
+    }
+    double* gr = g.ptr<double>(b);
+    double* vr = vv.ptr<double>(b);
+    for (int k = 0; k < bx; ++k) {
+      double sx = 0.0, sy = 0.0, sxy = 0.0, sxx = 0.0, syy = 0.0;
+      for (int j = start + kM * k; j < start + kM * k + win; ++j) {
+        sx += cx[j];
+        sy += cy[j];
+        sxy += cxy[j];
+        sxx += cxx[j];
+        syy += cyy[j];
+      }
+      const double mx = sx / n, my = sy / n;
+      const double cov = sxy - n * mx * my;
+      const double ssx = std::max(sxx - n * mx * mx, 0.0);
+      const double ssy = std::max(syy - n * my * my, 0.0);
+      double gk = cov / (ssx + kTol);
+      double vk = (ssy - gk * cov) / n;
+      if (ssx < kTol) {
+        gk = 0.0;
+        vk = ssy;
+      }
+      if (ssy < kTol) {
+        gk = 0.0;
+        vk = 0.0;
+      }
+      if (gk < 0.0) {
+        vk = ssy;
+        gk = 0.0;
+      }
+      if (vk <= kTol) vk = kTol;
+      gr[k] = gk;
+      vr[k] = vk;
+    }
+  }
+}
 
 /// refparams_vecgsm: covariance of all (overlapping) M x M blocks of the reference subband, its
 /// eigenvalues, and the multiplier field s^2 = x' C^-1 x / M^2 on the non-overlapping blocks.
+/// The sums run down the rows into per-column accumulators (vectorised), then across them.
 INKLEARN_IQA_CLONES
 void reference_gsm(const cv::Mat& y, cv::Mat& ss, Vector9& lambda) {
   const int rows = y.rows - kM + 1, cols = y.cols - kM + 1;
   const double count = static_cast<double>(rows) * cols;
   // Component a = j * M + k holds the pixel at row offset k, column offset j of a block.
+  auto offset = [](int a) { return std::pair<int, int>{a % kM, a / kM}; };
+  constexpr int kPairs = kDim * (kDim + 1) / 2;
+  thread_local std::vector<double> column_buffer, centred_buffer, product_buffer;
+  // Means: per-column sums over the row range of each row offset, then across the columns.
+  cv::Mat column_sums = plane(column_buffer, kM, y.cols);
+  column_sums.setTo(0.0);
+  for (int k = 0; k < kM; ++k) {
+    double* acc = column_sums.ptr<double>(k);
+    for (int r = k; r < k + rows; ++r) {
+      const double* p = y.ptr<double>(r);
+      for (int c = 0; c < y.cols; ++c) acc[c] += p[c];
+    }
+  }
   std::array<double, kDim> mean{};
   for (int a = 0; a < kDim; ++a) {
-    const int k = a % kM, j = a / kM;
+    const auto [k, j] = offset(a);
+    const double* acc = column_sums.ptr<double>(k) + j;
     double s = 0.0;
-    for (int r = 0; r < rows; ++r) {
-      const double* p = y.ptr<double>(r + k) + j;
-      for (int c = 0; c < cols; ++c) s += p[c];
-    }
+    for (int c = 0; c < cols; ++c) s += acc[c];
     mean[static_cast<std::size_t>(a)] = s / count;
   }
-  Matrix9 cu;
-  for (int a = 0; a < kDim; ++a)
-    for (int b = a; b < kDim; ++b) {
-      const double ma = mean[static_cast<std::size_t>(a)], mb = mean[static_cast<std::size_t>(b)];
-      double s = 0.0;
-      for (int r = 0; r < rows; ++r) {
-        const double* pa = y.ptr<double>(r + a % kM) + a / kM;
-        const double* pb = y.ptr<double>(r + b % kM) + b / kM;
-        for (int c = 0; c < cols; ++c) s += (pa[c] - ma) * (pb[c] - mb);
+  // Covariances: the centred components of one row of blocks, then every pair's products.
+  cv::Mat centred = plane(centred_buffer, kDim, cols);
+  cv::Mat products = plane(product_buffer, kPairs, cols);
+  products.setTo(0.0);
+  for (int r = 0; r < rows; ++r) {
+    for (int a = 0; a < kDim; ++a) {
+      const auto [k, j] = offset(a);
+      const double* p = y.ptr<double>(r + k) + j;
+      const double m = mean[static_cast<std::size_t>(a)];
+      double* u = centred.ptr<double>(a);
+      for (int c = 0; c < cols; ++c) u[c] = p[c] - m;
+    }
+    int pair = 0;
+    for (int a = 0; a < kDim; ++a)
+      for (int b = a; b < kDim; ++b, ++pair) {
+        const double* ua = centred.ptr<double>(a);
+        const double* ub = centred.ptr<double>(b);
+        double* acc = products.ptr<double>(pair);
+#pragma GCC ivdep
+        for (int c = 0; c < cols; ++c) acc[c] += ua[c] * ub[c];
       }
+  }
+  Matrix9 cu;
+  int pair = 0;
+  for (int a = 0; a < kDim; ++a)
+    for (int b = a; b < kDim; ++b, ++pair) {
+      const double* acc = products.ptr<double>(pair);
+      double s = 0.0;
+      for (int c = 0; c < cols; ++c) s += acc[c];
       cu(a, b) = cu(b, a) = s / count;
     }
   const Matrix9 inv = cu.inverse();
   ss.create(y.rows / kM, y.cols / kM, CV_64F);
-  for (int bi = 0; bi < ss.rows; ++bi)
+  for (int bi = 0; bi < ss.rows; ++bi) {
+    double* out = ss.ptr<double>(bi);
     for (int bj = 0; bj < ss.cols; ++bj) {
-      Vector9 v;
-      for (int a = 0; a < kDim; ++a) v(a) = y.at<double>(bi * kM + a % kM, bj * kM + a / kM);
-      ss.at<double>(bi, bj) = v.dot(inv * v) / kDim;
+      std::array<double, kDim> v;
+      for (int a = 0; a < kDim; ++a) {
+        const auto [k, j] = offset(a);
+        v[static_cast<std::size_t>(a)] = y.at<double>(bi * kM + k, bj * kM + j);
+      }
+      double q = 0.0;
+      for (int a = 0; a < kDim; ++a) {
+        double row = 0.0;
+        for (int b = 0; b < kDim; ++b) row += inv(a, b) * v[static_cast<std::size_t>(b)];
+        q += v[static_cast<std::size_t>(a)] * row;
+      }
+      out[bj] = q / kDim;
     }
+  }
   lambda = Eigen::SelfAdjointEigenSolver<Matrix9>(cu, Eigen::EigenvaluesOnly).eigenvalues();
 }
 
@@ -169,36 +225,70 @@ bool analysable(int side) {
   return true;
 }
 
-std::vector<SubbandStats> analyse(const cv::Mat& ref, const cv::Mat& dist) {
+/// The subband statistics of a pair: both pyramids, the reference GSM and the channel estimates.
+void analyse(const cv::Mat& ref_u8, const cv::Mat& dist_u8, std::vector<SubbandStats>& stats) {
   const int min_side = information_fidelity_min_side();
-  if (ref.rows < min_side || ref.cols < min_side)
+  if (ref_u8.rows < min_side || ref_u8.cols < min_side)
     throw DataError("VIF/IFC need images of at least " + std::to_string(min_side) + "x" +
-                    std::to_string(min_side) + " pixels (4 pyramid levels), got " + std::to_string(ref.cols) +
-                    "x" + std::to_string(ref.rows));
+                    std::to_string(min_side) + " pixels (4 pyramid levels), got " + std::to_string(ref_u8.cols) +
+                    "x" + std::to_string(ref_u8.rows));
+  thread_local cv::Mat ref, dist;
   thread_local std::vector<PyramidLevel> pr, pd;
+  ref_u8.convertTo(ref, CV_64F);
+  dist_u8.convertTo(dist, CV_64F);
   steerable_pyramid_bands(ref, pr);
   steerable_pyramid_bands(dist, pd);
-  std::vector<SubbandStats> stats;
-  stats.reserve(kSubbands.size());
-  for (const SubbandRef& sub : kSubbands) {
+  stats.resize(kSubbands.size());
+  for (std::size_t i = 0; i < kSubbands.size(); ++i) {
+    const SubbandRef& sub = kSubbands[i];
     const PyramidLevel& lr = pr[static_cast<std::size_t>(sub.level - 1)];
     const PyramidLevel& ld = pd[static_cast<std::size_t>(sub.level - 1)];
     const cv::Mat& band_r = sub.band4 ? lr.band4 : lr.band1;
     const cv::Mat& band_d = sub.band4 ? ld.band4 : ld.band1;
     const cv::Rect crop(0, 0, band_r.cols / kM * kM, band_r.rows / kM * kM);
     const cv::Mat y = band_r(crop), yn = band_d(crop);
-    SubbandStats s;
+    SubbandStats& s = stats[i];
     cv::Mat g, vv, ss;
-    estimate_channel(y, yn, window_side(sub.level), g, vv);
+    detail::estimate_channel(y, yn, window_side(sub.level), g, vv);
     detail::reference_gsm(y, ss, s.lambda);
     const int off = border_blocks(sub.level);
     const cv::Rect valid(off, off, g.cols - 2 * off, g.rows - 2 * off);
     s.g = g(valid);
     s.vv = vv(valid);
     s.ss = ss(valid);
-    stats.push_back(std::move(s));
   }
-  return stats;
+}
+
+enum class Fidelity { kVif, kIfc };
+
+/// The statistics of (ref, dist), shared by VIF and IFC on the calling thread: the last pair
+/// analysed is kept for the *other* metric only and dropped when it has used it. So VIF then
+/// IFC (or IFC then VIF) on one pair analyse it once, while a metric evaluated again on the same
+/// pair analyses it again (memory stays at one pair; repeated runs cost what one does).
+const std::vector<SubbandStats>& shared_analysis(const cv::Mat& ref_u8, const cv::Mat& dist_u8, Fidelity metric) {
+  CV_Assert(ref_u8.type() == CV_8U && dist_u8.type() == CV_8U && ref_u8.size() == dist_u8.size() &&
+            ref_u8.isContinuous() && dist_u8.isContinuous());
+  struct Entry {
+    cv::Mat ref, dist;  // copies of the pair
+    Fidelity computed_by = Fidelity::kVif;
+    bool kept = false;
+    std::vector<SubbandStats> stats;
+  };
+  thread_local Entry entry;
+  auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && std::memcmp(a.data, b.data, a.total()) == 0;
+  };
+  if (entry.kept && entry.computed_by != metric && same(entry.ref, ref_u8) && same(entry.dist, dist_u8)) {
+    entry.kept = false;
+    return entry.stats;
+  }
+  entry.kept = false;
+  analyse(ref_u8, dist_u8, entry.stats);
+  ref_u8.copyTo(entry.ref);
+  dist_u8.copyTo(entry.dist);
+  entry.computed_by = metric;
+  entry.kept = true;
+  return entry.stats;
 }
 
 }  // namespace
@@ -214,7 +304,7 @@ int information_fidelity_min_side() {
 
 double vif(const cv::Mat& ref, const cv::Mat& dist) {
   double num = 0.0, den = 0.0;
-  for (const SubbandStats& s : analyse(ref, dist))
+  for (const SubbandStats& s : shared_analysis(ref, dist, Fidelity::kVif))
     for (int j = 0; j < kDim; ++j) {
       const double lambda = s.lambda(j);
       for (int r = 0; r < s.g.rows; ++r)
@@ -229,7 +319,7 @@ double vif(const cv::Mat& ref, const cv::Mat& dist) {
 
 double ifc(const cv::Mat& ref, const cv::Mat& dist) {
   double sum = 0.0;
-  for (const SubbandStats& s : analyse(ref, dist))
+  for (const SubbandStats& s : shared_analysis(ref, dist, Fidelity::kIfc))
     for (int j = 0; j < kDim; ++j) {
       const double lambda = s.lambda(j);
       for (int r = 0; r < s.g.rows; ++r)

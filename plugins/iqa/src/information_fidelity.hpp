@@ -4,7 +4,9 @@
 /// ifcvec.m) in the wavelet domain: sp5 steerable pyramid, 4 levels, subbands [4 7 10 13 16 19
 /// 22 25] of the release code (bands 1 and 4 of every level), Gaussian scale mixture on 3x3
 /// blocks (M = 3), distortion channel g / sigma_v^2 from box windows of 2^lev + 1, tolerance
-/// 1e-15. Order matters: `ref` is the reference, `dist` the distorted image.
+/// 1e-15. Order matters: `ref` is the reference, `dist` the distorted image. Both functions take
+/// the 8-bit images (CV_8U, continuous); VIF and IFC of one pair evaluated one after the other
+/// on a thread share one analysis.
 #include <string>
 
 #include <opencv2/core.hpp>

@@ -93,11 +93,11 @@ Plugin* create_vsi(const Params&) {
   return new ImageMetric("VSI", MetricDirection::kHigherIsBetter, 1.0, on_doubles(vsi), "");
 }
 Plugin* create_vif(const Params&) {
-  return new ImageMetric("VIF", MetricDirection::kHigherIsBetter, 1.0, on_doubles(vif),
+  return new ImageMetric("VIF", MetricDirection::kHigherIsBetter, 1.0, on_bytes(vif),
                          "VIF is undefined: the reference image carries no information (it is flat)");
 }
 Plugin* create_ifc(const Params&) {
-  return new ImageMetric("IFC", MetricDirection::kHigherIsBetter, kInf, on_doubles(ifc),
+  return new ImageMetric("IFC", MetricDirection::kHigherIsBetter, kInf, on_bytes(ifc),
                          "IFC is undefined: the reference image carries no information (it is flat)");
 }
 
