@@ -66,6 +66,13 @@ class PipelineAdapter {
   }
   /// `config` set to write the pipeline's own figures (for the study's panel item).
   virtual nlohmann::json with_figures(nlohmann::json config) const { return config; }
+  /// Runs of one item and seed whose resolved configs give the same non-empty key here fit the
+  /// same mixtures: the runner runs them one after another on one FitCache (docs/studies.md,
+  /// "Shared fits"). The key only groups runs; the cache itself compares every fit's inputs.
+  virtual std::string fit_sharing_key(const nlohmann::json& resolved_config) const {
+    (void)resolved_config;
+    return {};
+  }
   /// The metrics a run reports by itself.
   virtual std::vector<ReportedMetric> reported_metrics() const = 0;
   /// Reads what a run wrote into `run_dir`.

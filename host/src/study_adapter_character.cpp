@@ -152,6 +152,17 @@ class CharacterAdapter final : public PipelineAdapter {
     return config;
   }
 
+  // What the stroke fits depend on: the input, the extractor, the mixture and the component rule.
+  std::string fit_sharing_key(const nlohmann::json& c) const override {
+    const nlohmann::json none, ch = c.value("character", nlohmann::json::object());
+    return nlohmann::json{{"data", c.value("data", none)},
+                          {"stroke_extractor", c.value("stroke_extractor", none)},
+                          {"mixture", c.value("mixture", none)},
+                          {"components", ch.value("components", none)},
+                          {"min_stroke_samples", ch.value("min_stroke_samples", none)}}
+        .dump();
+  }
+
   std::vector<ReportedMetric> reported_metrics() const override { return character_metrics(); }
 
   RunReport read_report(const fs::path& run_dir, const Item&) const override {

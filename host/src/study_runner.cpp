@@ -5,10 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <ostream>
 #include <thread>
+#include <tuple>
 
 #include "compare_image.hpp"
 #include "inklearn/core/errors.hpp"
@@ -37,6 +39,24 @@ std::string one_line(std::string text) {
 struct Task {
   std::size_t item, variant, seed;
 };
+
+// The tasks to run, in groups a worker runs one after another on one FitCache: tasks of one item
+// and seed whose configs give the same fit-sharing key; a task without a key is a group of one.
+std::vector<std::vector<Task>> group_tasks(const Plan& plan, const std::vector<Task>& tasks) {
+  std::vector<std::vector<Task>> groups;
+  std::map<std::tuple<std::size_t, std::size_t, std::string>, std::size_t> index;
+  for (const Task& t : tasks) {
+    const std::string key = plan.adapter->fit_sharing_key(plan.runs[t.item][t.variant].config.resolved);
+    if (key.empty()) {
+      groups.push_back({t});
+      continue;
+    }
+    const auto [it, added] = index.try_emplace({t.item, t.seed, key}, groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(t);
+  }
+  return groups;
+}
 
 // What a worker thread keeps across its runs: one instance of every metric plugin.
 struct Worker {
@@ -83,7 +103,7 @@ void remove_leftovers(const fs::path& folder) {
     if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(e.path(), ec);
 }
 
-nlohmann::json run_one(const Plan& plan, Worker& worker, const Task& t, const fs::path& out_dir) {
+nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const Task& t, const fs::path& out_dir) {
   const auto start = Clock::now();
   const Item& item = plan.items[t.item];
   const Variant& variant = plan.variants[t.variant];
@@ -104,7 +124,7 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, const Task& t, const fs
       ResultsDir results(out_dir / folder, true);
       results.write_json("config.resolved.json", resolved_config_document(config, prepared.slots));
       SilentProgress silent;
-      plan.pipeline->run(RunRequest{config, prepared.slots, *plan.registry, results, silent});
+      plan.pipeline->run(RunRequest{config, prepared.slots, *plan.registry, results, silent, &fits});
       results.commit();
     }
     stages["run"] = since(run_start);
@@ -179,26 +199,32 @@ RunnerResult execute_runs(const Plan& plan, const fs::path& out_dir, const std::
         else tasks.push_back({i, v, s});
       }
   const std::size_t todo = options.stop_after > 0 ? std::min(options.stop_after, tasks.size()) : tasks.size();
+  const std::vector<std::vector<Task>> groups = group_tasks(plan, tasks);
   Progress progress(progress_out, options, todo);
-  std::atomic<std::size_t> next{0}, failed{0};
+  std::atomic<std::size_t> next_group{0}, started{0}, failed{0};
   std::exception_ptr fatal;
   std::mutex fatal_mutex;
   const auto work = [&] {
     try {
       Worker worker(plan);
-      for (std::size_t k = next++; k < todo; k = next++) {
-        const nlohmann::json row = run_one(plan, worker, tasks[k], out_dir);
-        if (row["status"] == "failed") ++failed;
-        log.append(row);
-        progress.done(row);
+      for (std::size_t g = next_group++; g < groups.size(); g = next_group++) {
+        FitCache fits;
+        for (const Task& task : groups[g]) {
+          if (started++ >= todo) return;
+          const nlohmann::json row = run_one(plan, worker, fits, task, out_dir);
+          if (row["status"] == "failed") ++failed;
+          log.append(row);
+          progress.done(row);
+        }
       }
     } catch (...) {  // runs.jsonl cannot be written, or a metric plugin cannot be created
       const std::lock_guard<std::mutex> lock(fatal_mutex);
       if (!fatal) fatal = std::current_exception();
-      next = todo;
+      next_group = groups.size();
     }
   };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(todo, 1))));
+  const int jobs =
+      std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(std::min(todo, groups.size()), 1))));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
   work();

@@ -8,7 +8,7 @@ target_link_libraries(inklearn_host_test_support PUBLIC inklearn_host_lib PRIVAT
 inklearn_add_test(host_tests
   SOURCES csv_test.cpp config_test.cpp lasa_data_test.cpp trajectory_metrics_test.cpp
           results_dir_test.cpp plot_test.cpp fit_test.cpp cli_test.cpp
-          study_stats_test.cpp study_runs_test.cpp compare_test.cpp
+          study_stats_test.cpp study_runs_test.cpp compare_test.cpp fit_cache_test.cpp
   LIBS inklearn_host_lib inklearn_host_test_support opencv_core opencv_imgcodecs)
 # compare_test evaluates the iqa metric plugins from the build's plugin folder.
 if(TARGET iqa)

@@ -261,6 +261,21 @@ elseif(CASE STREQUAL "bench_table2")  # the paper's Table II on 水: ten metrics
                   "| PSNR↑ |" "| FSIM↑ |" "| SSIM↑ |" "| VSI↑ |" "| VIF↑ |" "| IFC↑ |" "| VOI↓ |" "| MSE↓ |"
                   "| DISTS↓ | unavailable | 0.3535 |" "| LPIPS↓ | unavailable | 0.3354 |" "| PSNR↑ | 1 |"
                   "| lpips | 3 | no ONNX model configured")
+  # GMM+DA differs from GMM only after the fit: it reuses GMM's stroke fits (docs/studies.md,
+  # "Shared fits") and still writes what a run of its own config writes.
+  set(runs ${WORK}/table2/runs/6c34)
+  expect_number(${runs}/GMM/seed-1/summary.json EQUAL 0 reused_fits)
+  expect_number(${runs}/GMM+DA/seed-1/summary.json GREATER 0 reused_fits)
+  expect_number(${runs}/FGMM+DA/seed-1/summary.json EQUAL 0 reused_fits)
+  inklearn(r run ${SOURCE_DIR}/configs/water-gmm-da.json --out ${WORK}/gmm-da)
+  expect_ok(r)
+  foreach(f simulated.png strokes/01/learnt.csv strokes/04/learnt.csv)
+    file(SHA256 ${runs}/GMM+DA/seed-1/${f} shared)
+    file(SHA256 ${WORK}/gmm-da/${f} alone)
+    if(NOT shared STREQUAL alone)
+      message(FATAL_ERROR "GMM+DA in the study and configs/water-gmm-da.json alone differ in ${f}")
+    endif()
+  endforeach()
 
 else()
   message(FATAL_ERROR "unknown e2e case '${CASE}'")

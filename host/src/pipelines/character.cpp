@@ -133,10 +133,13 @@ class CharacterPipeline final : public Pipeline {
   void run(const RunRequest& req) const override {
     StageTimes whole;
     StageClock total(whole);
-    const Plugins plugins = resolve_plugins(req.config, req.slots, req.registry);
+    Plugins plugins = resolve_plugins(req.config, req.slots, req.registry);
+    plugins.fits = req.fits;
     const Options options = parse_options(req.config, plugins.regressor.id);
     const RunContext ctx{options.seed, &req.progress};
+    const std::size_t reused_before = req.fits ? req.fits->reused() : 0;
     CharacterResult result = learn_character(options, plugins, ctx);
+    if (req.fits) result.reused_fits = req.fits->reused() - reused_before;
 
     StageClock clock(result.seconds);
     const nlohmann::json metrics = evaluate(result, options, plugins);

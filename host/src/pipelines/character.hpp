@@ -107,6 +107,7 @@ struct Plugins {
   const PluginRegistry* registry = nullptr;
   SlotPlugin extractor, mixture, regressor, primitive, renderer;
   std::vector<SlotPlugin> metrics;
+  FitCache* fits = nullptr;  ///< stroke fits shared with other runs of a study, or none
 };
 
 /// Plugins from a run request (slots) and the config's "metrics" list ("all" = every loaded
@@ -177,6 +178,7 @@ struct CharacterResult {
   GrayImage generalised_reference;  ///< the demonstration scaled by k about the centre
   double ink_iou = 0.0;             ///< simulated vs demonstration (gray < 128)
   double generalised_ink_iou = 0.0; ///< generalised vs generalised_reference
+  std::size_t reused_fits = 0;      ///< stroke fits taken from an earlier run of the study (Plugins::fits)
   StageTimes seconds;
 };
 

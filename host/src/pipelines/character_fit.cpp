@@ -30,12 +30,15 @@ double rms(const Eigen::VectorXd& v) { return v.size() > 0 ? std::sqrt(v.squared
 
 FitResult fit_with(const Plugins& plugins, const nlohmann::json& params, const Eigen::MatrixXd& samples,
                    const RunContext& ctx) {
-  auto mixture = plugins.registry->create_as<MixtureModel>(plugins.mixture.id, params, "/mixture/params");
-  FitResult fit = mixture->fit(samples, ctx);
-  if (fit.mixture.dim() != 2)
-    throw AlgorithmError(mixture->label() + " returned a " + std::to_string(fit.mixture.dim()) +
-                         "-D mixture for 2-D ink samples");
-  return fit;
+  const auto fit = [&] {
+    auto mixture = plugins.registry->create_as<MixtureModel>(plugins.mixture.id, params, "/mixture/params");
+    FitResult result = mixture->fit(samples, ctx);
+    if (result.mixture.dim() != 2)
+      throw AlgorithmError(mixture->label() + " returned a " + std::to_string(result.mixture.dim()) +
+                           "-D mixture for 2-D ink samples");
+    return result;
+  };
+  return plugins.fits ? plugins.fits->get(plugins.mixture.id, params, ctx.seed, samples, fit) : fit();
 }
 
 }  // namespace

@@ -201,6 +201,7 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
                     {"simulated", "simulated.png"},
                     {"generalised", "generalised.png"},
                     {"generalised_reference", "generalised_reference.png"}}},
+                  {"reused_fits", r.reused_fits},
                   {"stage_seconds", r.seconds.wall},
                   {"stage_cpu_seconds", r.seconds.cpu},
                   {"seconds", r.seconds.wall.at("total")}});

@@ -13,6 +13,7 @@
 
 #include "inklearn/core/loader.hpp"
 #include "inklearn/host/config.hpp"
+#include "inklearn/host/fit_cache.hpp"
 #include "inklearn/host/results_dir.hpp"
 
 namespace inklearn::host {
@@ -39,6 +40,7 @@ struct RunRequest {
   const PluginRegistry& registry;
   ResultsDir& out;                        ///< write into out.staging(); the caller commits
   ProgressSink& progress;
+  FitCache* fits = nullptr;               ///< fits shared with other runs of a study, or none
 };
 
 class Pipeline {
