@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <deque>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -15,6 +17,11 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr int kBlock = 32;  // columns transformed together: 2 x rows x 32 x 16 bytes stay in L2
 
 bool is_power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
+
+}  // namespace
+
+// External linkage keeps the SIMD clones dispatched (simd.hpp).
+namespace detail {
 
 /// Twiddles w^p, w^2p, w^3p of one radix-4 pass of length n (w = e^{sign 2 pi i / n}).
 struct Twiddle {
@@ -72,29 +79,56 @@ void radix2_pass(int s, int w, const double* __restrict xr, const double* __rest
   }
 }
 
+}  // namespace detail
+
+namespace {
+
+/// Twiddle tables of every radix-4 pass of one length and direction.
+struct TwiddleTable {
+  int n = 0;
+  double sign = 0.0;
+  std::vector<detail::Twiddle> twiddles;
+};
+
+const std::vector<detail::Twiddle>& twiddles(int n, double sign) {
+  thread_local std::deque<TwiddleTable> tables;  // the lengths and directions in use; stable references
+  for (const TwiddleTable& t : tables)
+    if (t.n == n && t.sign == sign) return t.twiddles;
+  TwiddleTable t;
+  t.n = n;
+  t.sign = sign;
+  for (int len = n; len >= 4; len /= 4)
+    for (int p = 0; p < len / 4; ++p) {
+      const double angle = sign * kTwoPi * p / len;
+      t.twiddles.push_back({std::cos(angle), std::sin(angle), std::cos(2 * angle), std::sin(2 * angle),
+                            std::cos(3 * angle), std::sin(3 * angle)});
+    }
+  tables.push_back(std::move(t));
+  return tables.back().twiddles;
+}
+
 /// Work buffers of the calling thread (reused across calls: no allocation in steady state).
 struct Scratch {
   std::vector<double> ar, ai, br, bi, tr, ti;
-  std::vector<Twiddle> twiddles;
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
 }
 
-/// DFT along axis 0 of an n x width plane pair (n a power of two), in place, times `scale`.
-void transform_columns(double* re, double* im, int n, int width, double sign, double scale) {
+}  // namespace
+
+namespace detail {
+
+/// DFT along axis 0 of the n x width planes (in_re, in_im), each value first multiplied by
+/// `filter` (same layout) when given, and by `scale` at the end. Written to (out_re, out_im) as
+/// n x width, or transposed (width x n) when `transpose` is set. Runs on blocks of kBlock columns
+/// that stay in cache through all passes. `out` may be `in` only without `transpose`.
+INKLEARN_IQA_CLONES
+void transform_columns(const double* in_re, const double* in_im, const double* filter, int n, int width,
+                       double sign, double scale, bool transpose, double* out_re, double* out_im) {
   Scratch& sc = scratch();
-  // Twiddle tables of every radix-4 pass, computed once per call.
-  sc.twiddles.clear();
-  for (int len = n; len >= 4; len /= 4)
-    for (int p = 0; p < len / 4; ++p) {
-      const double angle = sign * kTwoPi * p / len;
-      const double c1 = std::cos(angle), s1 = std::sin(angle);
-      const double c2 = std::cos(2 * angle), s2 = std::sin(2 * angle);
-      const double c3 = std::cos(3 * angle), s3 = std::sin(3 * angle);
-      sc.twiddles.push_back({c1, s1, c2, s2, c3, s3});
-    }
+  const std::vector<detail::Twiddle>& table = twiddles(n, sign);
   const std::size_t block_size = static_cast<std::size_t>(n) * kBlock;
   for (auto* v : {&sc.ar, &sc.ai, &sc.br, &sc.bi})
     if (v->size() < block_size) v->resize(block_size);
@@ -102,75 +136,104 @@ void transform_columns(double* re, double* im, int n, int width, double sign, do
     const int w = std::min(kBlock, width - c0);
     double *xr = sc.ar.data(), *xi = sc.ai.data(), *yr = sc.br.data(), *yi = sc.bi.data();
     for (int r = 0; r < n; ++r) {
-      std::copy_n(re + static_cast<std::size_t>(r) * width + c0, w, xr + static_cast<std::size_t>(r) * w);
-      std::copy_n(im + static_cast<std::size_t>(r) * width + c0, w, xi + static_cast<std::size_t>(r) * w);
+      const std::size_t at = static_cast<std::size_t>(r) * width + c0;
+      double* dr = xr + static_cast<std::size_t>(r) * w;
+      double* di = xi + static_cast<std::size_t>(r) * w;
+      if (filter != nullptr) {
+        for (int x = 0; x < w; ++x) {
+          dr[x] = in_re[at + x] * filter[at + x];
+          di[x] = in_im[at + x] * filter[at + x];
+        }
+      } else {
+        std::copy_n(in_re + at, w, dr);
+        std::copy_n(in_im + at, w, di);
+      }
     }
     int len = n, stride = 1;
-    const Twiddle* tw = sc.twiddles.data();
+    const Twiddle* tw = table.data();
     for (; len >= 4; len /= 4, stride *= 4) {
-      radix4_pass(len, stride, w, tw, sign, xr, xi, yr, yi);
+      detail::radix4_pass(len, stride, w, tw, sign, xr, xi, yr, yi);
       tw += len / 4;
       std::swap(xr, yr);
       std::swap(xi, yi);
     }
     if (len == 2) {
-      radix2_pass(stride, w, xr, xi, yr, yi);
+      detail::radix2_pass(stride, w, xr, xi, yr, yi);
       std::swap(xr, yr);
       std::swap(xi, yi);
     }
-    for (int r = 0; r < n; ++r) {
-      double* dr = re + static_cast<std::size_t>(r) * width + c0;
-      double* di = im + static_cast<std::size_t>(r) * width + c0;
-      const double* sr = xr + static_cast<std::size_t>(r) * w;
-      const double* si = xi + static_cast<std::size_t>(r) * w;
-      for (int x = 0; x < w; ++x) {
-        dr[x] = sr[x] * scale;
-        di[x] = si[x] * scale;
+    if (transpose) {
+      // Tiles of 8 rows keep the strided reads of the block within a few cache lines.
+      for (int r0 = 0; r0 < n; r0 += 8) {
+        const int r1 = std::min(r0 + 8, n);
+        for (int x = 0; x < w; ++x) {
+          double* dr = out_re + static_cast<std::size_t>(c0 + x) * n;
+          double* di = out_im + static_cast<std::size_t>(c0 + x) * n;
+          for (int r = r0; r < r1; ++r) {
+            dr[r] = xr[static_cast<std::size_t>(r) * w + x] * scale;
+            di[r] = xi[static_cast<std::size_t>(r) * w + x] * scale;
+          }
+        }
+      }
+    } else {
+      for (int r = 0; r < n; ++r) {
+        double* dr = out_re + static_cast<std::size_t>(r) * width + c0;
+        double* di = out_im + static_cast<std::size_t>(r) * width + c0;
+        const double* sr = xr + static_cast<std::size_t>(r) * w;
+        const double* si = xi + static_cast<std::size_t>(r) * w;
+        for (int x = 0; x < w; ++x) {
+          dr[x] = sr[x] * scale;
+          di[x] = si[x] * scale;
+        }
       }
     }
   }
 }
 
+}  // namespace detail
+
+namespace {
+
 /// cv::dft path for sizes that are not powers of two.
-void dft2_opencv(std::vector<double>& re, std::vector<double>& im, int rows, int cols, bool inverse) {
-  cv::Mat planes[] = {cv::Mat(rows, cols, CV_64F, re.data()), cv::Mat(rows, cols, CV_64F, im.data())};
+void dft2_opencv(const double* re, const double* im, const double* filter, int rows, int cols, bool inverse,
+                 double* out_re, double* out_im) {
+  cv::Mat planes[] = {cv::Mat(rows, cols, CV_64F, const_cast<double*>(re)).clone(),
+                      cv::Mat(rows, cols, CV_64F, const_cast<double*>(im)).clone()};
+  if (filter != nullptr) {
+    const cv::Mat f(rows, cols, CV_64F, const_cast<double*>(filter));
+    planes[0] = planes[0].mul(f);
+    planes[1] = planes[1].mul(f);
+  }
   cv::Mat complex, result;
   cv::merge(planes, 2, complex);
   cv::dft(complex, result, inverse ? cv::DFT_INVERSE | cv::DFT_SCALE : 0);
   cv::Mat transposed;
   cv::transpose(result, transposed);
-  cv::Mat out[2] = {cv::Mat(cols, rows, CV_64F, re.data()), cv::Mat(cols, rows, CV_64F, im.data())};
+  cv::Mat out[2] = {cv::Mat(cols, rows, CV_64F, out_re), cv::Mat(cols, rows, CV_64F, out_im)};
   cv::split(transposed, out);
 }
 
 }  // namespace
 
-void transpose_plane(const std::vector<double>& in, int rows, int cols, std::vector<double>& out) {
-  out.resize(in.size());
-  constexpr int kTile = 16;
-  for (int i0 = 0; i0 < rows; i0 += kTile)
-    for (int j0 = 0; j0 < cols; j0 += kTile) {
-      const int i1 = std::min(i0 + kTile, rows), j1 = std::min(j0 + kTile, cols);
-      for (int i = i0; i < i1; ++i)
-        for (int j = j0; j < j1; ++j)
-          out[static_cast<std::size_t>(j) * rows + i] = in[static_cast<std::size_t>(i) * cols + j];
-    }
-}
-
-void dft2_transposed(std::vector<double>& re, std::vector<double>& im, int rows, int cols, bool inverse) {
+void dft2_transposed(const double* re, const double* im, const double* filter, int rows, int cols, bool inverse,
+                     double* out_re, double* out_im) {
   if (!is_power_of_two(rows) || !is_power_of_two(cols)) {
-    dft2_opencv(re, im, rows, cols, inverse);
+    dft2_opencv(re, im, filter, rows, cols, inverse, out_re, out_im);
     return;
   }
   const double sign = inverse ? 1.0 : -1.0;
-  transform_columns(re.data(), im.data(), rows, cols, sign, 1.0);
   Scratch& sc = scratch();
-  transpose_plane(re, rows, cols, sc.tr);
-  transpose_plane(im, rows, cols, sc.ti);
-  std::swap(re, sc.tr);
-  std::swap(im, sc.ti);
-  const double scale = inverse ? 1.0 / (static_cast<double>(rows) * cols) : 1.0;
-  transform_columns(re.data(), im.data(), cols, rows, sign, scale);
+  const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  if (sc.tr.size() < n) sc.tr.resize(n);
+  if (sc.ti.size() < n) sc.ti.resize(n);
+  // Along axis 0, written transposed (cols x rows); then along its axis 0, the original axis 1.
+  detail::transform_columns(re, im, filter, rows, cols, sign, 1.0, true, sc.tr.data(), sc.ti.data());
+  const double scale = inverse ? 1.0 / static_cast<double>(n) : 1.0;
+  detail::transform_columns(sc.tr.data(), sc.ti.data(), nullptr, cols, rows, sign, scale, false, out_re, out_im);
+}
+
+void dft2_transposed(std::vector<double>& re, std::vector<double>& im, int rows, int cols, bool inverse) {
+  dft2_transposed(re.data(), im.data(), nullptr, rows, cols, inverse, re.data(), im.data());
 }
 
 }  // namespace inklearn::iqa

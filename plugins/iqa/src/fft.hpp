@@ -8,16 +8,19 @@
 /// DFT. That saves the transposition back; callers keep their filters in the transposed layout,
 /// and a second transposed transform (e.g. the inverse) restores the natural layout.
 /// Sides that are powers of two use a radix-4 Stockham FFT run on blocks of columns (vectorised,
-/// cache-resident); other sizes go through cv::dft.
+/// cache-resident), the first pass writing its blocks transposed; other sizes go through cv::dft.
 #include <vector>
 
 namespace inklearn::iqa {
 
-/// In-place transposed 2-D DFT of the rows x cols planes (re, im); afterwards they hold
-/// cols x rows values. The vectors may be swapped with internal buffers (same sizes).
-void dft2_transposed(std::vector<double>& re, std::vector<double>& im, int rows, int cols, bool inverse);
+/// Transposed 2-D DFT of the rows x cols planes (re, im), each value first multiplied by
+/// `filter` (rows x cols, or null), into (out_re, out_im), cols x rows. The output may be the
+/// input (in place).
+void dft2_transposed(const double* re, const double* im, const double* filter, int rows, int cols, bool inverse,
+                     double* out_re, double* out_im);
 
-/// Transposes a rows x cols plane into `out` (resized to cols x rows).
-void transpose_plane(const std::vector<double>& in, int rows, int cols, std::vector<double>& out);
+/// In-place transposed 2-D DFT of the rows x cols planes (re, im); afterwards they hold
+/// cols x rows values.
+void dft2_transposed(std::vector<double>& re, std::vector<double>& im, int rows, int cols, bool inverse);
 
 }  // namespace inklearn::iqa

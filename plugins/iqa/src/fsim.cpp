@@ -127,46 +127,53 @@ namespace detail {
 struct Workspace {
   std::vector<double> spec_re, spec_im;                    // the image spectrum (transposed)
   std::array<std::vector<double>, kScales> even, odd;      // responses of one orientation
-  std::vector<double> sum_e, sum_o, energy, energy_total, an_total, e2n;
+  std::vector<double> sum_e, sum_o, e2n, energy_total, an_total;
 };
 
 /// Kovesi's phase congruency (PC_2) as piq computes it, from the spectrum in `ws.spec_re/im`
 /// (transposed layout): sum over orientations of the noise-thresholded energy divided by the
-/// sum of all amplitudes. Writes the rows x cols map to `pc`.
+/// sum of all amplitudes. Writes the rows x cols map to `pc`. Per orientation: the four inverse
+/// transforms (filter applied inside the FFT) with their sums, the noise threshold, then one
+/// pass for the energy.
 INKLEARN_IQA_CLONES
 void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
   const int rows = bank.rows, cols = bank.cols;
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
-  for (auto* v : {&ws.sum_e, &ws.sum_o, &ws.energy, &ws.e2n}) v->resize(n);
+  for (auto* v : {&ws.sum_e, &ws.sum_o, &ws.e2n}) v->resize(n);
   ws.energy_total.assign(n, 0.0);
   ws.an_total.assign(n, 0.0);
   double* et = ws.energy_total.data();
   double* an = ws.an_total.data();
+  double* se = ws.sum_e.data();
+  double* so = ws.sum_o.data();
+  double* e2n = ws.e2n.data();
   for (int o = 0; o < kOrientations; ++o) {
-    std::fill(ws.sum_e.begin(), ws.sum_e.end(), 0.0);
-    std::fill(ws.sum_o.begin(), ws.sum_o.end(), 0.0);
-    double* se = ws.sum_e.data();
-    double* so = ws.sum_o.data();
     for (int s = 0; s < kScales; ++s) {
       std::vector<double>& er = ws.even[static_cast<std::size_t>(s)];
       std::vector<double>& ei = ws.odd[static_cast<std::size_t>(s)];
       er.resize(n);
       ei.resize(n);
-      const double* g = bank.filters[static_cast<std::size_t>(o * kScales + s)].data();
-      for (std::size_t k = 0; k < n; ++k) {
-        er[k] = ws.spec_re[k] * g[k];
-        ei[k] = ws.spec_im[k] * g[k];
-      }
-      dft2_transposed(er, ei, cols, rows, true);  // back to the natural rows x cols layout
+      // Back to the natural rows x cols layout.
+      dft2_transposed(ws.spec_re.data(), ws.spec_im.data(),
+                      bank.filters[static_cast<std::size_t>(o * kScales + s)].data(), cols, rows, true, er.data(),
+                      ei.data());
       const double* e = er.data();
       const double* od = ei.data();
-      for (std::size_t k = 0; k < n; ++k) {
-        se[k] += e[k];
-        so[k] += od[k];
-        an[k] += std::sqrt(e[k] * e[k] + od[k] * od[k]);
+      if (s == 0) {
+        for (std::size_t k = 0; k < n; ++k) {
+          const double amplitude2 = e[k] * e[k] + od[k] * od[k];
+          se[k] = e[k];
+          so[k] = od[k];
+          an[k] += std::sqrt(amplitude2);
+          e2n[k] = amplitude2;
+        }
+      } else {
+        for (std::size_t k = 0; k < n; ++k) {
+          se[k] += e[k];
+          so[k] += od[k];
+          an[k] += std::sqrt(e[k] * e[k] + od[k] * od[k]);
+        }
       }
-      if (s == 0)
-        for (std::size_t k = 0; k < n; ++k) ws.e2n[k] = e[k] * e[k] + od[k] * od[k];
     }
     // Noise threshold from the median squared amplitude at the smallest scale (torch.median:
     // the lower middle value for an even count).
@@ -179,21 +186,26 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
     const double tau = std::sqrt(noise_energy2 / 2.0);
     const double threshold =
         (tau * std::sqrt(kPi / 2.0) + kNoiseK * std::sqrt((2.0 - kPi / 2.0) * tau * tau)) / 1.7;
-    // Unit mean-phase vector (sum_e, sum_o) / |.|, kept in sum_e / sum_o.
+    // Energy along the unit mean-phase vector (sum_e, sum_o) / |.|, minus the threshold.
+    const double* e0 = ws.even[0].data();
+    const double* e1 = ws.even[1].data();
+    const double* e2 = ws.even[2].data();
+    const double* e3 = ws.even[3].data();
+    const double* o0 = ws.odd[0].data();
+    const double* o1 = ws.odd[1].data();
+    const double* o2 = ws.odd[2].data();
+    const double* o3 = ws.odd[3].data();
+    static_assert(kScales == 4, "the energy pass reads four scales");
     for (std::size_t k = 0; k < n; ++k) {
       const double x_energy = std::sqrt(se[k] * se[k] + so[k] * so[k]) + kEps;
-      se[k] /= x_energy;
-      so[k] /= x_energy;
+      const double ue = se[k] / x_energy, uo = so[k] / x_energy;
+      double energy = 0.0;
+      energy += e0[k] * ue + o0[k] * uo - std::abs(e0[k] * uo - o0[k] * ue);
+      energy += e1[k] * ue + o1[k] * uo - std::abs(e1[k] * uo - o1[k] * ue);
+      energy += e2[k] * ue + o2[k] * uo - std::abs(e2[k] * uo - o2[k] * ue);
+      energy += e3[k] * ue + o3[k] * uo - std::abs(e3[k] * uo - o3[k] * ue);
+      et[k] += std::max(energy - threshold, 0.0);
     }
-    double* energy = ws.energy.data();
-    std::fill(ws.energy.begin(), ws.energy.end(), 0.0);
-    for (int s = 0; s < kScales; ++s) {
-      const double* e = ws.even[static_cast<std::size_t>(s)].data();
-      const double* od = ws.odd[static_cast<std::size_t>(s)].data();
-      for (std::size_t k = 0; k < n; ++k)
-        energy[k] += e[k] * se[k] + od[k] * so[k] - std::abs(e[k] * so[k] - od[k] * se[k]);
-    }
-    for (std::size_t k = 0; k < n; ++k) et[k] += std::max(energy[k] - threshold, 0.0);
   }
   pc.create(rows, cols, CV_64F);
   double* out = pc.ptr<double>();

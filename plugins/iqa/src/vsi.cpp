@@ -57,14 +57,14 @@ std::array<double, 3> lab_of_gray(double v) {
   return {116.0 * f[1] - 16.0, 500.0 * f[0] - 500.0 * f[1], 200.0 * f[1] - 200.0 * f[2]};
 }
 
-/// The three CIELAB planes of a gray image (a lookup table serves the 256 integral levels).
-std::array<cv::Mat, 3> lab_planes(const cv::Mat& gray) {
+/// The three CIELAB planes of a gray image, written to `lab` (a lookup table serves the 256
+/// integral levels).
+void lab_planes(const cv::Mat& gray, std::array<cv::Mat, 3>& lab) {
   static const auto lut = [] {
     std::array<std::array<double, 3>, 256> t{};
     for (int v = 0; v < 256; ++v) t[static_cast<std::size_t>(v)] = lab_of_gray(v);
     return t;
   }();
-  std::array<cv::Mat, 3> lab;
   for (auto& m : lab) m.create(gray.size(), CV_64F);
   const double* in = gray.ptr<double>();
   double *l = lab[0].ptr<double>(), *a = lab[1].ptr<double>(), *b = lab[2].ptr<double>();
@@ -76,7 +76,18 @@ std::array<cv::Mat, 3> lab_planes(const cv::Mat& gray) {
     a[k] = c[1];
     b[k] = c[2];
   }
-  return lab;
+}
+
+/// SDSP's location prior exp(-(di^2 + dj^2) / sigma_d^2) at 256x256; piq's coordinates are
+/// meshgrid * 256 + 1, i.e. index - 127.
+cv::Mat location_prior() {
+  cv::Mat prior(kSdspSide, kSdspSide, CV_64F);
+  for (int i = 0; i < kSdspSide; ++i)
+    for (int j = 0; j < kSdspSide; ++j) {
+      const double di = i - (kSdspSide / 2 - 1.0), dj = j - (kSdspSide / 2 - 1.0);
+      prior.at<double>(i, j) = std::exp(-(di * di + dj * dj) / (kSigmaD * kSigmaD));
+    }
+  return prior;
 }
 
 /// SDSP's log-Gabor transfer function at 256x256 (origin at [0, 0], zero outside radius 0.5).
@@ -100,8 +111,14 @@ void normalise(cv::Mat& m) {
   m = (m - lo) / (hi - lo + kEps);
 }
 
-/// piq's "complex power" of a real number: |x|^p cos(p * arg x).
-double real_power(double x, double p) { return std::pow(std::abs(x), p) * std::cos(p * std::atan2(0.0, x)); }
+/// x^p for x >= 0, skipping the call for x = 1 (similarities of equal values: most pixels).
+double power(double x, double p) { return x == 1.0 ? 1.0 : std::pow(x, p); }
+
+/// piq's "complex power" of a real number: |x|^p cos(p * arg x), arg x = 0 for x >= 0, pi otherwise.
+double real_power(double x, double p) {
+  constexpr double kPi = 3.14159265358979323846;
+  return x < 0.0 ? std::pow(-x, p) * std::cos(p * kPi) : power(x, p);
+}
 
 /// torch avg_pool2d(f) after replicate-padding one row on top and one column on the left, as
 /// piq's vsi does when f >= 2.
@@ -119,25 +136,27 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
   // complex transform (u + iv), and the six L, a, b planes of both images need three.
   // It is symmetric in (i, j), so it also serves the transposed spectrum layout.
   static const cv::Mat log_gabor = sdsp_log_gabor();
+  static const cv::Mat prior = location_prior();
   const cv::Mat work_a = resize_bilinear(gray_a, kSdspSide, kSdspSide, false);
   const cv::Mat work_b = resize_bilinear(gray_b, kSdspSide, kSdspSide, false);
-  std::array<cv::Mat, 3> lab_a = lab_planes(work_a), lab_b = lab_planes(work_b);
+  thread_local std::array<cv::Mat, 3> lab_a, lab_b;
+  lab_planes(work_a, lab_a);
+  lab_planes(work_b, lab_b);
   const std::array<const cv::Mat*, 6> planes = {&lab_a[0], &lab_a[1], &lab_a[2], &lab_b[0], &lab_b[1], &lab_b[2]};
   const std::size_t n = static_cast<std::size_t>(kSdspSide) * kSdspSide;
-  cv::Mat s_f_a(kSdspSide, kSdspSide, CV_64F, cv::Scalar(0)), s_f_b(kSdspSide, kSdspSide, CV_64F, cv::Scalar(0));
+  thread_local cv::Mat s_f_a, s_f_b, vs;
+  s_f_a.create(kSdspSide, kSdspSide, CV_64F);
+  s_f_b.create(kSdspSide, kSdspSide, CV_64F);
+  s_f_a.setTo(0.0);
+  s_f_b.setTo(0.0);
   thread_local std::vector<double> re, im;
+  re.resize(n);
+  im.resize(n);
   for (std::size_t pair = 0; pair < 3; ++pair) {
     const cv::Mat& u = *planes[2 * pair];
     const cv::Mat& v = *planes[2 * pair + 1];
-    re.assign(u.ptr<double>(), u.ptr<double>() + n);
-    im.assign(v.ptr<double>(), v.ptr<double>() + n);
-    dft2_transposed(re, im, kSdspSide, kSdspSide, false);
-    const double* lg = log_gabor.ptr<double>();
-    for (std::size_t k = 0; k < n; ++k) {
-      re[k] *= lg[k];
-      im[k] *= lg[k];
-    }
-    dft2_transposed(re, im, kSdspSide, kSdspSide, true);
+    dft2_transposed(u.ptr<double>(), v.ptr<double>(), nullptr, kSdspSide, kSdspSide, false, re.data(), im.data());
+    dft2_transposed(re.data(), im.data(), log_gabor.ptr<double>(), kSdspSide, kSdspSide, true, re.data(), im.data());
     // Squared band-passed values: plane 2*pair goes to its image, plane 2*pair+1 to its own.
     double* su = (2 * pair < 3 ? s_f_a : s_f_b).ptr<double>();
     double* sv = (2 * pair + 1 < 3 ? s_f_a : s_f_b).ptr<double>();
@@ -146,22 +165,23 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
       sv[k] += im[k] * im[k];
     }
   }
-  auto finish = [](cv::Mat& s_f, std::array<cv::Mat, 3>& lab, const cv::Mat& gray, cv::Mat& out) {
+  auto finish = [&](cv::Mat& s_f, std::array<cv::Mat, 3>& lab, const cv::Mat& gray, cv::Mat& out) {
     cv::sqrt(s_f, s_f);
     // Colour prior on the min-max normalised a and b planes.
     normalise(lab[1]);
     normalise(lab[2]);
-    cv::Mat vs(kSdspSide, kSdspSide, CV_64F);
-    for (int i = 0; i < kSdspSide; ++i)
-      for (int j = 0; j < kSdspSide; ++j) {
-        const double a = lab[1].at<double>(i, j), b = lab[2].at<double>(i, j);
-        const double s_c = 1.0 - std::exp(-(a * a + b * b) / (kSigmaC * kSigmaC));
-        // Location prior; piq's coordinates are meshgrid * 256 + 1, i.e. index - 127.
-        const double di = i - (kSdspSide / 2 - 1.0), dj = j - (kSdspSide / 2 - 1.0);
-        const double s_d = std::exp(-(di * di + dj * dj) / (kSigmaD * kSigmaD));
-        vs.at<double>(i, j) = s_f.at<double>(i, j) * s_d * s_c;
-      }
-    out = resize_bilinear(vs, gray.rows, gray.cols, true).clone();
+    vs.create(kSdspSide, kSdspSide, CV_64F);
+    const double *a = lab[1].ptr<double>(), *b = lab[2].ptr<double>();
+    const double *f = s_f.ptr<double>(), *d = prior.ptr<double>();
+    double* o = vs.ptr<double>();
+    for (std::size_t k = 0; k < n; ++k) {
+      // exp(-t) < 2^-54 for t > 40, so 1 - exp(-t) rounds to 1: the call (and its underflow
+      // handling, the common case) is skipped without changing a bit.
+      const double t = (a[k] * a[k] + b[k] * b[k]) / (kSigmaC * kSigmaC);
+      const double s_c = t > 40.0 ? 1.0 : 1.0 - std::exp(-t);
+      o[k] = f[k] * d[k] * s_c;
+    }
+    resize_bilinear(vs, gray.rows, gray.cols, true).copyTo(out);
     normalise(out);
   };
   finish(s_f_a, lab_a, gray_a, vs_a);
@@ -170,37 +190,37 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
 
 double vsi(const cv::Mat& ref, const cv::Mat& dist) {
   const int f = std::max(1, round_half_even(std::min(ref.rows, ref.cols) / 256.0));
-  cv::Mat vs1, vs2;
+  thread_local cv::Mat vs1, vs2, gm1, gm2;
+  thread_local std::array<cv::Mat, 3> lmn1, lmn2;
   sdsp_saliency(ref, dist, vs1, vs2);
   vs1 = vsi_pool(vs1, f);
   vs2 = vsi_pool(vs2, f);
   // LMN of (v, v, v): L = 0.06 v + 0.63 v + 0.27 v, M = 0.30 v + 0.04 v - 0.35 v,
   // N = 0.34 v - 0.6 v + 0.17 v (piq's matrix applied to a gray pixel).
-  auto lmn = [f](const cv::Mat& g) {
-    std::array<cv::Mat, 3> p;
+  auto lmn = [f](const cv::Mat& g, std::array<cv::Mat, 3>& p) {
     for (auto& m : p) m.create(g.size(), CV_64F);
     const double* v = g.ptr<double>();
+    double *l = p[0].ptr<double>(), *m = p[1].ptr<double>(), *n = p[2].ptr<double>();
     for (std::size_t k = 0; k < g.total(); ++k) {
-      p[0].ptr<double>()[k] = 0.06 * v[k] + 0.63 * v[k] + 0.27 * v[k];
-      p[1].ptr<double>()[k] = 0.30 * v[k] + 0.04 * v[k] - 0.35 * v[k];
-      p[2].ptr<double>()[k] = 0.34 * v[k] - 0.6 * v[k] + 0.17 * v[k];
+      l[k] = 0.06 * v[k] + 0.63 * v[k] + 0.27 * v[k];
+      m[k] = 0.30 * v[k] + 0.04 * v[k] - 0.35 * v[k];
+      n[k] = 0.34 * v[k] - 0.6 * v[k] + 0.17 * v[k];
     }
-    for (auto& m : p) m = vsi_pool(m, f);
-    return p;
+    for (auto& plane : p) plane = vsi_pool(plane, f);
   };
-  const auto lmn1 = lmn(ref), lmn2 = lmn(dist);
-  cv::Mat gm1, gm2;
+  lmn(ref, lmn1);
+  lmn(dist, lmn2);
   scharr_magnitude(lmn1[0], gm1);
   scharr_magnitude(lmn2[0], gm2);
   auto sim = [](double a, double b, double c) { return (2.0 * a * b + c) / (a * a + b * b + c); };
+  const double *v1 = vs1.ptr<double>(), *v2 = vs2.ptr<double>(), *g1 = gm1.ptr<double>(), *g2 = gm2.ptr<double>();
+  const double *m1 = lmn1[1].ptr<double>(), *m2 = lmn2[1].ptr<double>();
+  const double *n1 = lmn1[2].ptr<double>(), *n2 = lmn2[2].ptr<double>();
   double num = 0.0, den = 0.0;
   for (std::size_t k = 0; k < vs1.total(); ++k) {
-    const double v1 = vs1.ptr<double>()[k], v2 = vs2.ptr<double>()[k];
-    const double s_c = sim(lmn1[1].ptr<double>()[k], lmn2[1].ptr<double>()[k], kC3) *
-                       sim(lmn1[2].ptr<double>()[k], lmn2[2].ptr<double>()[k], kC3);
-    const double s = sim(v1, v2, kC1) * std::pow(sim(gm1.ptr<double>()[k], gm2.ptr<double>()[k], kC2), kAlpha) *
-                     real_power(s_c, kBeta);
-    const double vs_max = std::max(v1, v2);
+    const double s_c = sim(m1[k], m2[k], kC3) * sim(n1[k], n2[k], kC3);
+    const double s = sim(v1[k], v2[k], kC1) * power(sim(g1[k], g2[k], kC2), kAlpha) * real_power(s_c, kBeta);
+    const double vs_max = std::max(v1[k], v2[k]);
     num += s * vs_max;
     den += vs_max;
   }
