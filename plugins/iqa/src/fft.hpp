@@ -7,8 +7,10 @@
 /// The result is returned TRANSPOSED: a rows x cols input gives the cols x rows transpose of its
 /// DFT. That saves the transposition back; callers keep their filters in the transposed layout,
 /// and a second transposed transform (e.g. the inverse) restores the natural layout.
-/// Sides that are powers of two use a radix-4 Stockham FFT run on blocks of columns (vectorised,
-/// cache-resident), the first pass writing its blocks transposed; other sizes go through cv::dft.
+/// Sides that are powers of two (from 4) use a radix-4 Stockham FFT run on blocks of columns
+/// (vectorised, cache-resident): the first pass reads the input (times the filter) directly, the
+/// first transform writes its blocks transposed, the last pass of the second writes the output.
+/// Other sizes go through cv::dft.
 #include <vector>
 
 namespace inklearn::iqa {

@@ -160,6 +160,7 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
       const double* e = er.data();
       const double* od = ei.data();
       if (s == 0) {
+#pragma GCC ivdep
         for (std::size_t k = 0; k < n; ++k) {
           const double amplitude2 = e[k] * e[k] + od[k] * od[k];
           se[k] = e[k];
@@ -168,6 +169,7 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
           e2n[k] = amplitude2;
         }
       } else {
+#pragma GCC ivdep
         for (std::size_t k = 0; k < n; ++k) {
           se[k] += e[k];
           so[k] += od[k];
@@ -196,6 +198,7 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
     const double* o2 = ws.odd[2].data();
     const double* o3 = ws.odd[3].data();
     static_assert(kScales == 4, "the energy pass reads four scales");
+#pragma GCC ivdep
     for (std::size_t k = 0; k < n; ++k) {
       const double x_energy = std::sqrt(se[k] * se[k] + so[k] * so[k]) + kEps;
       const double ue = se[k] / x_energy, uo = so[k] / x_energy;
