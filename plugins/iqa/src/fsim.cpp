@@ -23,14 +23,16 @@ constexpr double kDeltaTheta = 1.2;
 constexpr double kNoiseK = 2.0;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr float kEpsF = static_cast<float>(kEps);  // piq's eps where the float passes add it
 }  // namespace
 
 /// The frequency-domain filters of one image size, stored in the transposed layout of
-/// dft2_transposed (index j * rows + i for frequency (i, j); origin at 0), and the noise
-/// statistics that depend only on them. Filter index: orientation * kScales + scale.
+/// dft2_transposed (index j * rows + i for frequency (i, j); origin at 0) and rounded to float
+/// for the float transforms, and the noise statistics that depend only on them (from the
+/// filters in double). Filter index: orientation * kScales + scale.
 struct LogGaborBank {
   int rows = 0, cols = 0;
-  std::array<std::vector<double>, kScales * kOrientations> filters;
+  std::array<std::vector<float>, kScales * kOrientations> filters;
   std::array<double, kOrientations> em_n{};       ///< sum of squared smallest-scale filter
   std::array<double, kOrientations> sum_an2{};    ///< sum over scales and pixels of f_s^2
   std::array<double, kOrientations> sum_ai_aj{};  ///< sum over s < t and pixels of f_s f_t
@@ -68,6 +70,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
     }
   }
   radius[0] = 1.0;
+  std::array<std::vector<double>, kScales * kOrientations> filters;
   for (int o = 0; o < kOrientations; ++o) {
     const double angle = o * kPi / kOrientations;
     const double ca = std::cos(angle), sa = std::sin(angle);
@@ -78,7 +81,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
     }
     for (int s = 0; s < kScales; ++s) {
       const double omega0 = 1.0 / (kMinWavelength * std::pow(kMult, s));
-      std::vector<double>& f = bank->filters[static_cast<std::size_t>(o * kScales + s)];
+      std::vector<double>& f = filters[static_cast<std::size_t>(o * kScales + s)];
       f.resize(n);
       for (std::size_t t = 0; t < n; ++t) {
         const double lr = std::log(radius[t] / omega0);
@@ -93,7 +96,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
   for (int o = 0; o < kOrientations; ++o) {
     std::array<std::vector<double>, kScales> spatial;
     for (int s = 0; s < kScales; ++s) {
-      std::vector<double> re = bank->filters[static_cast<std::size_t>(o * kScales + s)], im(n, 0.0);
+      std::vector<double> re = filters[static_cast<std::size_t>(o * kScales + s)], im(n, 0.0);
       dft2_transposed(re, im, cols, rows, true);
       for (double& v : re) v *= sqrt_n;
       spatial[static_cast<std::size_t>(s)] = std::move(re);
@@ -103,7 +106,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
       for (std::size_t k = 0; k < a.size(); ++k) sum += a[k] * b[k];
       return sum;
     };
-    const std::vector<double>& smallest = bank->filters[static_cast<std::size_t>(o * kScales)];
+    const std::vector<double>& smallest = filters[static_cast<std::size_t>(o * kScales)];
     double an2 = 0.0, aiaj = 0.0;
     for (int s = 0; s < kScales; ++s) {
       an2 += dot(spatial[static_cast<std::size_t>(s)], spatial[static_cast<std::size_t>(s)]);
@@ -115,6 +118,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
     bank->sum_an2[oi] = an2;
     bank->sum_ai_aj[oi] = aiaj;
   }
+  for (std::size_t k = 0; k < filters.size(); ++k) bank->filters[k].assign(filters[k].begin(), filters[k].end());
   return bank;
 }
 
@@ -123,46 +127,48 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
 // External linkage keeps the SIMD clones of phase_congruency dispatched (simd.hpp).
 namespace detail {
 
-/// Buffers of one phase-congruency evaluation, reused by the calling thread.
+/// Buffers of one phase-congruency evaluation, reused by the calling thread (float: see
+/// phase_congruency).
 struct Workspace {
-  std::vector<double> spec_re, spec_im;                    // the image spectrum (transposed)
-  std::array<std::vector<double>, kScales> even, odd;      // responses of one orientation
-  std::vector<double> sum_e, sum_o, e2n, energy_total, an_total;
+  std::vector<float> spec_re, spec_im;                // the image spectrum (transposed)
+  std::array<std::vector<float>, kScales> even, odd;  // responses of one orientation
+  std::vector<float> sum_e, sum_o, e2n, energy_total, an_total;
 };
 
 /// Kovesi's phase congruency (PC_2) as piq computes it, from the spectrum in `ws.spec_re/im`
 /// (transposed layout): sum over orientations of the noise-thresholded energy divided by the
 /// sum of all amplitudes. Writes the rows x cols map to `pc`. Per orientation: the four inverse
 /// transforms (filter applied inside the FFT) with their sums, the noise threshold, then one
-/// pass for the energy.
+/// pass for the energy. The transforms and the per-pixel passes run in float (see
+/// docs/metrics.md: FSIM changes < 1e-6); the noise threshold and the final ratio in double.
 INKLEARN_IQA_CLONES
 void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
   const int rows = bank.rows, cols = bank.cols;
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   for (auto* v : {&ws.sum_e, &ws.sum_o, &ws.e2n}) v->resize(n);
-  ws.energy_total.assign(n, 0.0);
-  ws.an_total.assign(n, 0.0);
-  double* et = ws.energy_total.data();
-  double* an = ws.an_total.data();
-  double* se = ws.sum_e.data();
-  double* so = ws.sum_o.data();
-  double* e2n = ws.e2n.data();
+  ws.energy_total.assign(n, 0.0f);
+  ws.an_total.assign(n, 0.0f);
+  float* et = ws.energy_total.data();
+  float* an = ws.an_total.data();
+  float* se = ws.sum_e.data();
+  float* so = ws.sum_o.data();
+  float* e2n = ws.e2n.data();
   for (int o = 0; o < kOrientations; ++o) {
     for (int s = 0; s < kScales; ++s) {
-      std::vector<double>& er = ws.even[static_cast<std::size_t>(s)];
-      std::vector<double>& ei = ws.odd[static_cast<std::size_t>(s)];
+      std::vector<float>& er = ws.even[static_cast<std::size_t>(s)];
+      std::vector<float>& ei = ws.odd[static_cast<std::size_t>(s)];
       er.resize(n);
       ei.resize(n);
       // Back to the natural rows x cols layout.
       dft2_transposed(ws.spec_re.data(), ws.spec_im.data(),
                       bank.filters[static_cast<std::size_t>(o * kScales + s)].data(), cols, rows, true, er.data(),
                       ei.data());
-      const double* e = er.data();
-      const double* od = ei.data();
+      const float* e = er.data();
+      const float* od = ei.data();
       if (s == 0) {
 #pragma GCC ivdep
         for (std::size_t k = 0; k < n; ++k) {
-          const double amplitude2 = e[k] * e[k] + od[k] * od[k];
+          const float amplitude2 = e[k] * e[k] + od[k] * od[k];
           se[k] = e[k];
           so[k] = od[k];
           an[k] += std::sqrt(amplitude2);
@@ -181,38 +187,39 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
     // the lower middle value for an even count).
     const auto mid = ws.e2n.begin() + static_cast<std::ptrdiff_t>((n - 1) / 2);
     std::nth_element(ws.e2n.begin(), mid, ws.e2n.end());
-    const double mean_e2n = -*mid / std::log(0.5);
+    const double mean_e2n = -static_cast<double>(*mid) / std::log(0.5);
     const std::size_t oi = static_cast<std::size_t>(o);
     const double noise_power = mean_e2n / bank.em_n[oi];
     const double noise_energy2 = 2.0 * noise_power * bank.sum_an2[oi] + 4.0 * noise_power * bank.sum_ai_aj[oi];
     const double tau = std::sqrt(noise_energy2 / 2.0);
-    const double threshold =
-        (tau * std::sqrt(kPi / 2.0) + kNoiseK * std::sqrt((2.0 - kPi / 2.0) * tau * tau)) / 1.7;
+    const float threshold =
+        static_cast<float>((tau * std::sqrt(kPi / 2.0) + kNoiseK * std::sqrt((2.0 - kPi / 2.0) * tau * tau)) / 1.7);
     // Energy along the unit mean-phase vector (sum_e, sum_o) / |.|, minus the threshold.
-    const double* e0 = ws.even[0].data();
-    const double* e1 = ws.even[1].data();
-    const double* e2 = ws.even[2].data();
-    const double* e3 = ws.even[3].data();
-    const double* o0 = ws.odd[0].data();
-    const double* o1 = ws.odd[1].data();
-    const double* o2 = ws.odd[2].data();
-    const double* o3 = ws.odd[3].data();
+    const float* e0 = ws.even[0].data();
+    const float* e1 = ws.even[1].data();
+    const float* e2 = ws.even[2].data();
+    const float* e3 = ws.even[3].data();
+    const float* o0 = ws.odd[0].data();
+    const float* o1 = ws.odd[1].data();
+    const float* o2 = ws.odd[2].data();
+    const float* o3 = ws.odd[3].data();
     static_assert(kScales == 4, "the energy pass reads four scales");
 #pragma GCC ivdep
     for (std::size_t k = 0; k < n; ++k) {
-      const double x_energy = std::sqrt(se[k] * se[k] + so[k] * so[k]) + kEps;
-      const double ue = se[k] / x_energy, uo = so[k] / x_energy;
-      double energy = 0.0;
+      const float x_energy = std::sqrt(se[k] * se[k] + so[k] * so[k]) + kEpsF;
+      const float ue = se[k] / x_energy, uo = so[k] / x_energy;
+      float energy = 0.0f;
       energy += e0[k] * ue + o0[k] * uo - std::abs(e0[k] * uo - o0[k] * ue);
       energy += e1[k] * ue + o1[k] * uo - std::abs(e1[k] * uo - o1[k] * ue);
       energy += e2[k] * ue + o2[k] * uo - std::abs(e2[k] * uo - o2[k] * ue);
       energy += e3[k] * ue + o3[k] * uo - std::abs(e3[k] * uo - o3[k] * ue);
-      et[k] += std::max(energy - threshold, 0.0);
+      et[k] += std::max(energy - threshold, 0.0f);
     }
   }
   pc.create(rows, cols, CV_64F);
   double* out = pc.ptr<double>();
-  for (std::size_t k = 0; k < n; ++k) out[k] = (et[k] + kEps) / (an[k] + kEps);
+  for (std::size_t k = 0; k < n; ++k)
+    out[k] = (static_cast<double>(et[k]) + kEps) / (static_cast<double>(an[k]) + kEps);
 }
 
 }  // namespace detail
@@ -223,11 +230,19 @@ namespace {
 void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBank& bank, cv::Mat& pc_x,
                            cv::Mat& pc_y) {
   thread_local detail::Workspace ws;
-  thread_local std::vector<double> zr, zi;
+  thread_local std::vector<float> zr, zi;
   const int rows = x.rows, cols = x.cols;
   const std::size_t n = x.total();
-  zr.assign(x.ptr<double>(), x.ptr<double>() + n);
-  zi.assign(y.ptr<double>(), y.ptr<double>() + n);
+  // Every filter is 0 at frequency 0, so the means can be removed first: the float transform's
+  // rounding then scales with the image's contrast, not with its (white) background level.
+  const double mx = cv::mean(x)[0], my = cv::mean(y)[0];
+  zr.resize(n);
+  zi.resize(n);
+  const double *px = x.ptr<double>(), *py = y.ptr<double>();
+  for (std::size_t k = 0; k < n; ++k) {
+    zr[k] = static_cast<float>(px[k] - mx);
+    zi[k] = static_cast<float>(py[k] - my);
+  }
   dft2_transposed(zr, zi, rows, cols, false);
   ws.spec_re.resize(n);
   ws.spec_im.resize(n);
@@ -238,8 +253,8 @@ void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBan
       for (int i = 0; i < rows; ++i) {
         const std::size_t t = static_cast<std::size_t>(j) * rows + i;
         const std::size_t m = static_cast<std::size_t>(nj) * rows + static_cast<std::size_t>((rows - i) % rows);
-        ws.spec_re[t] = second ? 0.5 * (zi[t] + zi[m]) : 0.5 * (zr[t] + zr[m]);
-        ws.spec_im[t] = second ? 0.5 * (zr[m] - zr[t]) : 0.5 * (zi[t] - zi[m]);
+        ws.spec_re[t] = second ? 0.5f * (zi[t] + zi[m]) : 0.5f * (zr[t] + zr[m]);
+        ws.spec_im[t] = second ? 0.5f * (zr[m] - zr[t]) : 0.5f * (zi[t] - zi[m]);
       }
     }
   };

@@ -155,7 +155,7 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
   for (std::size_t pair = 0; pair < 3; ++pair) {
     const cv::Mat& u = *planes[2 * pair];
     const cv::Mat& v = *planes[2 * pair + 1];
-    dft2_transposed(u.ptr<double>(), v.ptr<double>(), nullptr, kSdspSide, kSdspSide, false, re.data(), im.data());
+    dft2_transposed(u.ptr<double>(), v.ptr<double>(), static_cast<const double*>(nullptr), kSdspSide, kSdspSide, false, re.data(), im.data());
     dft2_transposed(re.data(), im.data(), log_gabor.ptr<double>(), kSdspSide, kSdspSide, true, re.data(), im.data());
     // Squared band-passed values: plane 2*pair goes to its image, plane 2*pair+1 to its own.
     double* su = (2 * pair < 3 ? s_f_a : s_f_b).ptr<double>();
