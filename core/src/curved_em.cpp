@@ -754,18 +754,30 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
   if (o.init == Init::kFcm) {
     Eigen::VectorXd d2;
     std::vector<Eigen::Vector2d> centres = kmeanspp_seeds(X, K, rng, d2);
+    // One pass per iteration: memberships, and the u^2-weighted sums of the next centres.
+    std::vector<Eigen::Vector2d> sums(static_cast<std::size_t>(K));
+    std::vector<double> mass(static_cast<std::size_t>(K));
     for (int iter = 0; iter < 100; ++iter) {
-      double moved = 0.0;
+      std::fill(sums.begin(), sums.end(), Eigen::Vector2d::Zero());
+      std::fill(mass.begin(), mass.end(), 0.0);
       for (Eigen::Index n = 0; n < N; ++n) {  // m = 2: u_in proportional to 1 / d_in^2
+        double* u = w.col(n).data();
         double s = 0.0;
-        for (int i = 0; i < K; ++i) s += (w(i, n) = 1.0 / std::max(squared_distance(X, n, centres[static_cast<std::size_t>(i)]), 1e-12));
-        w.col(n) /= s;
+        for (int i = 0; i < K; ++i) s += (u[i] = 1.0 / std::max(squared_distance(X, n, centres[static_cast<std::size_t>(i)]), 1e-12));
+        const Eigen::Vector2d x(X(n, 0), X(n, 1));
+        for (int i = 0; i < K; ++i) {
+          u[i] /= s;
+          const double u2 = u[i] * u[i];
+          sums[static_cast<std::size_t>(i)] += u2 * x;
+          mass[static_cast<std::size_t>(i)] += u2;
+        }
       }
+      double moved = 0.0;
       for (int i = 0; i < K; ++i) {
-        const Eigen::VectorXd u2 = w.row(i).transpose().array().square();
-        const Eigen::Vector2d c = (X.transpose() * u2) / u2.sum();
-        moved = std::max(moved, (c - centres[static_cast<std::size_t>(i)]).norm());
-        centres[static_cast<std::size_t>(i)] = c;
+        const auto u = static_cast<std::size_t>(i);
+        const Eigen::Vector2d c = sums[u] / mass[u];
+        moved = std::max(moved, (c - centres[u]).norm());
+        centres[u] = c;
       }
       if (moved < 1e-6) break;
     }
