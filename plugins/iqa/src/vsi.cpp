@@ -134,8 +134,13 @@ cv::Mat vsi_pool(const cv::Mat& m, int f) {
 void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, cv::Mat& vs_b) {
   // The filter is real and even, so it maps real planes to real planes: two planes share one
   // complex transform (u + iv), and the six L, a, b planes of both images need three.
-  // It is symmetric in (i, j), so it also serves the transposed spectrum layout.
-  static const cv::Mat log_gabor = sdsp_log_gabor();
+  // It is symmetric in (i, j), so it also serves the transposed spectrum layout. It is 0 at
+  // frequency 0, so the planes' means can be removed first; the transforms then run in float
+  // (their rounding scales with the planes' contrast; VSI changes < 1e-6, docs/metrics.md).
+  static const std::vector<float> log_gabor = [] {
+    const cv::Mat lg = sdsp_log_gabor();
+    return std::vector<float>(lg.begin<double>(), lg.end<double>());
+  }();
   static const cv::Mat prior = location_prior();
   const cv::Mat work_a = resize_bilinear(gray_a, kSdspSide, kSdspSide, false);
   const cv::Mat work_b = resize_bilinear(gray_b, kSdspSide, kSdspSide, false);
@@ -149,20 +154,26 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
   s_f_b.create(kSdspSide, kSdspSide, CV_64F);
   s_f_a.setTo(0.0);
   s_f_b.setTo(0.0);
-  thread_local std::vector<double> re, im;
+  thread_local std::vector<float> re, im;
   re.resize(n);
   im.resize(n);
   for (std::size_t pair = 0; pair < 3; ++pair) {
     const cv::Mat& u = *planes[2 * pair];
     const cv::Mat& v = *planes[2 * pair + 1];
-    dft2_transposed(u.ptr<double>(), v.ptr<double>(), static_cast<const double*>(nullptr), kSdspSide, kSdspSide, false, re.data(), im.data());
-    dft2_transposed(re.data(), im.data(), log_gabor.ptr<double>(), kSdspSide, kSdspSide, true, re.data(), im.data());
+    const double mu = cv::mean(u)[0], mv = cv::mean(v)[0];
+    const double *pu = u.ptr<double>(), *pv = v.ptr<double>();
+    for (std::size_t k = 0; k < n; ++k) {
+      re[k] = static_cast<float>(pu[k] - mu);
+      im[k] = static_cast<float>(pv[k] - mv);
+    }
+    dft2_transposed(re, im, kSdspSide, kSdspSide, false);
+    dft2_transposed(re.data(), im.data(), log_gabor.data(), kSdspSide, kSdspSide, true, re.data(), im.data());
     // Squared band-passed values: plane 2*pair goes to its image, plane 2*pair+1 to its own.
     double* su = (2 * pair < 3 ? s_f_a : s_f_b).ptr<double>();
     double* sv = (2 * pair + 1 < 3 ? s_f_a : s_f_b).ptr<double>();
     for (std::size_t k = 0; k < n; ++k) {
-      su[k] += re[k] * re[k];
-      sv[k] += im[k] * im[k];
+      su[k] += static_cast<double>(re[k]) * re[k];
+      sv[k] += static_cast<double>(im[k]) * im[k];
     }
   }
   auto finish = [&](cv::Mat& s_f, std::array<cv::Mat, 3>& lab, const cv::Mat& gray, cv::Mat& out) {
