@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -132,8 +134,26 @@ namespace detail {
 struct Workspace {
   std::vector<float> spec_re, spec_im;                // the image spectrum (transposed)
   std::array<std::vector<float>, kScales> even, odd;  // responses of one orientation
-  std::vector<float> sum_e, sum_o, e2n, energy_total, an_total;
+  std::vector<float> sum_e, sum_o, e2n, energy_total, an_total, candidates;
 };
+
+/// The k-th smallest of the non-negative floats `v` (as std::nth_element would place at k):
+/// their bit patterns order like the values, so one histogram pass over the top 12 bits finds
+/// the bucket holding it (an eighth of an octave), and nth_element runs on that bucket only.
+float select_nonnegative(const std::vector<float>& v, std::size_t k, std::vector<float>& bucket) {
+  constexpr int kShift = 20;
+  std::array<std::uint32_t, (1u << (32 - kShift))> count{};
+  auto key = [](float x) { return std::bit_cast<std::uint32_t>(x) >> kShift; };
+  for (const float x : v) ++count[key(x)];
+  std::uint32_t b = 0;
+  for (; k >= count[b]; ++b) k -= count[b];
+  bucket.clear();
+  for (const float x : v)
+    if (key(x) == b) bucket.push_back(x);
+  const auto kth = bucket.begin() + static_cast<std::ptrdiff_t>(k);
+  std::nth_element(bucket.begin(), kth, bucket.end());
+  return *kth;
+}
 
 /// Kovesi's phase congruency (PC_2) as piq computes it, from the spectrum in `ws.spec_re/im`
 /// (transposed layout): sum over orientations of the noise-thresholded energy divided by the
@@ -185,9 +205,8 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
     }
     // Noise threshold from the median squared amplitude at the smallest scale (torch.median:
     // the lower middle value for an even count).
-    const auto mid = ws.e2n.begin() + static_cast<std::ptrdiff_t>((n - 1) / 2);
-    std::nth_element(ws.e2n.begin(), mid, ws.e2n.end());
-    const double mean_e2n = -static_cast<double>(*mid) / std::log(0.5);
+    const float median = select_nonnegative(ws.e2n, (n - 1) / 2, ws.candidates);
+    const double mean_e2n = -static_cast<double>(median) / std::log(0.5);
     const std::size_t oi = static_cast<std::size_t>(o);
     const double noise_power = mean_e2n / bank.em_n[oi];
     const double noise_energy2 = 2.0 * noise_power * bank.sum_an2[oi] + 4.0 * noise_power * bank.sum_ai_aj[oi];
