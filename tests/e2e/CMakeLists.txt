@@ -4,12 +4,16 @@
 # when neither $INKLEARN_LASA_DIR nor ../shared/data/lasa/mat beside the checkout has it.
 add_executable(inklearn_lasa_fixtures lasa_fixtures_main.cpp)
 target_link_libraries(inklearn_lasa_fixtures PRIVATE inklearn_host_test_support)
+# Figures: decodable, the expected size, not blank (helpers.cmake, expect_png).
+add_executable(inklearn_png_check png_check_main.cpp)
+target_link_libraries(inklearn_png_check PRIVATE opencv_core opencv_imgcodecs)
 
 set(INKLEARN_E2E_CASES lasa_cshape lasa_sshape lasa_synthetic bad_data fit_csv validate_configs plugins_json)
 foreach(case ${INKLEARN_E2E_CASES})
   add_test(NAME e2e.${case}
     COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
-            -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
 endforeach()
@@ -32,7 +36,8 @@ foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres 
              character_inputs character_bad_inputs character_validate)
   add_test(NAME e2e.${case}
     COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
-            -DCHECK=$<TARGET_FILE:inklearn_character_check> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DCHECK=$<TARGET_FILE:inklearn_character_check> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/character_driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120)
 endforeach()

@@ -1,6 +1,6 @@
 # End-to-end cases of the character pipeline (docs/character-pipeline.md):
-#   cmake -DCASE=<case> -DINKLEARN=<bin> -DCHECK=<inklearn_character_check> -DSOURCE_DIR=<src>
-#         -DWORK=<scratch folder> -P character_driver.cmake
+#   cmake -DCASE=<case> -DINKLEARN=<bin> -DCHECK=<inklearn_character_check> -DPNG_CHECK=<inklearn_png_check>
+#         -DSOURCE_DIR=<src> -DWORK=<scratch folder> -P character_driver.cmake
 # Runs `inklearn run` on the example configs and on bad inputs; the outputs are checked by
 # inklearn_character_check, which recomputes the ink IoUs and DMP end points from the files.
 # FATAL_ERROR = failure. Each case takes a few seconds; the data is committed (tests/data/hanzi).
@@ -27,7 +27,7 @@ function(run_config config out min_iou min_half)
   expect_ok(r)
   expect_files(${out} config.resolved.json summary.json metrics.json demonstration.png simulated.png generalised.png
                generalised_reference.png figures/time_encoding.png figures/x_y_time.png figures/generalisation.png
-               figures/components.png strokes/01/samples.csv strokes/01/learnt.csv strokes/01/reproduction.csv
+               figures/components.png figures/em_trace.png strokes/01/samples.csv strokes/01/learnt.csv strokes/01/reproduction.csv
                strokes/01/generalised.csv strokes/01/mixture.json strokes/01/stroke.json)
   expect_valid(${out}/config.resolved.json resolved-config)
   expect_valid(${out}/summary.json character-summary)
@@ -71,6 +71,10 @@ if(CASE STREQUAL "character_fgmm")
   if(NOT n EQUAL 4 OR NOT psnr STREQUAL "ON")
     message(FATAL_ERROR "水: ${n} strokes learnt, psnr available: ${psnr}")
   endif()
+  # figure_size 900 x 800; the trace is 3/4 as high. Components: 34 in 7 palette colours;
+  # trace: one curve per stroke.
+  expect_png(${WORK}/results/figures/components.png 900 800 14)
+  expect_png(${WORK}/results/figures/em_trace.png 900 600 4)
 elseif(CASE STREQUAL "character_gmm")
   run_config(${SOURCE_DIR}/configs/water-gmm-da.json ${WORK}/results 0.88 0.85)
 elseif(CASE STREQUAL "character_acagmm")

@@ -1,6 +1,6 @@
 # Helpers shared by the end-to-end drivers (driver.cmake, character_driver.cmake): run the
 # program, expect success or a clear failure, check files, schemas and metric bounds.
-# The including script defines INKLEARN (the program).
+# The including script defines INKLEARN (the program) and, for expect_png, PNG_CHECK.
 
 # inklearn(<prefix> args...): runs the program; sets <prefix>_rc, <prefix>_out, <prefix>_err.
 function(inklearn prefix)
@@ -46,6 +46,17 @@ function(expect_no_results dir)
   file(GLOB leftovers ${dir} ${dir}.tmp-*)
   if(leftovers)
     message(FATAL_ERROR "a failed run left results behind: ${leftovers}")
+  endif()
+endfunction()
+
+# expect_png(<file> <width> <height> <min colours>): a decodable image of that size that is not
+# blank (inklearn_png_check: at least <min colours> colours on 50 pixels or more each).
+function(expect_png file width height min_colours)
+  execute_process(COMMAND ${PNG_CHECK} ${file} ${width} ${height} ${min_colours}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${out}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${file}: not the expected figure:\n${out}${err}")
   endif()
 endfunction()
 

@@ -1,12 +1,13 @@
 // The figures of a character run (figures/*.png): the paper's Fig. 4 (time encoding and the
 // regression), Fig. 6 (x and y against time per stroke), Fig. 7 (new start and end points by
-// one-point perspective and the generalised character) and the mixture components.
+// one-point perspective and the generalised character), the mixture components (Fig. 2) and the
+// EM log-likelihood traces (Fig. 3).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "inklearn/core/curve_axis.hpp"
 #include "inklearn/host/plot.hpp"
+#include "inklearn/host/plot_mixture.hpp"
 #include "pipelines/character.hpp"
 
 namespace inklearn::host::character {
@@ -120,20 +121,6 @@ void generalisation_figure(const CharacterResult& r, const Options& o, const std
   fig.save_png(file);
 }
 
-// A component's axis over its samples' L1 range (n points), and the unit normals there.
-void component_axis(const Component& c, double l1_lo, double l1_hi, Eigen::MatrixXd& axis, Eigen::MatrixXd& normal) {
-  const int n = 40;
-  axis.resize(n, 2);
-  normal.resize(n, 2);
-  for (int i = 0; i < n; ++i) {
-    const double l = l1_lo + (l1_hi - l1_lo) * i / (n - 1);
-    const double z = c.type == AxisType::kCurved ? curve::abscissa_at_arc_length(c.curvature, l) : l;
-    const double curv = c.type == AxisType::kCurved ? c.curvature : 0.0, off = c.type == AxisType::kCurved ? c.offset : 0.0;
-    axis.row(i) = (c.translation + c.rotation.transpose() * Eigen::Vector2d(z, curv * z * z + off)).transpose();
-    normal.row(i) = (c.rotation.transpose() * Eigen::Vector2d(-2.0 * curv * z, 1.0).normalized()).transpose();
-  }
-}
-
 // The strokes' mixtures: samples coloured by component, each axis (curved: solid, straight:
 // dashed) with bands of 1 and 3 sigma across it.
 void components_figure(const CharacterResult& r, const Options& o, const std::filesystem::path& file) {
@@ -147,34 +134,24 @@ void components_figure(const CharacterResult& r, const Options& o, const std::fi
                                             " curved), 1 and 3 sigma across each axis");
   int colour = 0;
   for (const auto& s : r.strokes) {
-    const Mixture& m = s.fit.mixture;
-    std::vector<Color> colours;
-    for (Eigen::Index n = 0; n < s.fit.axes.component.size(); ++n) colours.push_back(plot::palette(colour + s.fit.axes.component[n]));
-    fig.add_points(s.stroke.samples, colours, 1.0, "");
-    for (int k = 0; k < m.size(); ++k) {
-      double lo = 0.0, hi = 0.0;
-      bool any = false;
-      for (Eigen::Index n = 0; n < s.fit.axes.component.size(); ++n)
-        if (s.fit.axes.component[n] == k) {
-          lo = any ? std::min(lo, s.fit.axes.l1[n]) : s.fit.axes.l1[n];
-          hi = any ? std::max(hi, s.fit.axes.l1[n]) : s.fit.axes.l1[n];
-          any = true;
-        }
-      if (!any) continue;
-      const Component& c = m[k];
-      Eigen::MatrixXd axis, normal;
-      component_axis(c, lo, hi, axis, normal);
-      const double sigma = std::sqrt(c.sigma2);
-      const Color col = plot::palette(colour + k);
-      for (const double ns : {3.0, 1.0})
-        fig.add_band(axis - ns * sigma * normal, axis + ns * sigma * normal, col, ns > 2.0 ? 0.15 : 0.3, "");
-      fig.add_line(axis, kBlack, 1.5, "", c.type == AxisType::kCurved ? plot::LineStyle::kSolid : plot::LineStyle::kDashed);
-    }
-    colour += m.size();
+    plot::add_mixture(fig, s.fit.mixture, s.stroke.samples, s.fit.axes, colour, 1.0);
+    colour += s.fit.mixture.size();
   }
-  Eigen::MatrixXd none(0, 2);
-  fig.add_line(none, kBlack, 1.5, "curved axis");
-  fig.add_line(none, kBlack, 1.5, "straight axis", plot::LineStyle::kDashed);
+  plot::add_mixture_legend(fig);
+  fig.save_png(file);
+}
+
+// The paper's Fig. 3: every stroke fit's log-likelihood per iteration (per sample, so strokes
+// of different sizes share the axis).
+void em_trace_figure(const CharacterResult& r, const Options& o, const std::filesystem::path& file) {
+  std::vector<plot::Trace> traces;
+  for (const auto& s : r.strokes)
+    traces.push_back(plot::fit_trace(s.fit, s.stroke.samples.rows(),
+                                     "stroke " + std::to_string(s.index + 1) + " (K = " +
+                                         std::to_string(s.fit.mixture.size()) + ", " +
+                                         std::to_string(s.fit.log_likelihood_trace.size()) + " iterations)"));
+  plot::Figure fig = plot::trace_figure(traces, o.figure_width, std::max(300, o.figure_height * 3 / 4));
+  fig.set_title(ascii_label(o.label) + ": log-likelihood per iteration of each stroke's mixture fit");
   fig.save_png(file);
 }
 
@@ -185,6 +162,7 @@ void write_figures(const CharacterResult& r, const Options& o, ResultsDir& out) 
   time_series_figure(r, o, out.file("figures/x_y_time.png"));
   generalisation_figure(r, o, out.file("figures/generalisation.png"));
   components_figure(r, o, out.file("figures/components.png"));
+  em_trace_figure(r, o, out.file("figures/em_trace.png"));
 }
 
 }  // namespace inklearn::host::character

@@ -2,7 +2,6 @@
 // plot area, then axes, ticks, labels, title and a legend in the emptiest corner.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -30,6 +29,7 @@ struct Mapping {
   cv::Rect area;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   bool y_down = false;
+  std::vector<double> x_ticks, y_ticks;
   cv::Point2d px(double x, double y) const {
     const double fy = (y - y0) / (y1 - y0) * area.height;
     return {area.x + (x - x0) / (x1 - x0) * area.width, y_down ? area.y + fy : area.y + area.height - fy};
@@ -68,11 +68,13 @@ Bounds data_bounds(const std::vector<Figure::Element>& elements) {
   return b;
 }
 
-Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_down) {
+// `min_y_span`: the y range is widened about its centre to at least this; `integer_x`: x ticks at
+// whole numbers only.
+Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_down, double min_y_span, bool integer_x) {
   Mapping m;
   m.area = area;
   m.y_down = y_down;
-  double w = std::max(b.x1 - b.x0, 1e-12), h = std::max(b.y1 - b.y0, 1e-12);
+  double w = std::max(b.x1 - b.x0, 1e-12), h = std::max({b.y1 - b.y0, min_y_span, 1e-12});
   if (equal_aspect) {  // grow the tighter axis so one data unit is as long on both
     const double scale = std::max(w / area.width, h / area.height);
     w = scale * area.width;
@@ -81,6 +83,8 @@ Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_d
   const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
   m.x0 = cx - 0.53 * w; m.x1 = cx + 0.53 * w;  // 3% padding on each side
   m.y0 = cy - 0.53 * h; m.y1 = cy + 0.53 * h;
+  m.x_ticks = nice_ticks(m.x0, m.x1, 6, integer_x ? 1.0 : 0.0);
+  m.y_ticks = nice_ticks(m.y0, m.y1);
   return m;
 }
 
@@ -159,6 +163,7 @@ void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
       break;
     }
     case Figure::Kind::kBand: {
+      if (e.xy.rows() + e.upper.rows() < 3) break;  // nothing to fill (e.g. a legend entry)
       for (Eigen::Index i = e.upper.rows() - 1; i >= 0; --i) pts.push_back(m.fixed(e.upper(i, 0), e.upper(i, 1)));
       cv::Mat mask = cv::Mat::zeros(img.size(), CV_8U);
       cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{pts}, 255, cv::LINE_AA, kShift);
@@ -166,12 +171,6 @@ void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
       break;
     }
   }
-}
-
-std::string tick_label(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
 }
 
 void put_text(cv::Mat& img, const std::string& text, cv::Point origin, double scale = kFontScale) {
@@ -185,16 +184,19 @@ cv::Size text_size(const std::string& text, double scale = kFontScale) {
 
 void draw_axes(cv::Mat& img, const Mapping& m, const std::string& x_label, const std::string& y_label) {
   const cv::Rect& a = m.area;
-  for (const double t : nice_ticks(m.x0, m.x1)) {
+  const auto step = [](const std::vector<double>& t) { return t.size() > 1 ? t[1] - t[0] : 0.0; };
+  for (const double t : m.x_ticks) {
     const int x = cvRound(m.px(t, m.y0).x);
     cv::line(img, {x, a.y + a.height}, {x, a.y + a.height + 5}, kFrame, 1);
-    const std::string s = tick_label(t);
+    const std::string s = tick_label(t, step(m.x_ticks));
     put_text(img, s, {x - text_size(s).width / 2, a.y + a.height + 20});
   }
-  for (const double t : nice_ticks(m.y0, m.y1)) {
+  int widest = 0;  // of the y tick labels
+  for (const double t : m.y_ticks) {
     const int y = cvRound(m.px(m.x0, t).y);
     cv::line(img, {a.x - 5, y}, {a.x, y}, kFrame, 1);
-    const std::string s = tick_label(t);
+    const std::string s = tick_label(t, step(m.y_ticks));
+    widest = std::max(widest, text_size(s).width);
     put_text(img, s, {a.x - 9 - text_size(s).width, y + text_size(s).height / 2});
   }
   cv::rectangle(img, a, kFrame, 1);
@@ -205,17 +207,18 @@ void draw_axes(cv::Mat& img, const Mapping& m, const std::string& x_label, const
     put_text(strip, y_label, {2, s.height + 2});
     cv::Mat rotated;
     cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int x = std::max(0, a.x - 70), y = std::max(0, a.y + a.height / 2 - rotated.rows / 2);
+    const int x = std::max(0, std::min(a.x - 70, a.x - 13 - widest - rotated.cols));  // left of the tick labels
+    const int y = std::max(0, a.y + a.height / 2 - rotated.rows / 2);
     if (x + rotated.cols <= img.cols && y + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(x, y, rotated.cols, rotated.rows)));
   }
 }
 
 void draw_grid(cv::Mat& img, const Mapping& m) {
-  for (const double t : nice_ticks(m.x0, m.x1)) {
+  for (const double t : m.x_ticks) {
     const int x = cvRound(m.px(t, m.y0).x);
     cv::line(img, {x, m.area.y}, {x, m.area.y + m.area.height}, kGrid, 1);
   }
-  for (const double t : nice_ticks(m.y0, m.y1)) {
+  for (const double t : m.y_ticks) {
     const int y = cvRound(m.px(m.x0, t).y);
     cv::line(img, {m.area.x, y}, {m.area.x + m.area.width, y}, kGrid, 1);
   }
@@ -353,7 +356,7 @@ cv::Mat FigureRenderer::render(const Figure& f) {
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::Rect area(84, title.empty() ? 16 : 40, width - 84 - 20, height - (title.empty() ? 16 : 40) - 60);
   const Bounds bounds = data_bounds(elements);
-  Mapping m = make_mapping(bounds, area, f.equal_aspect_, f.y_down_);
+  Mapping m = make_mapping(bounds, area, f.equal_aspect_, f.y_down_, f.min_y_span_, f.integer_x_);
   // The legend sits in an empty plot corner, or else to the right of a narrowed plot area.
   const Legend legend = legend_layout(elements);
   std::optional<cv::Rect> legend_box;
@@ -361,7 +364,7 @@ cv::Mat FigureRenderer::render(const Figure& f) {
     legend_box = free_corner(legend, elements, m);
     if (!legend_box && area.width - legend.box.width - 12 >= 100) {
       area.width -= legend.box.width + 12;
-      m = make_mapping(bounds, area, f.equal_aspect_, f.y_down_);
+      m = make_mapping(bounds, area, f.equal_aspect_, f.y_down_, f.min_y_span_, f.integer_x_);
       legend_box = cv::Rect(cv::Point(area.x + area.width + 12, area.y), legend.box);
     } else if (!legend_box) {
       legend_box = cv::Rect(cv::Point(area.x + area.width - legend.box.width - 8, area.y + 8), legend.box);

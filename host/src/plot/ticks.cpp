@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "inklearn/host/plot.hpp"
 
@@ -27,7 +28,7 @@ Color sequential(double f) {
   return {mix(kStops[i].r, kStops[i + 1].r), mix(kStops[i].g, kStops[i + 1].g), mix(kStops[i].b, kStops[i + 1].b)};
 }
 
-std::vector<double> nice_ticks(double lo, double hi, int target) {
+std::vector<double> nice_ticks(double lo, double hi, int target, double min_step) {
   std::vector<double> ticks;
   if (!std::isfinite(lo) || !std::isfinite(hi) || target < 1) return ticks;
   if (hi < lo) std::swap(lo, hi);
@@ -39,10 +40,24 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     step = m * magnitude;
     if (step >= raw) break;
   }
+  step = std::max(step, min_step);
   // Multiples k * step (no accumulated rounding); -0 is printed as 0.
   for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + step * 1e-9; k += 1.0)
     ticks.push_back(k == 0.0 ? 0.0 : k * step);
   return ticks;
+}
+
+std::string tick_label(double value, double step) {
+  if (value == 0.0) return "0";  // -0 too
+  char buf[40];
+  const double magnitude = std::max(std::fabs(value), std::fabs(step));
+  if (!std::isfinite(value) || !(step > 0.0) || magnitude >= 1e6 || magnitude < 1e-4) {
+    std::snprintf(buf, sizeof(buf), "%g", value);
+  } else {  // the decimals of the step (1, 2 or 5 times a power of ten)
+    const int decimals = std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 0, 10);
+    std::snprintf(buf, sizeof(buf), "%.*f", decimals, value);
+  }
+  return buf;
 }
 
 }  // namespace inklearn::host::plot

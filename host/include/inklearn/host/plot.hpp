@@ -35,6 +35,11 @@ class Figure {
   void set_equal_aspect(bool equal) { equal_aspect_ = equal; }
   /// y grows downward, as the rows of an image (u = col, v = row). Off by default (y up).
   void set_y_down(bool down) { y_down_ = down; }
+  /// The y range covers at least `span` about the data's centre, so a nearly flat curve is not
+  /// stretched to its rounding noise. 0 by default.
+  void set_min_y_span(double span) { min_y_span_ = span; }
+  /// x ticks at whole numbers only (e.g. iterations). Off by default.
+  void set_integer_x(bool integer) { integer_x_ = integer; }
 
   /// A polyline through the rows of `xy` (N x 2). An empty label keeps it out of the legend.
   void add_line(const Eigen::MatrixXd& xy, Color color, double thickness, std::string label,
@@ -84,6 +89,8 @@ class Figure {
   std::string title_, x_label_, y_label_;
   bool equal_aspect_ = false;
   bool y_down_ = false;
+  double min_y_span_ = 0.0;
+  bool integer_x_ = false;
   std::vector<Element> elements_;
 };
 
@@ -92,7 +99,12 @@ class Figure {
 /// or the file cannot be written.
 void save_png_grid(const std::vector<Figure>& panels, int columns, const std::filesystem::path& file);
 
-/// "Nice" tick positions covering [lo, hi]: about `target` steps of 1, 2 or 5 times a power of ten.
-std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+/// "Nice" tick positions covering [lo, hi]: about `target` steps of 1, 2 or 5 times a power of ten,
+/// and at least `min_step` (e.g. 1 for whole numbers).
+std::vector<double> nice_ticks(double lo, double hi, int target = 6, double min_step = 0.0);
+
+/// The text of the tick at `value` on an axis with ticks `step` apart: as many decimals as the step
+/// needs ("0.5", "-2.9397", "150"); "%g" beyond 1e6, below 1e-4 or without a step (0); -0 is "0".
+std::string tick_label(double value, double step);
 
 }  // namespace inklearn::host::plot
