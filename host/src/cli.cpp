@@ -78,12 +78,16 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   run->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
   add_plugin_path(run, a);
 
-  CLI::App* fit = app.add_subcommand("fit", "Fit a mixture-model plugin on a CSV point set; writes DIR/mixture.json");
+  CLI::App* fit = app.add_subcommand("fit", "Fit a mixture-model plugin on a CSV point set; writes DIR/mixture.json "
+                                            "(and with --figures DIR/components.png, DIR/em_trace.png)");
   fit->add_option("--plugin", a.fit.plugin_id, "Mixture-model plugin id")->required();
   fit->add_option("--data", a.fit.data, "Points: comma-separated numbers, one point per row, optional header")->required();
   fit->add_option("--param", a.params, "Plugin parameter key=value (value as JSON, else a string); repeatable");
   fit->add_option("--out", a.fit.out, "Output folder")->required();
   fit->add_option("--seed", a.fit.seed, "Run seed")->capture_default_str();
+  fit->add_flag("--figures", a.fit.figures, "Also write components.png (2-D points: samples coloured by component, "
+                                           "each axis with its 1- and 3-sigma bands) and em_trace.png (log-likelihood "
+                                           "per iteration)");
   fit->add_flag("--force", a.fit.force, "Replace an existing output folder");
   fit->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
   add_plugin_path(fit, a);

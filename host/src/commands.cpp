@@ -134,10 +134,13 @@ void run_config(const std::filesystem::path& config_file, const std::filesystem:
 
 void fit_points(const FitOptions& options, const PathList& plugin_dirs, ProgressSink& progress, std::ostream& out) {
   const auto registry = make_registry(plugin_dirs);
-  const nlohmann::json doc = run_fit(options, *registry, progress);
-  out << "mixture: " << (std::filesystem::absolute(options.out) / "mixture.json").lexically_normal().string() << " ("
-      << doc["mixture"]["components"].size() << " components, " << doc["iterations"] << " iterations, log-likelihood "
-      << doc["log_likelihood"] << ")\n";
+  const FitRun run = run_fit(options, *registry, progress);
+  const nlohmann::json& doc = run.document;
+  const std::filesystem::path dir = std::filesystem::absolute(options.out).lexically_normal();
+  out << "mixture: " << (dir / "mixture.json").string() << " (" << doc["mixture"]["components"].size()
+      << " components, " << doc["iterations"] << " iterations, log-likelihood " << doc["log_likelihood"] << ")\n";
+  for (const auto& f : run.figures) out << "figure: " << (dir / f).string() << "\n";
+  for (const auto& n : run.notes) out << "note: " << n << "\n";
 }
 
 }  // namespace inklearn::host

@@ -2,10 +2,42 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/csv.hpp"
+#include "inklearn/host/plot_mixture.hpp"
 #include "inklearn/host/results_dir.hpp"
 #include "inklearn/host/version.hpp"
 
 namespace inklearn::host {
+namespace {
+
+// components.png (2-D points) and em_trace.png into `out`; what was written or left out into `run`.
+void write_fit_figures(const FitResult& fit, const MixtureModel& plugin, const Eigen::MatrixXd& samples,
+                       const ResultsDir& out, FitRun& run) {
+  const std::string who = plugin.label() + ": ", k = std::to_string(fit.mixture.size());
+  if (samples.cols() == 2) {
+    int curved = 0;
+    for (const auto& c : fit.mixture.components()) curved += c.type == AxisType::kCurved;
+    plot::Figure fig(800, 700);
+    fig.set_title(who + k + " components (" + std::to_string(curved) + " curved), 1 and 3 sigma across each axis");
+    fig.set_labels("x (column 1)", "y (column 2)");
+    fig.set_equal_aspect(true);
+    plot::add_mixture(fig, fit.mixture, samples, fit.axes, 0, samples.rows() <= 2000 ? 2.5 : 1.2);
+    plot::add_mixture_legend(fig);
+    fig.save_png(out.file("components.png"));
+    run.figures.push_back("components.png");
+  } else {
+    run.notes.push_back("components.png left out: the points are " + std::to_string(samples.cols()) +
+                        "-D, the components figure needs 2-D points");
+  }
+  plot::Figure trace = plot::trace_figure(
+      {plot::fit_trace(fit, samples.rows(), "K = " + k + ", " + std::to_string(fit.log_likelihood_trace.size()) +
+                                                " iterations" + (fit.converged ? ", converged" : ""))},
+      800, 500);
+  trace.set_title(who + "log-likelihood per iteration (" + std::to_string(samples.rows()) + " points)");
+  trace.save_png(out.file("em_trace.png"));
+  run.figures.push_back("em_trace.png");
+}
+
+}  // namespace
 
 nlohmann::json fit_result_document(const FitResult& fit, const MixtureModel& plugin, const nlohmann::json& params,
                                    std::uint64_t seed, const Eigen::MatrixXd& samples, const std::string& source) {
@@ -29,7 +61,7 @@ nlohmann::json fit_result_document(const FitResult& fit, const MixtureModel& plu
           {"host", {{"program", "inklearn"}, {"version", version()}, {"git_revision", git_revision()}}}};
 }
 
-nlohmann::json run_fit(const FitOptions& options, const PluginRegistry& registry, ProgressSink& progress) {
+FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, ProgressSink& progress) {
   ResultsDir out(options.out, options.force);  // refuses an existing --out before any work
   const Eigen::MatrixXd samples = read_points_csv(options.data);
   if (!registry.contains(options.plugin_id)) {
@@ -46,13 +78,15 @@ nlohmann::json run_fit(const FitOptions& options, const PluginRegistry& registry
                                   std::to_string(samples.cols()) + " points from " + options.data.string());
   const RunContext ctx{options.seed, &progress};
   const FitResult fit = plugin->fit(samples, ctx);
-  nlohmann::json doc = fit_result_document(fit, *plugin, params, options.seed, samples,
-                                           std::filesystem::absolute(options.data).lexically_normal().string());
-  out.write_json("mixture.json", doc);
+  FitRun run;
+  run.document = fit_result_document(fit, *plugin, params, options.seed, samples,
+                                     std::filesystem::absolute(options.data).lexically_normal().string());
+  out.write_json("mixture.json", run.document);
+  if (options.figures) write_fit_figures(fit, *plugin, samples, out, run);
   out.commit();
   progress.report("fit", 1.0, std::to_string(fit.mixture.size()) + " components, " + std::to_string(fit.iterations) +
-                                  " iterations, logL " + std::to_string(doc["log_likelihood"].get<double>()));
-  return doc;
+                                  " iterations, logL " + std::to_string(run.document["log_likelihood"].get<double>()));
+  return run;
 }
 
 }  // namespace inklearn::host

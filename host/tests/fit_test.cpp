@@ -47,7 +47,7 @@ TEST_CASE("fit: mixture.json holds the fitted mixture and validates against its 
   o.seed = 5;
   std::ostringstream log;
   StreamProgress progress(log);
-  const nlohmann::json doc = run_fit(o, *registry, progress);
+  const nlohmann::json doc = run_fit(o, *registry, progress).document;
   const nlohmann::json written = nlohmann::json::parse(std::ifstream(o.out / "mixture.json"));
   CHECK(written == doc);
   CHECK(inklearn::validate_against_schema(schema("fit-result"), written).empty());
@@ -62,6 +62,48 @@ TEST_CASE("fit: mixture.json holds the fitted mixture and validates against its 
   CHECK_THAT(log.str(), Contains("[fit]"));
   const inklearn::Mixture back = inklearn::Mixture::from_json(written["mixture"]);
   CHECK(back.size() == 2);
+}
+
+TEST_CASE("fit --figures: components.png for 2-D points, em_trace.png always, a note for other dimensions") {
+  const auto registry = make_registry({});
+  if (!registry->contains("gmm")) {
+    WARN("SKIPPED: the gmm plugin is not built");
+    return;
+  }
+  std::ostringstream log;
+  StreamProgress progress(log, true);
+  FitOptions o;
+  o.plugin_id = "gmm";
+  o.data = two_clusters();
+  o.params = {{"components", 2}};
+  o.out = inklearn::test::scratch("fit_no_figures");
+  o.force = true;
+  const FitRun plain = run_fit(o, *registry, progress);
+  CHECK(plain.figures.empty());
+  CHECK_FALSE(fs::exists(o.out / "em_trace.png"));
+
+  o.figures = true;
+  o.out = inklearn::test::scratch("fit_figures");
+  const FitRun two_d = run_fit(o, *registry, progress);
+  CHECK(two_d.figures == std::vector<std::string>{"components.png", "em_trace.png"});
+  CHECK(two_d.notes.empty());
+  CHECK(fs::file_size(o.out / "components.png") > 1000);
+  CHECK(fs::file_size(o.out / "em_trace.png") > 1000);
+
+  const fs::path three = inklearn::test::scratch("points3.csv");
+  {
+    std::ofstream out(three);
+    inklearn::Rng rng(4);
+    for (int i = 0; i < 100; ++i) out << rng.normal() << "," << rng.normal() << "," << rng.normal() << "\n";
+  }
+  o.data = three;
+  o.out = inklearn::test::scratch("fit_figures_3d");
+  const FitRun three_d = run_fit(o, *registry, progress);
+  CHECK(three_d.figures == std::vector<std::string>{"em_trace.png"});
+  REQUIRE(three_d.notes.size() == 1);
+  CHECK_THAT(three_d.notes[0], Contains("3-D") && Contains("2-D"));
+  CHECK_FALSE(fs::exists(o.out / "components.png"));
+  CHECK(fs::exists(o.out / "em_trace.png"));
 }
 
 TEST_CASE("fit: unknown plugins, bad params and bad data fail before anything is written") {

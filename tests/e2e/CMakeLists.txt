@@ -8,7 +8,7 @@ target_link_libraries(inklearn_lasa_fixtures PRIVATE inklearn_host_test_support)
 add_executable(inklearn_png_check png_check_main.cpp)
 target_link_libraries(inklearn_png_check PRIVATE opencv_core opencv_imgcodecs)
 
-set(INKLEARN_E2E_CASES lasa_cshape lasa_sshape lasa_synthetic bad_data fit_csv validate_configs plugins_json)
+set(INKLEARN_E2E_CASES lasa_cshape lasa_sshape lasa_synthetic bad_data fit_csv fit_figures validate_configs plugins_json)
 foreach(case ${INKLEARN_E2E_CASES})
   add_test(NAME e2e.${case}
     COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>

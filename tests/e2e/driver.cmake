@@ -1,5 +1,5 @@
-# End-to-end driver: cmake -DCASE=<case> -DINKLEARN=<bin> -DFIXTURES=<bin> -DSOURCE_DIR=<src>
-#                          -DWORK=<scratch folder> -P driver.cmake
+# End-to-end driver: cmake -DCASE=<case> -DINKLEARN=<bin> -DFIXTURES=<bin> -DPNG_CHECK=<bin>
+#                          -DSOURCE_DIR=<src> -DWORK=<scratch folder> -P driver.cmake
 # Runs the real `inklearn` program and checks its outputs; FATAL_ERROR = test failure, a line
 # "E2E-SKIP: ..." = skipped (the LASA data is missing). Each case takes a few seconds.
 cmake_minimum_required(VERSION 3.25)
@@ -126,6 +126,10 @@ elseif(CASE STREQUAL "fit_csv")
   if(NOT k EQUAL 3 OR NOT converged STREQUAL "ON" OR NOT samples EQUAL 300)
     message(FATAL_ERROR "mixture.json: ${k} components, converged ${converged}, ${samples} samples")
   endif()
+  file(GLOB pngs ${WORK}/fit/*.png)
+  if(pngs)
+    message(FATAL_ERROR "figures written without --figures: ${pngs}")
+  endif()
   file(WRITE ${WORK}/ragged.csv "x,y\n1,2\n3\n")
   inklearn(r fit --plugin gmm --data ${WORK}/ragged.csv --out ${WORK}/fit-ragged -q)
   expect_fail(r "ragged.csv:3" "ragged row")
@@ -133,6 +137,42 @@ elseif(CASE STREQUAL "fit_csv")
   inklearn(r fit --plugin gmm --data ${SOURCE_DIR}/tests/e2e/data/points.csv --param tolx=1 --out ${WORK}/fit-param -q)
   expect_fail(r "--param/tolx: unknown parameter")
   expect_no_results(${WORK}/fit-param)
+
+elseif(CASE STREQUAL "fit_figures")  # inklearn fit --figures (docs/curved-mixtures.md, "Figures")
+  inklearn(r fit --plugin fgmm --data ${SOURCE_DIR}/tests/e2e/data/points.csv --param components=3 --seed 3
+           --figures --out ${WORK}/fit -q)
+  expect_ok(r)
+  expect_valid(${WORK}/fit/mixture.json fit-result)
+  foreach(f components.png em_trace.png)
+    string(FIND "${r_out}" "figure: ${WORK}/fit/${f}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "stdout does not name ${f}:\n${r_out}")
+    endif()
+  endforeach()
+  # Chromatic colours (inklearn_png_check): 3 components' samples, bands and outlines (15
+  # measured); the trace's curve (the frame, grid and text are gray).
+  expect_png(${WORK}/fit/components.png 800 700 6)
+  expect_png(${WORK}/fit/em_trace.png 800 500 1)
+  # 4-D points (x, y, x, y; gmm's reg_covar keeps the covariances regular): the trace, and a
+  # stated reason for the missing components figure.
+  file(STRINGS ${SOURCE_DIR}/tests/e2e/data/points.csv rows)
+  list(POP_FRONT rows)
+  set(text "x,y,x2,y2\n")
+  foreach(row ${rows})
+    string(APPEND text "${row},${row}\n")
+  endforeach()
+  file(WRITE ${WORK}/points4.csv "${text}")
+  inklearn(r fit --plugin gmm --data ${WORK}/points4.csv --param components=3 --figures --out ${WORK}/fit4 -q)
+  expect_ok(r)
+  string(FIND "${r_out}" "note: components.png left out: the points are 4-D" at)
+  if(at EQUAL -1 OR EXISTS ${WORK}/fit4/components.png)
+    message(FATAL_ERROR "4-D points: no stated reason for the missing components figure:\n${r_out}")
+  endif()
+  expect_png(${WORK}/fit4/em_trace.png 800 500 1)
+  # A failed fit leaves no figures behind either.
+  inklearn(r fit --plugin fgmm --data ${WORK}/points4.csv --figures --out ${WORK}/fit-bad -q)
+  expect_fail(r "got 4 columns")
+  expect_no_results(${WORK}/fit-bad)
 
 elseif(CASE STREQUAL "validate_configs")
   file(GLOB configs ${SOURCE_DIR}/configs/*.json)

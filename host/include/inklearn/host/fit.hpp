@@ -1,10 +1,12 @@
 #pragma once
 /// \file fit.hpp
 /// `inklearn fit`: fit any mixture-model plugin on a plain point set, and the fit-result document
-/// (schemas/fit-result.schema.json, docs/formats.md) that it and the pipelines write as mixture.json.
+/// (schemas/fit-result.schema.json, docs/formats.md) that it and the pipelines write as mixture.json;
+/// with `--figures` also the components figure (2-D points) and the EM trace.
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -26,10 +28,18 @@ struct FitOptions {
   std::filesystem::path out;
   bool force = false;
   std::uint64_t seed = 1;
+  bool figures = false;  ///< also write components.png (2-D points only) and em_trace.png
+};
+
+/// What run_fit wrote.
+struct FitRun {
+  nlohmann::json document;             ///< mixture.json
+  std::vector<std::string> figures;    ///< the figure files written into `out`, in order
+  std::vector<std::string> notes;      ///< figures left out, and why
 };
 
 /// Reads the points, creates the plugin (params checked with where = "--param"), fits, and
-/// writes `out/mixture.json` atomically. \returns the written document.
-nlohmann::json run_fit(const FitOptions& options, const PluginRegistry& registry, ProgressSink& progress);
+/// writes `out/mixture.json` (and with `figures` the figures of plot_mixture.hpp) atomically.
+FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, ProgressSink& progress);
 
 }  // namespace inklearn::host
