@@ -306,7 +306,8 @@ double Fsim::operator()(const cv::Mat& ref, const cv::Mat& dist) const {
   const double *px = pc_x.ptr<double>(), *py = pc_y.ptr<double>();
   const double *gx = gm_x.ptr<double>(), *gy = gm_y.ptr<double>();
   double num = 0.0, den = 0.0;
-  for (std::size_t k = 0; k < x.total(); ++k) {
+  const std::size_t n = x.total();  // hoisted: cv::Mat::total is not inlined
+  for (std::size_t k = 0; k < n; ++k) {
     const double pc_sim = (2.0 * px[k] * py[k] + t1) / (px[k] * px[k] + py[k] * py[k] + t1);
     const double gm_sim = (2.0 * gx[k] * gy[k] + t2) / (gx[k] * gx[k] + gy[k] * gy[k] + t2);
     const double pc_max = std::max(px[k], py[k]);

@@ -68,7 +68,8 @@ void lab_planes(const cv::Mat& gray, std::array<cv::Mat, 3>& lab) {
   for (auto& m : lab) m.create(gray.size(), CV_64F);
   const double* in = gray.ptr<double>();
   double *l = lab[0].ptr<double>(), *a = lab[1].ptr<double>(), *b = lab[2].ptr<double>();
-  for (std::size_t k = 0; k < gray.total(); ++k) {
+  const std::size_t total = gray.total();  // hoisted: cv::Mat::total is not inlined
+  for (std::size_t k = 0; k < total; ++k) {
     const double v = in[k];
     const bool integral = v >= 0.0 && v <= 255.0 && static_cast<double>(static_cast<int>(v)) == v;
     const std::array<double, 3> c = integral ? lut[static_cast<std::size_t>(v)] : lab_of_gray(v);
@@ -212,7 +213,8 @@ double vsi(const cv::Mat& ref, const cv::Mat& dist) {
     for (auto& m : p) m.create(g.size(), CV_64F);
     const double* v = g.ptr<double>();
     double *l = p[0].ptr<double>(), *m = p[1].ptr<double>(), *n = p[2].ptr<double>();
-    for (std::size_t k = 0; k < g.total(); ++k) {
+    const std::size_t total = g.total();  // hoisted: cv::Mat::total is not inlined
+    for (std::size_t k = 0; k < total; ++k) {
       l[k] = 0.06 * v[k] + 0.63 * v[k] + 0.27 * v[k];
       m[k] = 0.30 * v[k] + 0.04 * v[k] - 0.35 * v[k];
       n[k] = 0.34 * v[k] - 0.6 * v[k] + 0.17 * v[k];
@@ -228,7 +230,8 @@ double vsi(const cv::Mat& ref, const cv::Mat& dist) {
   const double *m1 = lmn1[1].ptr<double>(), *m2 = lmn2[1].ptr<double>();
   const double *n1 = lmn1[2].ptr<double>(), *n2 = lmn2[2].ptr<double>();
   double num = 0.0, den = 0.0;
-  for (std::size_t k = 0; k < vs1.total(); ++k) {
+  const std::size_t total = vs1.total();  // hoisted: cv::Mat::total is not inlined
+  for (std::size_t k = 0; k < total; ++k) {
     const double s_c = sim(m1[k], m2[k], kC3) * sim(n1[k], n2[k], kC3);
     const double s = sim(v1[k], v2[k], kC1) * power(sim(g1[k], g2[k], kC2), kAlpha) * real_power(s_c, kBeta);
     const double vs_max = std::max(v1[k], v2[k]);
