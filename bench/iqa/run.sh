@@ -5,12 +5,14 @@
 # all-eight total per pair ("iqa").
 #
 # Usage: bench/iqa/run.sh BUILD_DIR [--reps N]   (BUILD_DIR must hold the targets iqa and iqa_bench)
+# IQA_BENCH_CPU=K pins to core K (default 1: on the shared 2-core machine core 0 also serves
+# more interrupts and measured less steadily).
 set -euo pipefail
 BUILD=$(cd "${1:?usage: bench/iqa/run.sh BUILD_DIR [--reps N]}" && pwd)
 shift
 OUT=$(mktemp)
 trap 'rm -f "$OUT"' EXIT
-taskset -c 0 "$BUILD/bin/iqa_bench" --plugin-dir "$BUILD/lib/inklearn/plugins" "$@" | tee "$OUT"
+taskset -c "${IQA_BENCH_CPU:-1}" "$BUILD/bin/iqa_bench" --plugin-dir "$BUILD/lib/inklearn/plugins" "$@" | tee "$OUT"
 python3 - "$OUT" <<'PY'
 import json, statistics, sys
 rows = [json.loads(line) for line in open(sys.argv[1])]
