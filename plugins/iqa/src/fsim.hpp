@@ -4,7 +4,9 @@
 /// in float64: phase congruency from log-Gabor filters (4 scales, 4 orientations, minimum
 /// wavelength 6, multiplier 2, sigma_f 0.55, delta_theta 1.2, k = 2; Kovesi's PC_2 with the
 /// noise threshold divided by 1.7), Scharr gradient magnitude, T1 = 0.85, T2 = 160, PC_max
-/// pooling, after f x f average pooling with f = max(1, round(min(H, W) / 256)).
+/// pooling, after f x f average pooling with f = max(1, round(min(H, W) / 256)). The filter
+/// bank, the transforms and the phase-congruency passes run in float32 (within 2.5e-7 of the
+/// float64 result on the test pairs; docs/metrics.md, Speed).
 #include <memory>
 #include <mutex>
 

@@ -3,7 +3,8 @@
 /// VSI of Zhang, Shen & Li (2014) as piq's vsi() in float64, the gray image replicated to RGB:
 /// SDSP saliency (log-Gabor omega_0 = 0.021, sigma_f = 1.34 on CIELAB (D50) at 256x256, centre
 /// prior sigma_d = 145, warm-colour prior sigma_c = 0.001), LMN colour space, Scharr gradient of
-/// L, C1 = 1.27, C2 = 386, C3 = 130, alpha = 0.4, beta = 0.02, max-saliency pooling.
+/// L, C1 = 1.27, C2 = 386, C3 = 130, alpha = 0.4, beta = 0.02, max-saliency pooling. SDSP's
+/// transforms run in float32 (within 1e-8 of the float64 result; docs/metrics.md, Speed).
 #include <opencv2/core.hpp>
 
 namespace inklearn::iqa {
