@@ -142,9 +142,17 @@ struct Workspace {
 /// the bucket holding it (an eighth of an octave), and nth_element runs on that bucket only.
 float select_nonnegative(const std::vector<float>& v, std::size_t k, std::vector<float>& bucket) {
   constexpr int kShift = 20;
-  std::array<std::uint32_t, (1u << (32 - kShift))> count{};
+  constexpr std::size_t kBuckets = std::size_t{1} << (32 - kShift);
+  // Four interleaved histograms: neighbouring pixels often share a bucket, and one histogram
+  // would chain their increments through memory.
+  std::array<std::array<std::uint32_t, kBuckets>, 4> partial{};
   auto key = [](float x) { return std::bit_cast<std::uint32_t>(x) >> kShift; };
-  for (const float x : v) ++count[key(x)];
+  const std::size_t n = v.size(), n4 = n - n % 4;
+  for (std::size_t i = 0; i < n4; i += 4)
+    for (std::size_t j = 0; j < 4; ++j) ++partial[j][key(v[i + j])];
+  for (std::size_t i = n4; i < n; ++i) ++partial[0][key(v[i])];
+  std::array<std::uint32_t, kBuckets> count;
+  for (std::size_t c = 0; c < kBuckets; ++c) count[c] = partial[0][c] + partial[1][c] + partial[2][c] + partial[3][c];
   std::uint32_t b = 0;
   for (; k >= count[b]; ++b) k -= count[b];
   bucket.clear();
@@ -241,6 +249,22 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
     out[k] = (static_cast<double>(et[k]) + kEps) / (static_cast<double>(an[k]) + kEps);
 }
 
+/// FSIM's pooling: sum of S_PC S_G PC_max over sum of PC_max (sums in SIMD lanes).
+INKLEARN_IQA_CLONES
+double fsim_pooling(const double* px, const double* py, const double* gx, const double* gy, std::size_t n) {
+  constexpr double t1 = 0.85, t2 = 160.0;
+  double num = 0.0, den = 0.0;
+#pragma omp simd reduction(+ : num, den)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double pc_sim = (2.0 * px[k] * py[k] + t1) / (px[k] * px[k] + py[k] * py[k] + t1);
+    const double gm_sim = (2.0 * gx[k] * gy[k] + t2) / (gx[k] * gx[k] + gy[k] * gy[k] + t2);
+    const double pc_max = std::max(px[k], py[k]);
+    num += gm_sim * pc_sim * pc_max;
+    den += pc_max;
+  }
+  return num / den;
+}
+
 }  // namespace detail
 
 namespace {
@@ -302,19 +326,8 @@ double Fsim::operator()(const cv::Mat& ref, const cv::Mat& dist) const {
   phase_congruency_pair(x, y, *bank, pc_x, pc_y);
   scharr_magnitude(x, gm_x);
   scharr_magnitude(y, gm_y);
-  constexpr double t1 = 0.85, t2 = 160.0;
-  const double *px = pc_x.ptr<double>(), *py = pc_y.ptr<double>();
-  const double *gx = gm_x.ptr<double>(), *gy = gm_y.ptr<double>();
-  double num = 0.0, den = 0.0;
-  const std::size_t n = x.total();  // hoisted: cv::Mat::total is not inlined
-  for (std::size_t k = 0; k < n; ++k) {
-    const double pc_sim = (2.0 * px[k] * py[k] + t1) / (px[k] * px[k] + py[k] * py[k] + t1);
-    const double gm_sim = (2.0 * gx[k] * gy[k] + t2) / (gx[k] * gx[k] + gy[k] * gy[k] + t2);
-    const double pc_max = std::max(px[k], py[k]);
-    num += gm_sim * pc_sim * pc_max;
-    den += pc_max;
-  }
-  return num / den;
+  return detail::fsim_pooling(pc_x.ptr<double>(), pc_y.ptr<double>(), gm_x.ptr<double>(), gm_y.ptr<double>(),
+                              x.total());
 }
 
 }  // namespace inklearn::iqa
