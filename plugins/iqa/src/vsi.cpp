@@ -187,10 +187,11 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
     const double *f = s_f.ptr<double>(), *d = prior.ptr<double>();
     double* o = vs.ptr<double>();
     for (std::size_t k = 0; k < n; ++k) {
-      // exp(-t) < 2^-54 for t > 40, so 1 - exp(-t) rounds to 1: the call (and its underflow
-      // handling, the common case) is skipped without changing a bit.
+      // exp(-t) < 2^-54 for t > 40, so 1 - exp(-t) rounds to 1, and it is exactly 0 for t = 0
+      // (a and b at their minimum, as on a gray image's background): the call is skipped in
+      // both cases without changing a bit.
       const double t = (a[k] * a[k] + b[k] * b[k]) / (kSigmaC * kSigmaC);
-      const double s_c = t > 40.0 ? 1.0 : 1.0 - std::exp(-t);
+      const double s_c = t > 40.0 ? 1.0 : t == 0.0 ? 0.0 : 1.0 - std::exp(-t);
       o[k] = f[k] * d[k] * s_c;
     }
     resize_bilinear(vs, gray.rows, gray.cols, true).copyTo(out);
