@@ -209,6 +209,17 @@ void add_second_moments(const RootSet& g, double w, double prev_s1, double prev_
   }
 }
 
+// log of Eq. 11's sum over the roots without the normaliser, clamped at kLogFloor (the E-step's
+// value of log p minus log alpha and the normaliser).
+double log_kernel(const RootSet& g, double inv_s1, double inv_s2) {
+  double t[3] = {0.0, 0.0, 0.0};
+  for (int j = 0; j < g.count; ++j) {
+    const auto v = static_cast<std::size_t>(j);
+    t[j] = -0.5 * (g.l1[v] * g.l1[v] * inv_s1 + g.l2[v] * g.l2[v] * inv_s2);
+  }
+  return std::max(g.count == 1 ? t[0] : log_sum_exp(t, g.count), kLogFloor);
+}
+
 }  // namespace
 
 AxisVariances axis_second_moments(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::VectorXd>& w,
@@ -434,13 +445,7 @@ class EStep {
   double exact(int i, Eigen::Index n, const std::vector<Work>& comps, ProjectionCache& cache) {
     const auto u = static_cast<std::size_t>(i);
     const Work& k = comps[u];
-    const RootSet& g = cache.get(i, n, k, y1_[u], y2_[u], rule_);
-    double t[3] = {0.0, 0.0, 0.0};
-    for (int j = 0; j < g.count; ++j) {
-      const auto v = static_cast<std::size_t>(j);
-      t[j] = -0.5 * (g.l1[v] * g.l1[v] * k.inv_s1 + g.l2[v] * g.l2[v] * k.inv_s2);
-    }
-    return k.log_norm + std::max(g.count == 1 ? t[0] : log_sum_exp(t, g.count), kLogFloor);
+    return k.log_norm + log_kernel(cache.get(i, n, k, y1_[u], y2_[u], rule_), k.inv_s1, k.inv_s2);
   }
 
   curve::ProjectionRule rule_;
@@ -464,6 +469,9 @@ class MStep {
 
   /// A curve version never handed out before (keys the projection cache).
   std::uint32_t fresh_version() { return ++versions_; }
+
+  /// m_step_guard: component M-steps so far in which the previous curve was kept.
+  int guard_kept() const { return guard_kept_; }
 
   /// Updates every component in place (weights, frame, parabola, type, variances).
   void run(const Eigen::Ref<const Eigen::MatrixXd>& X, std::vector<Work>& comps, ProjectionCache& cache,
@@ -498,9 +506,43 @@ class MStep {
     return (*in.omega)(i, n);
   }
 
+  // sigma1, sigma2 of component i's M-step weights about the curve of `axis` (root weights from
+  // prev1, prev2) and, when `score`, the weighted log-density sum_n w_n log p_i(x_n) with them.
+  struct AxisFit {
+    double s1 = 0.0, s2 = 0.0, score = kNegInf;
+  };
+  AxisFit axis_fit(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, const Work& axis, ProjectionCache& cache,
+                   const MStepInput& in, double prev1, double prev2, bool score) const {
+    const auto roots = [&](Eigen::Index n) -> const RootSet& {
+      const double d0 = X(n, 0) - axis.T[0], d1 = X(n, 1) - axis.T[1];
+      const double y1 = axis.Q(0, 0) * d0 + axis.Q(0, 1) * d1, y2 = axis.Q(1, 0) * d0 + axis.Q(1, 1) * d1;
+      return cache.get(i, n, axis, y1, y2, o_.projection);
+    };
+    double a1 = 0, a2 = 0, wt = 0;
+    for_samples(in, i, X.rows(), [&](Eigen::Index n) {
+      const double w = (*in.omega)(i, n);
+      if (w <= 0.0) return;
+      add_second_moments(roots(n), w, prev1, prev2, o_.root_weights, a1, a2);
+      wt += w;
+    });
+    AxisFit out;
+    out.s1 = std::max(a1 / wt, o_.sigma_min2) + o_.reg_covar;
+    out.s2 = std::max(a2 / wt, o_.sigma_min2) + o_.reg_covar;
+    if (!score) return out;
+    const double inv1 = 1.0 / out.s1, inv2 = 1.0 / out.s2;
+    double sum = 0.0;
+    for_samples(in, i, X.rows(), [&](Eigen::Index n) {
+      const double w = (*in.omega)(i, n);
+      if (w > 0.0) sum += w * log_kernel(roots(n), inv1, inv2);
+    });
+    out.score = sum - wt * (kLog2Pi + 0.5 * std::log(out.s1 * out.s2));
+    return out;
+  }
+
   void update(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, Work& k, ProjectionCache& cache,
               const MStepInput& in) {
     const Eigen::Index N = X.rows();
+    const Work before = k;
     // Steps 2-3: weighted mean, covariance (one pass, sums taken about the previous T) and PCA frame.
     const double o0 = k.T[0], o1 = k.T[1];
     double w0 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
@@ -558,20 +600,29 @@ class MStep {
     // Steps 5-6: second moments on the updated axis, root weights from the previous variances.
     const double prev1 = in.first || !(k.s1 > 0.0) ? std::max(f.lambda_major, floor) : k.s1;
     const double prev2 = in.first || !(k.s2 > 0.0) ? std::max(f.lambda_minor, floor) : k.s2;
+    // m_step_guard (generalised EM): a CURVED component that stays CURVED keeps its previous
+    // curve, with sigma1, sigma2 re-estimated on the current weights, when that scores a higher
+    // weighted log-density than the proposal. The previous curve is scored first: its projections
+    // are the cached ones of the E-step, which the proposal's pass overwrites.
+    const bool guard = o_.m_step_guard && !in.first && before.type == AxisType::kCurved;
+    AxisFit kept;
+    if (guard) kept = axis_fit(X, i, before, cache, in, prev1, prev2, true);
     k.c = cb.c;
     k.b = cb.b;
     k.version = fresh_version();
-    double a1 = 0, a2 = 0, wt = 0;
-    for_samples(in, i, N, [&](Eigen::Index n) {
-      const double w = (*in.omega)(i, n);
-      if (w <= 0.0) return;
-      const double d0 = X(n, 0) - k.T[0], d1 = X(n, 1) - k.T[1];
-      const double y1 = k.Q(0, 0) * d0 + k.Q(0, 1) * d1, y2 = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
-      add_second_moments(cache.get(i, n, k, y1, y2, o_.projection), w, prev1, prev2, o_.root_weights, a1, a2);
-      wt += w;
-    });
-    k.s1 = std::max(a1 / wt, floor) + o_.reg_covar;
-    k.s2 = std::max(a2 / wt, floor) + o_.reg_covar;
+    const AxisFit proposal = axis_fit(X, i, k, cache, in, prev1, prev2, guard);
+    k.s1 = proposal.s1;
+    k.s2 = proposal.s2;
+    if (guard && kept.score > proposal.score) {
+      // Back to the previous curve and its version: cache entries the proposal overwrote carry
+      // the proposal's version and are projected again by the next E-step, the others are exact.
+      const int disagree = k.disagree;
+      k = before;
+      k.disagree = disagree;
+      k.s1 = kept.s1;
+      k.s2 = kept.s2;
+      ++guard_kept_;
+    }
   }
 
   bool curvature_test(double c, double lambda_major) const {
@@ -582,6 +633,7 @@ class MStep {
   const Options& o_;
   Eigen::VectorXi hard_;
   std::uint32_t versions_ = 0;
+  int guard_kept_ = 0;
 };
 
 // ---- Initialisation ----------------------------------------------------------------------------
@@ -895,6 +947,7 @@ class Engine {
       res.iteration_seconds.push_back(seconds_since(t0));
     }
     res.iterations = static_cast<int>(res.trace.size());
+    if (o_.m_step_guard) res.guard_kept = mstep_.guard_kept();
     comps_ = best_comps;
     res.log_likelihood = best;
     finish(res);
@@ -1039,7 +1092,7 @@ int Result::curved_components() const {
 }
 
 nlohmann::json Result::details() const {
-  return {{"iterations", iterations},
+  nlohmann::json d = {{"iterations", iterations},
           {"fuzzy_iterations", fuzzy_iterations},
           {"em_iterations", iterations - fuzzy_iterations},
           {"converged", converged},
@@ -1049,6 +1102,8 @@ nlohmann::json Result::details() const {
           {"reseeds", reseeds},
           {"init_seconds", init_seconds},
           {"iteration_seconds", iteration_seconds}};
+  if (guard_kept) d["guard_kept"] = *guard_kept;
+  return d;
 }
 
 Result fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& options) {
@@ -1129,7 +1184,7 @@ namespace {
 constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: exact in JSON
 }  // namespace
 
-const ParamSpec kEmParams[20] = {
+const ParamSpec kEmParams[21] = {
     {"components", ParamType::kInteger, "\"auto\"", 1, 1000, nullptr, true,
      "number of components K, or \"auto\": the lowest BIC over components_min..components_max"},
     {"components_min", ParamType::kInteger, "1", 1, 1000, nullptr, false, "smallest K tried by components \"auto\""},
@@ -1165,6 +1220,9 @@ const ParamSpec kEmParams[20] = {
      "stop after this many consecutive log-likelihood decreases (the best parameters are returned)"},
     {"prune_log", ParamType::kNumber, "20", 5, 745, nullptr, false,
      "skip a curved term whose upper bound lies this many nats below the sample's best term"},
+    {"m_step_guard", ParamType::kEnum, "\"off\"", 0, 0, "off|on", false,
+     "generalised-EM safeguard: a curved component keeps its previous frame and parabola (sigma1, sigma2 "
+     "re-estimated) when the M-step's new ones give a lower weighted log-density"},
 };
 
 const ParamSpec kFuzzyParams[7] = {
@@ -1215,6 +1273,7 @@ Options options_from_params(const Params& p, bool fuzzy, std::uint64_t run_seed)
   o.empty_policy = choose<EmptyPolicy>(p, "empty_components", std::array{"reseed", "drop"});
   o.patience = static_cast<int>(p.integer("patience"));
   o.prune_log = p.number("prune_log");
+  o.m_step_guard = p.string("m_step_guard") == "on";
   if (fuzzy) {
     FuzzyOptions& f = o.fuzzy;
     f.enabled = true;

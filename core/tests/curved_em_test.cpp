@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include <Eigen/LU>
 
@@ -35,6 +38,31 @@ Eigen::MatrixXd curved_samples(int n, double c, double b, const Eigen::Matrix2d&
     X.row(i) = (Q.transpose() * y + T).transpose();
   }
   return X;
+}
+
+// The figures' example data (docs/curved-mixtures.md): a quarter circle of radius 20 px and an S
+// curve, 1200 points with ~0.6 px noise, as x,y rows after a header line.
+Eigen::MatrixXd arc_and_s_curve() {
+  std::ifstream in(std::string(INKLEARN_CORE_TEST_DATA) + "/arc_s_curve.csv");
+  REQUIRE(in);
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.find(',');
+    v.push_back(std::stod(line.substr(0, comma)));
+    v.push_back(std::stod(line.substr(comma + 1)));
+  }
+  REQUIRE(v.size() == 2400);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(v.data(), 1200, 2);
+}
+
+// Largest fall of a trace between consecutive iterations, relative to the earlier value (0: none).
+double largest_relative_drop(const std::vector<double>& trace) {
+  double drop = 0.0;
+  for (std::size_t i = 1; i < trace.size(); ++i)
+    drop = std::max(drop, (trace[i - 1] - trace[i]) / std::abs(trace[i - 1]));
+  return drop;
 }
 
 }  // namespace
@@ -201,6 +229,9 @@ TEST_CASE("parameter tables resolve with defaults and map to Options") {
   CHECK(o.fuzzy.enabled);
   CHECK(o.sigma_min2 == 0.25);
   CHECK(o.kappa_min == 0.05);
+  CHECK_FALSE(o.m_step_guard);
+  const inklearn::Params on = inklearn::Params::resolve(t, {{"components", 3}, {"m_step_guard", "on"}});
+  CHECK(curved::options_from_params(on, false, 1).m_step_guard);
   const inklearn::Params bad = inklearn::Params::resolve(t, {{"components_min", 5}, {"components_max", 2}});
   CHECK_THROWS_AS(curved::options_from_params(bad, true, 1), inklearn::ConfigError);
 }
@@ -251,5 +282,47 @@ TEST_CASE("every engine option gives a valid mixture on two curved strokes") {
     if (!o.curved) CHECK(r.curved_components() == 0);
     if (o.fuzzy.enabled) CHECK(r.fuzzy_iterations >= 1);
     if (o.empty_policy == curved::EmptyPolicy::kDrop) CHECK(r.mixture.size() <= o.components);
+  }
+}
+
+TEST_CASE("m_step_guard: the EM trace on the arc + S curve no longer falls and ends higher") {
+  const Eigen::MatrixXd X = arc_and_s_curve();
+  curved::Options o;
+  o.components = 4;
+  const curved::Result off = curved::fit(X, o);
+  // Without the guard the first M-step turns the frames of the bent components and the logL falls
+  // by ~0.23 nats per sample; EM never recovers and returns its start.
+  REQUIRE(off.trace.size() >= 2);
+  CHECK(off.trace[1] < off.trace[0] - 0.1 * 1200);
+  CHECK(off.log_likelihood == off.trace[0]);
+  CHECK_FALSE(off.details().contains("guard_kept"));
+  o.m_step_guard = true;
+  const curved::Result on = curved::fit(X, o);
+  // Every component's weighted log-density is non-decreasing in each M-step (the mixing weights
+  // and LINEAR steps are exact maximisers), so by the EM bound the logL is too, up to round-off
+  // and the e^-20 posterior pruning.
+  CHECK(largest_relative_drop(on.trace) < 1e-9);
+  CHECK(on.trace[1] > on.trace[0]);
+  CHECK(on.log_likelihood > off.log_likelihood + 0.02 * 1200);
+  CHECK(on.log_likelihood == Approx(on.mixture.log_likelihood(X)).epsilon(1e-9));
+  REQUIRE(on.guard_kept.has_value());
+  CHECK(*on.guard_kept > 0);
+  CHECK(on.details()["guard_kept"] == *on.guard_kept);
+  CHECK_NOTHROW(on.mixture.validate());
+}
+
+TEST_CASE("m_step_guard in the fuzzy phase: fgmm on the arc + S curve ends no lower") {
+  const Eigen::MatrixXd X = arc_and_s_curve();
+  for (const int k : {3, 4, 6}) {
+    INFO("K = " << k);
+    curved::Options o;
+    o.components = k;
+    o.fuzzy.enabled = true;
+    const curved::Result off = curved::fit(X, o);
+    o.m_step_guard = true;
+    const curved::Result on = curved::fit(X, o);
+    CHECK(on.log_likelihood >= off.log_likelihood);
+    CHECK(on.fuzzy_iterations >= 1);
+    CHECK(*on.guard_kept > 0);
   }
 }

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -108,6 +109,11 @@ struct Options {
   EmptyPolicy empty_policy = EmptyPolicy::kReseed;
   int patience = 5;          ///< stop after this many consecutive logL decreases (§2.7)
   double prune_log = 20.0;   ///< skip terms whose bound is this far below the best (nats)
+  /// Generalised-EM safeguard: in every M-step after the first, a CURVED component that stays
+  /// CURVED keeps its previous frame and parabola (sigma1, sigma2 re-estimated on the current
+  /// weights about them) when they give a higher weighted log-density sum_n w_n log p_i(x_n) than
+  /// the new ones. Type switches and LINEAR components are not guarded. Off by default.
+  bool m_step_guard = false;
   FuzzyOptions fuzzy;
 };
 
@@ -122,6 +128,7 @@ struct INKLEARN_CORE_EXPORT Result {
   bool converged = false;              ///< the tol test was met (not max_iter / patience)
   int reseeds = 0;                     ///< empty components re-seeded
   double init_seconds = 0.0;           ///< time of the initial partition and first M-step
+  std::optional<int> guard_kept;       ///< m_step_guard on: component M-steps that kept the previous curve
   AxisCoordinates axes;                ///< per-sample component, L1, L2 at `mixture`
   int curved_components() const;
   /// Timing, phase lengths and counts as JSON (FitResult::details).
@@ -224,8 +231,8 @@ INKLEARN_CORE_EXPORT AxisCoordinates axis_coordinates(const Mixture& m,
 /// (components, components_min, components_max, max_iter, tol, seed, reg_covar, init, n_init =
 /// k-means restarts as in gmm) and the geometry options (projection, lsfm_assignment, root_weights,
 /// curvature_test, kappa_min, epsilon, hysteresis, sigma_min2, empty_components, patience,
-/// prune_log).
-INKLEARN_CORE_EXPORT extern const ParamSpec kEmParams[20];
+/// prune_log, m_step_guard).
+INKLEARN_CORE_EXPORT extern const ParamSpec kEmParams[21];
 /// The fuzzy-phase rows (fuzzy_m, fuzzy_exponent, fuzzy_dissimilarity, fuzzy_schedule,
 /// fuzzy_switch_tol, fuzzy_iterations, fuzzy_mixing), defaults = the measured best (§2.6).
 INKLEARN_CORE_EXPORT extern const ParamSpec kFuzzyParams[7];
