@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -309,16 +311,26 @@ void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBan
 
 }  // namespace
 
-Fsim::Fsim() = default;
-Fsim::~Fsim() = default;
+namespace {
 
-std::shared_ptr<const LogGaborBank> Fsim::bank_for(int rows, int cols) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!bank_ || bank_->rows != rows || bank_->cols != cols) bank_ = make_bank(rows, cols);
-  return bank_;
+constexpr std::size_t kCachedBanks = 4;
+
+// The bank of one image size, built on first use; the most recently used sizes are kept.
+std::shared_ptr<const LogGaborBank> bank_for(int rows, int cols) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const LogGaborBank>> banks;  // most recent last
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto hit = std::find_if(banks.begin(), banks.end(), [&](const auto& b) { return b->rows == rows && b->cols == cols; });
+  std::shared_ptr<const LogGaborBank> bank = hit != banks.end() ? *hit : make_bank(rows, cols);
+  if (hit != banks.end()) banks.erase(hit);
+  else if (banks.size() == kCachedBanks) banks.erase(banks.begin());
+  banks.push_back(bank);
+  return bank;
 }
 
-double Fsim::operator()(const cv::Mat& ref, const cv::Mat& dist) const {
+}  // namespace
+
+double fsim(const cv::Mat& ref, const cv::Mat& dist) {
   const int f = std::max(1, round_half_even(std::min(ref.rows, ref.cols) / 256.0));
   const cv::Mat x = average_pool(ref, f), y = average_pool(dist, f);
   const auto bank = bank_for(x.rows, x.cols);

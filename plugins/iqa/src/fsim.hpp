@@ -7,27 +7,14 @@
 /// pooling, after f x f average pooling with f = max(1, round(min(H, W) / 256)). The filter
 /// bank, the transforms and the phase-congruency passes run in float32 (within 2.5e-7 of the
 /// float64 result on the test pairs; docs/metrics.md, Speed).
-#include <memory>
-#include <mutex>
-
 #include <opencv2/core.hpp>
 
 namespace inklearn::iqa {
 
-struct LogGaborBank;
-
-/// Computes FSIM; keeps the filter bank of the last image size (thread-safe).
-class Fsim {
- public:
-  Fsim();
-  ~Fsim();
-  /// FSIM of two CV_64F images (0..255) of equal size; symmetric in its arguments.
-  double operator()(const cv::Mat& ref, const cv::Mat& dist) const;
-
- private:
-  std::shared_ptr<const LogGaborBank> bank_for(int rows, int cols) const;
-  mutable std::mutex mutex_;
-  mutable std::shared_ptr<const LogGaborBank> bank_;
-};
+/// FSIM of two CV_64F images (0..255) of equal size; symmetric in its arguments. Thread-safe.
+/// The filter bank of an image size (with its noise statistics: 16 inverse transforms, ~60 ms
+/// at 256 x 256) is built once per process and size and shared by every caller (the last
+/// kCachedBanks sizes are kept), so plugin instances created per run do not rebuild it.
+double fsim(const cv::Mat& ref, const cv::Mat& dist);
 
 }  // namespace inklearn::iqa

@@ -84,9 +84,7 @@ Plugin* create_ssim(const Params&) {
   return new ImageMetric("SSIM", MetricDirection::kHigherIsBetter, 1.0, on_doubles(ssim), "");
 }
 Plugin* create_fsim(const Params&) {
-  auto engine = std::make_shared<Fsim>();
-  return new ImageMetric("FSIM", MetricDirection::kHigherIsBetter, 1.0,
-                         on_doubles([engine](const cv::Mat& r, const cv::Mat& t) { return (*engine)(r, t); }),
+  return new ImageMetric("FSIM", MetricDirection::kHigherIsBetter, 1.0, on_doubles(fsim),
                          "FSIM is undefined: neither image has any phase-congruent structure");
 }
 Plugin* create_vsi(const Params&) {
