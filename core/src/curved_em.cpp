@@ -330,16 +330,29 @@ class ProjectionCache {
     stamp_.assign(roots_.size(), 0u);
   }
   const RootSet& get(int i, Eigen::Index n, const Work& k, double y1, double y2, curve::ProjectionRule rule) {
-    const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(n);
+    const std::size_t at = index(i, n);
     if (stamp_[at] != k.version) {
-      const double hint = stamp_[at] != 0 ? roots_[at].z[0] : std::numeric_limits<double>::quiet_NaN();
-      roots_[at] = project_roots_from(k.c, k.b, y1, y2, rule, hint);
+      roots_[at] = project_roots_from(k.c, k.b, y1, y2, rule, hint(i, n));
       stamp_[at] = k.version;
     }
     return roots_[at];
   }
+  /// The foot abscissa of the entry's curve, the warm start of the next projection (NaN: none).
+  double hint(int i, Eigen::Index n) const {
+    const std::size_t at = index(i, n);
+    return stamp_[at] != 0 ? roots_[at].z[0] : std::numeric_limits<double>::quiet_NaN();
+  }
+  void put(int i, Eigen::Index n, std::uint32_t version, const RootSet& roots) {
+    const std::size_t at = index(i, n);
+    roots_[at] = roots;
+    stamp_[at] = version;
+  }
 
  private:
+  std::size_t index(int i, Eigen::Index n) const {
+    return static_cast<std::size_t>(i) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(n);
+  }
+
   Eigen::Index n_ = 0;
   std::vector<RootSet> roots_;
   std::vector<std::uint32_t> stamp_;
@@ -506,23 +519,34 @@ class MStep {
     return (*in.omega)(i, n);
   }
 
-  // sigma1, sigma2 of component i's M-step weights about the curve of `axis` (root weights from
-  // prev1, prev2) and, when `score`, the weighted log-density sum_n w_n log p_i(x_n) with them.
+  // Calls f(n, m) for the samples of component i with a positive M-step weight, m = 0, 1, ...
+  template <class F>
+  static void for_weighted(const MStepInput& in, int i, Eigen::Index N, F&& f) {
+    std::size_t m = 0;
+    for_samples(in, i, N, [&](Eigen::Index n) {
+      if ((*in.omega)(i, n) > 0.0) f(n, m++);
+    });
+  }
+
+  // Local coordinates of sample n in the frame of `axis`.
+  static Eigen::Vector2d local(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Index n, const Work& axis) {
+    const double d0 = X(n, 0) - axis.T[0], d1 = X(n, 1) - axis.T[1];
+    return {axis.Q(0, 0) * d0 + axis.Q(0, 1) * d1, axis.Q(1, 0) * d0 + axis.Q(1, 1) * d1};
+  }
+
+  // sigma1, sigma2 of component i's M-step weights about a curve whose projections roots(n, m)
+  // gives (root weights from prev1, prev2) and, when `score`, the weighted log-density
+  // sum_n w_n log p_i(x_n) with them.
   struct AxisFit {
     double s1 = 0.0, s2 = 0.0, score = kNegInf;
   };
-  AxisFit axis_fit(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, const Work& axis, ProjectionCache& cache,
-                   const MStepInput& in, double prev1, double prev2, bool score) const {
-    const auto roots = [&](Eigen::Index n) -> const RootSet& {
-      const double d0 = X(n, 0) - axis.T[0], d1 = X(n, 1) - axis.T[1];
-      const double y1 = axis.Q(0, 0) * d0 + axis.Q(0, 1) * d1, y2 = axis.Q(1, 0) * d0 + axis.Q(1, 1) * d1;
-      return cache.get(i, n, axis, y1, y2, o_.projection);
-    };
+  template <class Roots>
+  AxisFit axis_fit(const MStepInput& in, int i, Eigen::Index N, double prev1, double prev2, bool score,
+                   Roots&& roots) const {
     double a1 = 0, a2 = 0, wt = 0;
-    for_samples(in, i, X.rows(), [&](Eigen::Index n) {
+    for_weighted(in, i, N, [&](Eigen::Index n, std::size_t m) {
       const double w = (*in.omega)(i, n);
-      if (w <= 0.0) return;
-      add_second_moments(roots(n), w, prev1, prev2, o_.root_weights, a1, a2);
+      add_second_moments(roots(n, m), w, prev1, prev2, o_.root_weights, a1, a2);
       wt += w;
     });
     AxisFit out;
@@ -531,9 +555,8 @@ class MStep {
     if (!score) return out;
     const double inv1 = 1.0 / out.s1, inv2 = 1.0 / out.s2;
     double sum = 0.0;
-    for_samples(in, i, X.rows(), [&](Eigen::Index n) {
-      const double w = (*in.omega)(i, n);
-      if (w > 0.0) sum += w * log_kernel(roots(n), inv1, inv2);
+    for_weighted(in, i, N, [&](Eigen::Index n, std::size_t m) {
+      sum += (*in.omega)(i, n) * log_kernel(roots(n, m), inv1, inv2);
     });
     out.score = sum - wt * (kLog2Pi + 0.5 * std::log(out.s1 * out.s2));
     return out;
@@ -600,29 +623,46 @@ class MStep {
     // Steps 5-6: second moments on the updated axis, root weights from the previous variances.
     const double prev1 = in.first || !(k.s1 > 0.0) ? std::max(f.lambda_major, floor) : k.s1;
     const double prev2 = in.first || !(k.s2 > 0.0) ? std::max(f.lambda_minor, floor) : k.s2;
-    // m_step_guard (generalised EM): a CURVED component that stays CURVED keeps its previous
-    // curve, with sigma1, sigma2 re-estimated on the current weights, when that scores a higher
-    // weighted log-density than the proposal. The previous curve is scored first: its projections
-    // are the cached ones of the E-step, which the proposal's pass overwrites.
-    const bool guard = o_.m_step_guard && !in.first && before.type == AxisType::kCurved;
-    AxisFit kept;
-    if (guard) kept = axis_fit(X, i, before, cache, in, prev1, prev2, true);
     k.c = cb.c;
     k.b = cb.b;
     k.version = fresh_version();
-    const AxisFit proposal = axis_fit(X, i, k, cache, in, prev1, prev2, guard);
-    k.s1 = proposal.s1;
-    k.s2 = proposal.s2;
-    if (guard && kept.score > proposal.score) {
-      // Back to the previous curve and its version: cache entries the proposal overwrote carry
-      // the proposal's version and are projected again by the next E-step, the others are exact.
+    const auto cached = [&](const Work& axis) {
+      return [&, a = &axis](Eigen::Index n, std::size_t) -> const RootSet& {
+        const Eigen::Vector2d y = local(X, n, *a);
+        return cache.get(i, n, *a, y[0], y[1], o_.projection);
+      };
+    };
+    if (!o_.m_step_guard || in.first || before.type != AxisType::kCurved) {
+      const AxisFit proposal = axis_fit(in, i, N, prev1, prev2, false, cached(k));
+      k.s1 = proposal.s1;
+      k.s2 = proposal.s2;
+      return;
+    }
+    // m_step_guard (generalised EM): a CURVED component that stays CURVED keeps its previous
+    // curve, with sigma1, sigma2 re-estimated on the current weights, when that scores a higher
+    // weighted log-density than the proposal. The previous curve's projections are the cache
+    // entries of the E-step; the proposal's go to a scratch buffer (warm-started from them) and
+    // into the cache only if the proposal is kept.
+    const AxisFit kept = axis_fit(in, i, N, prev1, prev2, true, cached(before));
+    scratch_.clear();
+    for_weighted(in, i, N, [&](Eigen::Index n, std::size_t) {
+      const Eigen::Vector2d y = local(X, n, k);
+      scratch_.push_back(project_roots_from(k.c, k.b, y[0], y[1], o_.projection, cache.hint(i, n)));
+    });
+    const AxisFit proposal =
+        axis_fit(in, i, N, prev1, prev2, true, [&](Eigen::Index, std::size_t m) -> const RootSet& { return scratch_[m]; });
+    if (kept.score > proposal.score) {
       const int disagree = k.disagree;
-      k = before;
+      k = before;  // with its curve version: its cache entries are still exact
       k.disagree = disagree;
       k.s1 = kept.s1;
       k.s2 = kept.s2;
       ++guard_kept_;
+      return;
     }
+    for_weighted(in, i, N, [&](Eigen::Index n, std::size_t m) { cache.put(i, n, k.version, scratch_[m]); });
+    k.s1 = proposal.s1;
+    k.s2 = proposal.s2;
   }
 
   bool curvature_test(double c, double lambda_major) const {
@@ -632,6 +672,7 @@ class MStep {
 
   const Options& o_;
   Eigen::VectorXi hard_;
+  std::vector<RootSet> scratch_;  // m_step_guard: the proposal's projections until it is kept
   std::uint32_t versions_ = 0;
   int guard_kept_ = 0;
 };
