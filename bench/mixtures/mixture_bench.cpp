@@ -3,8 +3,11 @@
 //   mixture_bench scaling [--reps R]   S curve: N = 1e3..1e5 at K = 7, and K = 2..20 at N = 1e4
 //   mixture_bench fuzzy                fgmm formulations vs acagmm on the 60 characters
 //   mixture_bench auto                 components "auto" (BIC) on 水 for gmm, acagmm, fgmm
-// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR; for fuzzy also
-// --variants a,b (names below) and --cpu-runs R (CPU time = least of R runs, default 2).
+//   mixture_bench chars                acagmm and fgmm (or --impls a,b) on each of the 60 characters, K = 7
+// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR, --param NAME=VALUE
+// (repeatable; VALUE is JSON or else a string; given to every plugin that declares NAME); for
+// fuzzy also --variants a,b (names below); for fuzzy and chars --cpu-runs R (CPU time = least of
+// R runs, default 2).
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
@@ -46,6 +49,8 @@ struct Bench {
   int reps = 5;
   int cpu_runs = 2;                 // fuzzy study: CPU time = least of this many runs
   std::vector<std::string> only;    // fuzzy study: variant names to run (empty: all)
+  std::vector<std::string> impls = {"acagmm", "fgmm"};  // chars task
+  json extra = json::object();      // --param: added to the params of every plugin that declares them
 
   std::vector<std::string> mixture_plugins() const {
     std::vector<std::string> ids;
@@ -55,8 +60,20 @@ struct Bench {
     return ids;
   }
 
+  // params plus the --param entries that plugin `id` declares.
+  json with_extra(const std::string& id, json params) const {
+    for (const auto& p : registry.plugins()) {
+      if (p.descriptor->id != id) continue;
+      for (std::size_t i = 0; i < p.descriptor->n_params; ++i) {
+        const std::string name = p.descriptor->params[i].name;
+        if (extra.contains(name)) params[name] = extra[name];
+      }
+    }
+    return params;
+  }
+
   FitResult fit_once(const std::string& id, const json& params, const Eigen::MatrixXd& X, double* cpu = nullptr) const {
-    const auto model = registry.create_as<MixtureModel>(id, params);
+    const auto model = registry.create_as<MixtureModel>(id, with_extra(id, params));
     inklearn::RunContext ctx;
     ctx.seed = 1;
     const double c0 = thread_cpu();
@@ -100,6 +117,7 @@ struct Bench {
               {"cpu_median_s", cpu_med}, {"cpu_init_s", init_cpu},
               {"cpu_per_iter_s", (cpu_med - init_cpu) / std::max(1, last.iterations - 1)}};
     if (last.details.contains("curved_components")) f["curved_components"] = last.details["curved_components"];
+    if (!extra.empty()) f["params"] = with_extra(id, json::object());
     inklearn::bench::emit(f, t);
   }
 
@@ -139,10 +157,7 @@ struct Bench {
         {"m1.8_only", {{"fuzzy_m", 1.8}, {"fuzzy_schedule", "only"}}},
         {"m2_only", {{"fuzzy_m", 2.0}, {"fuzzy_schedule", "only"}}},
     };
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(hanzi))
-      if (e.path().extension() == ".png") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
+    const std::vector<fs::path> files = characters();
     struct Base { Eigen::MatrixXd X; double logl; int iterations; };
     std::vector<Base> base;
     for (const auto& f : files) {
@@ -185,6 +200,30 @@ struct Bench {
     }
   }
 
+  std::vector<fs::path> characters() const {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(hanzi))
+      if (e.path().extension() == ".png") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    return files;
+  }
+
+  // One line per (plugin, character) at K = 7: iterations, final logL, least CPU of cpu_runs.
+  void chars_task() const {
+    for (const auto& f : characters()) {
+      const Eigen::MatrixXd X = inklearn::bench::ink_pixels(f.string());
+      for (const auto& id : impls) {
+        double cpu = 0.0;
+        const FitResult r = fit_min_cpu(id, {{"components", 7}}, X, cpu_runs, cpu);
+        json line = {{"task", "chars"}, {"impl", id}, {"image", f.filename().string()}, {"n", X.rows()},
+                     {"iterations", r.iterations}, {"log_likelihood", r.mixture.log_likelihood(X)}, {"cpu_s", cpu},
+                     {"params", with_extra(id, json::object())}};
+        if (r.details.contains("guard_kept")) line["guard_kept"] = r.details["guard_kept"];
+        std::cout << line.dump() << std::endl;
+      }
+    }
+  }
+
   void auto_task() const {
     const Eigen::MatrixXd X = water();
     for (const auto& id : {"gmm", "acagmm", "fgmm"}) {
@@ -204,8 +243,8 @@ struct Bench {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
-    std::cerr << "usage: mixture_bench fit|scaling|fuzzy|auto [--reps R] [--plugins DIR] [--hanzi DIR]"
-                 " [--variants a,b] [--cpu-runs R]\n";
+    std::cerr << "usage: mixture_bench fit|scaling|fuzzy|auto|chars [--reps R] [--plugins DIR] [--hanzi DIR]"
+                 " [--param NAME=VALUE] [--variants a,b] [--impls a,b] [--cpu-runs R]\n";
     return 2;
   }
   Bench b;
@@ -219,6 +258,19 @@ int main(int argc, char** argv) {
     else if (args[i] == "--variants") {
       std::stringstream list(args[i + 1]);
       for (std::string v; std::getline(list, v, ',');) b.only.push_back(v);
+    } else if (args[i] == "--impls") {
+      std::stringstream list(args[i + 1]);
+      b.impls.clear();
+      for (std::string v; std::getline(list, v, ',');) b.impls.push_back(v);
+    } else if (args[i] == "--param") {
+      const std::string& kv = args[i + 1];
+      const std::size_t eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::cerr << "--param needs NAME=VALUE, got '" << kv << "'\n";
+        return 2;
+      }
+      const std::string value = kv.substr(eq + 1);
+      b.extra[kv.substr(0, eq)] = json::accept(value) ? json::parse(value) : json(value);
     }
   }
   b.registry.add_directory(plugins);
@@ -227,6 +279,7 @@ int main(int argc, char** argv) {
   else if (task == "scaling") b.scaling_task();
   else if (task == "fuzzy") b.fuzzy_task();
   else if (task == "auto") b.auto_task();
+  else if (task == "chars") b.chars_task();
   else {
     std::cerr << "unknown task '" << task << "'\n";
     return 2;
