@@ -30,6 +30,16 @@ fs::path two_clusters() {
   }
   return p;
 }
+// gmm with two components on two_clusters(), into the fresh scratch folder `out`.
+FitOptions two_cluster_fit(const std::string& out) {
+  FitOptions o;
+  o.plugin_id = "gmm";
+  o.data = two_clusters();
+  o.params = {{"components", 2}};
+  o.out = inklearn::test::scratch(out);
+  o.force = true;
+  return o;
+}
 }  // namespace
 
 TEST_CASE("fit: mixture.json holds the fitted mixture and validates against its schema") {
@@ -38,12 +48,7 @@ TEST_CASE("fit: mixture.json holds the fitted mixture and validates against its 
     WARN("SKIPPED: the gmm plugin is not built");
     return;
   }
-  FitOptions o;
-  o.plugin_id = "gmm";
-  o.data = two_clusters();
-  o.params = {{"components", 2}};
-  o.out = inklearn::test::scratch("fit_out");
-  o.force = true;
+  FitOptions o = two_cluster_fit("fit_out");
   o.seed = 5;
   std::ostringstream log;
   StreamProgress progress(log);
@@ -72,12 +77,7 @@ TEST_CASE("fit --figures: components.png for 2-D points, em_trace.png always, a 
   }
   std::ostringstream log;
   StreamProgress progress(log, true);
-  FitOptions o;
-  o.plugin_id = "gmm";
-  o.data = two_clusters();
-  o.params = {{"components", 2}};
-  o.out = inklearn::test::scratch("fit_no_figures");
-  o.force = true;
+  FitOptions o = two_cluster_fit("fit_no_figures");
   const FitRun plain = run_fit(o, *registry, progress);
   CHECK(plain.figures.empty());
   CHECK_FALSE(fs::exists(o.out / "em_trace.png"));
