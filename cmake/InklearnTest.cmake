@@ -4,6 +4,8 @@ function(inklearn_add_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_LIBS})
+  # inklearn/test/plugins.hpp: the build's plugin libraries (INKLEARN_TEST_PLUGIN_DIR below).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/include)
   target_compile_definitions(${name} PRIVATE
     INKLEARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +10,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/rng.hpp"
+#include "inklearn/test/plugins.hpp"
 
 namespace {
 
@@ -20,14 +20,8 @@ using inklearn::MixtureModel;
 using nlohmann::json;
 
 const inklearn::PluginRegistry& registry() {
-  static inklearn::PluginRegistry reg;
-  static const bool loaded = [] {
-    for (const char* id : {"acagmm", "fgmm", "gmm"})
-      reg.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / (std::string("inklearn_plugin_") + id + ".so"));
-    return true;
-  }();
-  REQUIRE(loaded);
-  return reg;
+  static const auto reg = inklearn::test::registry_of({"acagmm", "fgmm", "gmm"});
+  return *reg;
 }
 
 FitResult fit(const std::string& id, const json& params, const Eigen::MatrixXd& X) {

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <ctime>
-#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -17,6 +16,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/renderer.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/test/plugins.hpp"
 
 using inklearn::GrayImage;
 using inklearn::RenderRequest;
@@ -28,7 +28,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::shared_ptr<inklearn::Renderer> make_brush(const nlohmann::json& params = nlohmann::json::object()) {
   inklearn::PluginRegistry registry;
-  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_brush.so");
+  registry.load_file(inklearn::test::plugin_file("brush"));
   return registry.create_as<inklearn::Renderer>("brush", params);
 }
 

@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -14,6 +13,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/movement_primitive.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/test/plugins.hpp"
 
 using inklearn::RolloutSpec;
 using inklearn::Trajectory;
@@ -22,7 +22,7 @@ namespace {
 
 std::shared_ptr<inklearn::MovementPrimitive> make_dmp(const nlohmann::json& params = nlohmann::json::object()) {
   inklearn::PluginRegistry registry;
-  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_dmp.so");
+  registry.load_file(inklearn::test::plugin_file("dmp"));
   return registry.create_as<inklearn::MovementPrimitive>("dmp", params);
 }
 

@@ -3,13 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/rng.hpp"
+#include "inklearn/test/plugins.hpp"
 
 namespace {
 
@@ -18,14 +18,8 @@ using inklearn::MixtureModel;
 using nlohmann::json;
 
 const inklearn::PluginRegistry& registry() {
-  static inklearn::PluginRegistry reg;
-  static const bool loaded = [] {
-    for (const char* id : {"fgmm", "fgmm-ceres"})
-      reg.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / (std::string("inklearn_plugin_") + id + ".so"));
-    return true;
-  }();
-  REQUIRE(loaded);
-  return reg;
+  static const auto reg = inklearn::test::registry_of({"fgmm", "fgmm-ceres"});
+  return *reg;
 }
 
 FitResult fit(const std::string& id, const json& params, const Eigen::MatrixXd& X) {

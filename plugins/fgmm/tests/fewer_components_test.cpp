@@ -7,7 +7,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <filesystem>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +14,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/rng.hpp"
+#include "inklearn/test/plugins.hpp"
 
 namespace {
 
@@ -24,14 +24,8 @@ using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 
 const inklearn::PluginRegistry& registry() {
-  static inklearn::PluginRegistry reg;
-  static const bool loaded = [] {
-    for (const char* id : {"fgmm", "gmm"})
-      reg.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / (std::string("inklearn_plugin_") + id + ".so"));
-    return true;
-  }();
-  REQUIRE(loaded);
-  return reg;
+  static const auto reg = inklearn::test::registry_of({"fgmm", "gmm"});
+  return *reg;
 }
 
 double log_likelihood(const std::string& id, int k, const Eigen::MatrixXd& X, std::uint64_t seed = 2) {

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -25,6 +24,7 @@
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/mixture.hpp"
 #include "inklearn/core/time_encoding.hpp"
+#include "inklearn/test/plugins.hpp"
 
 using inklearn::ComponentTimeline;
 using inklearn::Component;
@@ -38,7 +38,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::shared_ptr<inklearn::Regressor> make_fgmr(const nlohmann::json& params = nlohmann::json::object()) {
   inklearn::PluginRegistry registry;
-  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_fgmr.so");
+  registry.load_file(inklearn::test::plugin_file("fgmr"));
   return registry.create_as<inklearn::Regressor>("fgmr", params);
 }
 

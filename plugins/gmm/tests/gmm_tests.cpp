@@ -17,6 +17,7 @@
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/mixture.hpp"
 #include "inklearn/core/rng.hpp"
+#include "inklearn/test/plugins.hpp"
 
 namespace {
 
@@ -26,11 +27,8 @@ using inklearn::MixtureModel;
 using nlohmann::json;
 
 const inklearn::PluginRegistry& registry() {
-  static inklearn::PluginRegistry reg;
-  static const bool loaded =
-      (reg.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_gmm.so"), true);
-  (void)loaded;
-  return reg;
+  static const auto reg = inklearn::test::registry_of({"gmm"});
+  return *reg;
 }
 
 std::shared_ptr<MixtureModel> gmm(const json& params) { return registry().create_as<MixtureModel>("gmm", params); }

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "inklearn/core/kinds/regressor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/mixture.hpp"
+#include "inklearn/test/plugins.hpp"
 
 using inklearn::Mixture;
 using inklearn::RegressionQuery;
@@ -26,7 +26,7 @@ namespace {
 
 std::shared_ptr<inklearn::Regressor> make_gmr(const nlohmann::json& params = nlohmann::json::object()) {
   inklearn::PluginRegistry registry;
-  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_gmr.so");
+  registry.load_file(inklearn::test::plugin_file("gmr"));
   return registry.create_as<inklearn::Regressor>("gmr", params);
 }
 

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -13,6 +12,7 @@
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "test_data.hpp"
+#include "inklearn/test/plugins.hpp"
 
 using Catch::Matchers::Contains;
 using inklearn::DataError;
@@ -24,7 +24,7 @@ namespace {
 
 std::shared_ptr<inklearn::StrokeExtractor> make(const nlohmann::json& params = nlohmann::json::object()) {
   inklearn::PluginRegistry registry;
-  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_hanzi-strokes.so");
+  registry.load_file(inklearn::test::plugin_file("hanzi-strokes"));
   return registry.create_as<inklearn::StrokeExtractor>("hanzi-strokes", params);
 }
 

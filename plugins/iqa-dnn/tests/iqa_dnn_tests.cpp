@@ -12,6 +12,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/test/plugins.hpp"
 
 namespace {
 
@@ -23,11 +24,7 @@ const std::filesystem::path kSource = INKLEARN_SOURCE_DIR;
 const std::string kModel = (kSource / "plugins/iqa-dnn/tests/tiny_distance.onnx").string();
 
 const inklearn::PluginRegistry& registry() {
-  static const std::unique_ptr<inklearn::PluginRegistry> r = [] {
-    auto reg = std::make_unique<inklearn::PluginRegistry>();
-    reg->load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_iqa-dnn.so");
-    return reg;
-  }();
+  static const auto r = inklearn::test::registry_of({"iqa-dnn"});
   return *r;
 }
 

@@ -17,6 +17,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/test/plugins.hpp"
 
 namespace {
 
@@ -29,11 +30,7 @@ const std::filesystem::path kData = std::filesystem::path(INKLEARN_SOURCE_DIR) /
 const std::vector<std::string> kIds = {"psnr", "mse", "ssim", "fsim", "vsi", "vif", "ifc", "voi"};
 
 const inklearn::PluginRegistry& registry() {
-  static const std::unique_ptr<inklearn::PluginRegistry> r = [] {
-    auto reg = std::make_unique<inklearn::PluginRegistry>();
-    reg->load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_iqa.so");
-    return reg;
-  }();
+  static const auto r = inklearn::test::registry_of({"iqa"});
   return *r;
 }
 

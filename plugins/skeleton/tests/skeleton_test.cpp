@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -13,6 +12,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/test/plugins.hpp"
 
 using Catch::Matchers::Contains;
 using inklearn::GrayImage;
@@ -28,7 +28,7 @@ GrayImage load_png(const std::string& name) {
 
 StrokeSet extract(const GrayImage& image, const nlohmann::json& params = nlohmann::json::object()) {
   inklearn::PluginRegistry registry;
-  registry.load_file(std::filesystem::path(INKLEARN_TEST_PLUGIN_DIR) / "inklearn_plugin_skeleton.so");
+  registry.load_file(inklearn::test::plugin_file("skeleton"));
   const auto x = registry.create_as<inklearn::StrokeExtractor>("skeleton", params);
   return x->extract({image, nullptr, "test image"}, inklearn::RunContext{});
 }
