@@ -47,4 +47,18 @@ inline void emit(nlohmann::json fields, const Timing& t) {
   std::fflush(stdout);
 }
 
+/// Prints a peer's time measured elsewhere (the peer cannot be installed here) as one JSON line
+/// beside ours: `fields` (task, sizes) plus impl, anchor, median_s (the peer's),
+/// inklearn_median_s, their ratio and a note saying it is not a same-run measurement.
+inline void emit_anchor(nlohmann::json fields, const std::string& peer, double peer_seconds, double ours_seconds) {
+  fields["impl"] = peer + " (anchor, measured elsewhere on this kind of machine)";
+  fields["anchor"] = true;
+  fields["median_s"] = peer_seconds;
+  fields["inklearn_median_s"] = ours_seconds;
+  fields["ratio_peer_over_inklearn"] = peer_seconds / ours_seconds;
+  fields["note"] = "not a same-run measurement: the peer cannot be installed here";
+  std::printf("%s\n", fields.dump().c_str());
+  std::fflush(stdout);
+}
+
 }  // namespace inklearn::bench

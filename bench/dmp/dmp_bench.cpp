@@ -81,17 +81,7 @@ Demo synthetic_demo() {
 }
 
 void print_anchor(const char* task, const char* peer, double peer_seconds, double ours_seconds) {
-  const nlohmann::json line = {
-      {"task", task},
-      {"impl", std::string(peer) + " (anchor, measured elsewhere on this kind of machine)"},
-      {"N", 1000},
-      {"n_basis", kBasis},
-      {"anchor", true},
-      {"median_s", peer_seconds},
-      {"inklearn_median_s", ours_seconds},
-      {"ratio_peer_over_inklearn", peer_seconds / ours_seconds},
-      {"note", "not a same-run measurement: the peer cannot be installed here"}};
-  std::printf("%s\n", line.dump().c_str());
+  inklearn::bench::emit_anchor({{"task", task}, {"N", 1000}, {"n_basis", kBasis}}, peer, peer_seconds, ours_seconds);
 }
 
 }  // namespace

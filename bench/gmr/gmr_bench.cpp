@@ -61,17 +61,8 @@ inklearn::Mixture time_sliced_mixture() {
 }
 
 void print_anchor(const char* peer, double peer_seconds, double ours_seconds) {
-  const nlohmann::json line = {
-      {"task", "gmr_condition"},
-      {"impl", std::string(peer) + " (anchor, measured elsewhere on this kind of machine)"},
-      {"N", kQueries},
-      {"K", kComponents},
-      {"anchor", true},
-      {"median_s", peer_seconds},
-      {"inklearn_median_s", ours_seconds},
-      {"ratio_peer_over_inklearn", peer_seconds / ours_seconds},
-      {"note", "not a same-run measurement: the peer cannot be installed here"}};
-  std::printf("%s\n", line.dump().c_str());
+  inklearn::bench::emit_anchor({{"task", "gmr_condition"}, {"N", kQueries}, {"K", kComponents}}, peer, peer_seconds,
+                               ours_seconds);
 }
 
 }  // namespace
