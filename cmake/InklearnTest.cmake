@@ -15,3 +15,18 @@ function(inklearn_add_test name)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS ${ARG_LABEL})
 endfunction()
+
+# inklearn_add_library(<target> [LIBS ...] [PRIVATE_LIBS ...])
+# A shared-engine package of libs/: a static, position-independent library of the package's
+# src/*.cpp with include/ as its public headers; it links core and the LIBS given. Its tests/
+# folder (when INKLEARN_BUILD_TESTS) is added too.
+function(inklearn_add_library name)
+  cmake_parse_arguments(ARG "" "" "LIBS;PRIVATE_LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC inklearn_core ${ARG_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  if(INKLEARN_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+    add_subdirectory(tests)
+  endif()
+endfunction()

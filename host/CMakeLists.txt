@@ -2,7 +2,7 @@
 # inklearn_host_lib holds everything but main() so the unit tests can link it. OpenCV and matio
 # are used only inside src/ (never in the public headers under include/inklearn/host/).
 file(GLOB_RECURSE INKLEARN_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM INKLEARN_HOST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+list(REMOVE_ITEM INKLEARN_HOST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
 set(INKLEARN_HOST_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # ---- The JSON Schemas of schemas/ are embedded, so the binary works from any folder -----------
@@ -17,7 +17,7 @@ foreach(schema_file ${INKLEARN_SCHEMA_FILES})
   string(APPEND INKLEARN_SCHEMA_ENTRIES
     "    {\"${schema_name}\", R\"inklearn_schema(${schema_text})inklearn_schema\"},\n")
 endforeach()
-configure_file(src/embedded_schemas.cpp.in ${INKLEARN_HOST_GENERATED}/embedded_schemas.cpp @ONLY)
+configure_file(src/config/embedded_schemas.cpp.in ${INKLEARN_HOST_GENERATED}/embedded_schemas.cpp @ONLY)
 
 # ---- Git revision, refreshed on every build (only rewritten when it changes) ------------------
 set(INKLEARN_GIT_SHA_CPP ${INKLEARN_HOST_GENERATED}/git_sha.cpp)
@@ -36,9 +36,10 @@ target_include_directories(inklearn_host_lib
 target_compile_definitions(inklearn_host_lib PRIVATE INKLEARN_HOST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inklearn_host_lib
   PUBLIC inklearn_core CLI11::CLI11
+  PUBLIC inklearn_glyph inklearn_time_encoding inklearn_deviation
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs ${MATIO_LIBRARY})
 
-add_executable(inklearn src/main.cpp)
+add_executable(inklearn src/cli/main.cpp)
 target_link_libraries(inklearn PRIVATE inklearn_host_lib)
 install(TARGETS inklearn RUNTIME DESTINATION bin)
 

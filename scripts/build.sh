@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Configures and builds inklearn into BUILD_DIR (default: build/). Extra arguments go to cmake.
+# Configures and builds inklearn into BUILD_DIR (default: build/), always with warnings as errors,
+# so the demo's build and the test suite's build are one and the same.
+#   scripts/build.sh [--target T]... [CMAKE_ARGS...]     (no --target: everything)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${INKLEARN_BUILD_DIR:-$root/build}
+targets=()
+while [ $# -gt 0 ] && [ "$1" = "--target" ]; do targets+=(--target "$2"); shift 2; done
 # ccache: paths relative to the checkout, so clones in other folders (CI) share the cache.
 export CCACHE_BASEDIR=$root CCACHE_NOHASHDIR=true
 mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$build/configure.log" 2>&1 \
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DINKLEARN_WERROR=ON "$@" >"$build/configure.log" 2>&1 \
   || { cat "$build/configure.log"; echo "build.sh: cmake configure failed (log above)"; exit 1; }
-cmake --build "$build" -j"$(nproc)"
+cmake --build "$build" -j"$(nproc)" "${targets[@]}"

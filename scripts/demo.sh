@@ -6,6 +6,6 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 config=${1:-$root/configs/default.json}
 out=${2:-$root/results/demo}
 bash "$root/scripts/setup-deps.sh"
-bash "$root/scripts/build.sh"
+bash "$root/scripts/build.sh" --target inklearn_app
 "$root/build/bin/inklearn" run "$config" --out "$out" --force
 echo "demo: results in $out"

@@ -4,5 +4,5 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup-deps.sh"
-bash "$root/scripts/build.sh" -DINKLEARN_WERROR=ON
+bash "$root/scripts/build.sh"
 ctest --test-dir "${INKLEARN_BUILD_DIR:-$root/build}" -j2 --output-on-failure --timeout 600

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipelines/character.hpp"
+#include "pipelines/character/character.hpp"
 
 namespace inklearn::bench {
 

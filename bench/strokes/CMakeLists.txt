@@ -4,11 +4,11 @@
 # They read PNGs with OpenCV's codecs; the code under test (core's glyph module and the plugins)
 # is the same as in the pipeline.
 add_executable(render_check render_check.cpp char_files.cpp)
-target_link_libraries(render_check PRIVATE inklearn_core opencv_core opencv_imgcodecs CLI11::CLI11)
+target_link_libraries(render_check PRIVATE inklearn_glyph opencv_core opencv_imgcodecs CLI11::CLI11)
 target_compile_definitions(render_check PRIVATE INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
 add_executable(skeleton_bench skeleton_bench.cpp stroke_metrics.cpp char_files.cpp)
-target_link_libraries(skeleton_bench PRIVATE inklearn_core opencv_core opencv_imgcodecs opencv_imgproc CLI11::CLI11)
+target_link_libraries(skeleton_bench PRIVATE inklearn_glyph opencv_core opencv_imgcodecs opencv_imgproc CLI11::CLI11)
 target_compile_definitions(skeleton_bench PRIVATE INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   INKLEARN_PLUGIN_DIR="${INKLEARN_PLUGIN_DIR}")
 if(TARGET skeleton)

@@ -24,7 +24,7 @@
 
 #include "char_files.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 
 namespace fs = std::filesystem;
 namespace g = inklearn::glyph;

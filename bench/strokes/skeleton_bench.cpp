@@ -25,7 +25,7 @@
 
 #include "char_files.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "stroke_metrics.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 
 namespace inklearn::bench {
 namespace {

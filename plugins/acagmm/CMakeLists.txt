@@ -1,5 +1,5 @@
-# Plugin "acagmm": active-curve-axis Gaussian mixture over core's curved-axis EM engine.
-inklearn_add_plugin(acagmm SOURCES src/acagmm.cpp)
+# Plugin "acagmm": active-curve-axis Gaussian mixture over the curved-axis EM engine (libs/curved-em).
+inklearn_add_plugin(acagmm SOURCES src/acagmm.cpp LIBS inklearn_curved_em)
 
 if(INKLEARN_BUILD_TESTS)
   inklearn_add_test(acagmm_tests SOURCES tests/recovery_test.cpp LIBS inklearn_core)

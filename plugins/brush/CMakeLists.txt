@@ -2,6 +2,6 @@
 inklearn_add_plugin(brush SOURCES src/brush.cpp)
 
 if(INKLEARN_BUILD_TESTS)
-  inklearn_add_test(brush_tests SOURCES tests/brush_test.cpp LIBS inklearn_core)
+  inklearn_add_test(brush_tests SOURCES tests/brush_test.cpp LIBS inklearn_deviation)
   add_dependencies(brush_tests brush)
 endif()

@@ -1,5 +1,5 @@
-# Plugin "fgmm": AcaGMM plus the fuzzy C-means phase (method.md §2.6), over core's engine.
-inklearn_add_plugin(fgmm SOURCES src/fgmm.cpp)
+# Plugin "fgmm": AcaGMM plus the fuzzy C-means phase (method.md §2.6), over the engine of libs/curved-em.
+inklearn_add_plugin(fgmm SOURCES src/fgmm.cpp LIBS inklearn_curved_em)
 
 if(INKLEARN_BUILD_TESTS)
   inklearn_add_test(fgmm_tests SOURCES tests/fewer_components_test.cpp LIBS inklearn_core opencv_imgcodecs opencv_core)

@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/core/deviation.hpp"
+#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/renderer.hpp"
 #include "inklearn/core/loader.hpp"

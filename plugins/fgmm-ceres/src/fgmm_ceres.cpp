@@ -5,7 +5,7 @@
 // plugin never ends worse than fgmm on either measure.
 #include <chrono>
 
-#include "inklearn/core/curved_em.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
 #include "refine.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <ceres/ceres.h>
 
-#include "inklearn/core/curved_em.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
 
 namespace inklearn::fgmm_ceres {
 namespace {

@@ -61,7 +61,7 @@ Eigen::MatrixXd s_curve(int n, std::uint64_t seed) {
 }
 
 Eigen::MatrixXd water() {
-  const cv::Mat im = cv::imread(std::string(INKLEARN_SHARED_DIR) + "/data/hanzi/6c34.png", cv::IMREAD_GRAYSCALE);
+  const cv::Mat im = cv::imread(std::string(INKLEARN_SOURCE_DIR) + "/tests/data/hanzi/6c34.png", cv::IMREAD_GRAYSCALE);
   REQUIRE_FALSE(im.empty());
   std::vector<Eigen::Vector2d> pts;
   for (int r = 0; r < im.rows; ++r)

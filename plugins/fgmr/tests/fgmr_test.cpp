@@ -18,12 +18,12 @@
 #include <Eigen/Eigenvalues>
 
 #include "inklearn/core/curve_axis.hpp"
-#include "inklearn/core/deviation.hpp"
+#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/regressor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/mixture.hpp"
-#include "inklearn/core/time_encoding.hpp"
+#include "inklearn/time_encoding/time_encoding.hpp"
 #include "inklearn/test/plugins.hpp"
 
 using inklearn::ComponentTimeline;

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 
 namespace inklearn::hanzi_strokes {
 

@@ -11,7 +11,7 @@
 
 #include "assign.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/plugin.hpp"
 #include "otsu.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "test_data.hpp"

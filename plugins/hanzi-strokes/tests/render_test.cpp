@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "test_data.hpp"
 
 namespace g = inklearn::glyph;

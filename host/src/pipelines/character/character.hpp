@@ -1,0 +1,223 @@
+#pragma once
+// Internal to the character pipeline (src/pipelines/character*.cpp): from one static image of a
+// character to a learnt writing skill, its reproduction and generalisation, and a simulated
+// written image (the paper's Fig. 1; docs/character-pipeline.md). Per stroke, in writing order:
+//   ink samples (stroke extractor) -> 2-D mixture fit -> axis coordinates -> time encoding
+//   -> regression on t (gmr on a joint (t, u, v) mixture, or fgmr along the curved axes)
+//   -> optional deviation analysis -> DMP learns the mean trajectory -> reproduction and a
+//   generalisation (new size about a centre, new speed) -> renderer -> image metrics.
+// learn_character() does the learning without touching the file system, so the benchmarks and the
+// 60-character sweep (bench/pipeline) run exactly what `inklearn run` runs.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "inklearn/deviation/deviation.hpp"
+#include "inklearn/core/loader.hpp"
+#include "inklearn/time_encoding/time_encoding.hpp"
+#include "inklearn/host/config.hpp"
+#include "inklearn/host/pipeline.hpp"
+
+namespace inklearn::host::character {
+
+/// How many components each stroke's mixture gets (config "character.components").
+struct ComponentRule {
+  enum class Mode { kPlugin, kLength, kWidth, kResidual };
+  Mode mode = Mode::kLength;
+  double length_per_component = 20.0;  ///< kLength: px of median length per component
+  double widths_per_component = 2.0;   ///< kWidth: component length in mean stroke widths
+  double residual = 0.30;              ///< kResidual: RMS sample-to-axis distance / mean stroke width
+  int min = 1;
+  int max = 12;
+};
+
+/// The model the regressor conditions on t (config "character.regression.model").
+enum class JointModel {
+  kTimeline,    ///< inklearn::joint_time_mixture(spatial, timeline): what fgmr takes
+  kPosterior,   ///< (t, u, v) moments under the spatial mixture's posteriors (+ EM iterations)
+  kTimeSlices,  ///< (t, u, v) moments of K equal time slices (+ EM iterations), method.md §4.1
+};
+
+/// Everything the pipeline reads from a resolved config (docs/configs.md, "character").
+struct Options {
+  std::filesystem::path image;        ///< empty: rendered from the stroke data's outlines
+  std::filesystem::path stroke_data;  ///< empty: none (e.g. the skeleton extractor)
+  int render_size = 256;              ///< side of the image rendered from outlines
+  std::string label;                  ///< the character or the image's file name, for titles
+
+  ComponentRule components;
+  TimeEncodingOptions time_encoding;
+  bool deviation = true;
+  DeviationOptions deviation_options;
+  int min_stroke_samples = 8;
+
+  std::optional<int> steps;  ///< regression query count per stroke; empty: from `step`
+  double step = 0.5;         ///< time between regression queries (px of arc length)
+  JointModel model = JointModel::kPosterior;
+  int em_iterations = 0;
+  double joint_reg = 1e-3;   ///< px^2 added to the diagonal of the joint (t, u, v) covariances
+
+  double scale = 0.5;                       ///< generalisation: size factor k
+  std::optional<Eigen::Vector2d> centre;    ///< empty: the image centre
+  double time_scale = 1.0;
+
+  bool figures = true;
+  int figure_width = 900;
+  int figure_height = 800;
+  std::uint64_t seed = 1;
+};
+
+/// Reads the options; resolves the data paths (hanzi_dir + character) and checks that the files
+/// exist. The choice of joint model for "auto" needs the regressor's id.
+/// \throws DataError (missing files, unknown character), ConfigError (inconsistent fields).
+Options parse_options(const LoadedConfig& config, const std::string& regressor_id);
+
+/// The input image as 8-bit gray, and what was done to make it so.
+struct InputImage {
+  GrayImage image;
+  std::vector<std::string> notes;  ///< e.g. "colour image converted to gray"
+};
+
+/// Reads a PNG (or any format OpenCV reads): 8-bit gray as is; 16-bit scaled to 8 bits, colour
+/// converted to gray (alpha composited over white paper), each with a note.
+/// \throws DataError for a missing, unreadable or corrupt file, or an unsupported pixel type.
+InputImage read_image(const std::filesystem::path& file);
+/// Renders the outlines of a hanzi-writer-data document at size x size (core's glyph rasteriser).
+GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std::string& source);
+/// Writes an 8-bit gray PNG. \throws DataError when it cannot be written.
+void write_image(const GrayImage& image, const std::filesystem::path& file);
+/// The image scaled by `k` about `centre` (sample frame: pixel (col, row) at (col, row)), on a
+/// canvas of the same size, white outside; area-averaged (4 x 4 supersampling).
+GrayImage scale_about(const GrayImage& image, const Eigen::Vector2d& centre, double k);
+
+/// One plugin slot as the pipeline creates it (fresh instances per stroke where state matters).
+struct SlotPlugin {
+  std::string id;
+  nlohmann::json params;
+};
+
+/// The resolved slots and metric plugins of a run, and the registry that creates them.
+struct Plugins {
+  const PluginRegistry* registry = nullptr;
+  SlotPlugin extractor, mixture, regressor, primitive, renderer;
+  std::vector<SlotPlugin> metrics;
+  FitCache* fits = nullptr;  ///< stroke fits shared with other runs of a study, or none
+};
+
+/// Plugins from a run request (slots) and the config's "metrics" list ("all" = every loaded
+/// metric plugin, sorted by id). \throws ConfigError for an unknown or mistyped metric id.
+Plugins resolve_plugins(const LoadedConfig& config, const std::vector<ResolvedSlot>& slots,
+                        const PluginRegistry& registry);
+
+/// Seconds spent per stage, wall clock and CPU time of the running thread (docs/formats.md,
+/// character summary): input, extraction, fit, time_encoding, regression, deviation, dmp,
+/// rendering (learning = their sum), then metrics, figures, outputs and total.
+struct StageTimes {
+  std::map<std::string, double> wall, cpu;
+};
+
+/// Times consecutive stages: lap(stage) adds the time since the previous lap (or construction)
+/// to `stage`.
+class StageClock {
+ public:
+  explicit StageClock(StageTimes& into);
+  void lap(const std::string& stage);
+  /// Starts the next lap now (the time since the previous lap is not counted).
+  void restart();
+
+ private:
+  StageTimes& into_;
+  double wall_ = 0.0, cpu_ = 0.0;
+};
+
+/// Everything learnt for one stroke.
+struct StrokeResult {
+  int index = 0;               ///< 0-based index in the extractor's writing order
+  Stroke stroke;
+  FitResult fit;
+  nlohmann::json fit_params;   ///< the mixture params used (components set by the rule)
+  std::vector<nlohmann::json> component_trials;  ///< kResidual: K tried and its residual
+  TimeEncoding time;
+  Mixture joint;               ///< the model the regressor conditioned on t
+  Trajectory regression;       ///< regression output (mean, covariance per step)
+  Trajectory learnt;           ///< after deviation analysis (= regression without DA)
+  std::optional<DeviationResult> deviation;
+  Trajectory reproduction;     ///< DMP rollout, learnt start and goal
+  Trajectory generalised;      ///< DMP rollout at the new size and speed, covariances k^2 scaled
+  nlohmann::json dmp_parameters;
+  double length = 0.0;             ///< arc length of the learnt trajectory, px
+  double dmp_max_error = 0.0;      ///< max distance of the reproduction from the learnt trajectory at equal times, px
+  double dmp_end_error = 0.0;      ///< distance of the reproduction's last point from the learnt end point, px
+  double generalised_start_error = 0.0;  ///< to the one-point-perspective start, px
+  double generalised_end_error = 0.0;    ///< to the one-point-perspective end, px
+  Eigen::Vector2d new_start = Eigen::Vector2d::Zero(), new_end = Eigen::Vector2d::Zero();
+};
+
+/// A stroke the pipeline left out, and why.
+struct SkippedStroke {
+  int index = 0;
+  Eigen::Index samples = 0;
+  std::string reason;
+};
+
+/// The whole learnt character and its renderings.
+struct CharacterResult {
+  GrayImage demonstration;
+  std::vector<std::string> notes;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::vector<StrokeResult> strokes;
+  std::vector<SkippedStroke> skipped;
+  GrayImage simulated;            ///< the learnt trajectories rendered on the demonstration's canvas
+  GrayImage generalised;          ///< the generalised character rendered on the same canvas
+  GrayImage generalised_reference;  ///< the demonstration scaled by k about the centre
+  double ink_iou = 0.0;             ///< simulated vs demonstration (gray < 128)
+  double generalised_ink_iou = 0.0; ///< generalised vs generalised_reference
+  std::size_t reused_fits = 0;      ///< stroke fits taken from an earlier run of the study (Plugins::fits)
+  StageTimes seconds;
+};
+
+/// Reads the input (image, stroke data), extracts the strokes and learns every stroke; renders
+/// the simulated and the generalised character. Reports progress through `ctx`.
+/// \throws DataError / AlgorithmError / ConfigError; nothing is written.
+CharacterResult learn_character(const Options& options, const Plugins& plugins, const RunContext& ctx);
+
+/// Learns one stroke (fit, time encoding, regression, deviation analysis, DMP, generalisation).
+StrokeResult learn_stroke(int index, const Stroke& stroke, const Options& options, const Plugins& plugins,
+                          const Eigen::Vector2d& centre, const RunContext& ctx, StageTimes& seconds);
+
+/// Fits the stroke's 2-D mixture with K from the component rule (docs/character-pipeline.md):
+/// fills r.fit, r.fit_params and, for the residual rule, r.component_trials.
+void fit_stroke_mixture(StrokeResult& r, const Options& options, const Plugins& plugins, const RunContext& ctx);
+
+/// The joint (t, u, v) mixture of `model` from the spatial fit and the time encoding.
+/// \throws AlgorithmError when no component keeps samples.
+Mixture joint_model(JointModel model, const Eigen::MatrixXd& samples, const FitResult& fit, const TimeEncoding& time,
+                    int em_iterations, double reg);
+
+/// Compares the renderings with the demonstration: fills generalised_reference and the ink IoUs,
+/// runs every metric plugin (reference = demonstration, test = simulated) and returns the
+/// metrics.json document (docs/formats.md). A metric that cannot be computed on these images
+/// (e.g. too small for VIF) is recorded as unavailable with the reason.
+nlohmann::json evaluate(CharacterResult& result, const Options& options, const Plugins& plugins);
+
+/// Writes the images, metrics.json and the per-stroke files into `out` (docs/formats.md,
+/// "character results"; everything but summary.json).
+void write_outputs(const CharacterResult& result, const Options& options, const nlohmann::json& metrics,
+                   const Plugins& plugins, ResultsDir& out);
+/// Writes summary.json: input, variant, stroke counts, headline metrics and the stage times.
+void write_summary(const CharacterResult& result, const Options& options, const Plugins& plugins,
+                   const nlohmann::json& metrics, const LoadedConfig& config, ResultsDir& out);
+
+/// Writes the figures (paper Figs. 4, 6, 7 and the components figure) into `out/figures/`.
+void write_figures(const CharacterResult& result, const Options& options, ResultsDir& out);
+
+/// "01", "02", ...: the folder of stroke `index` (0-based) under strokes/.
+std::string stroke_folder(int index);
+
+}  // namespace inklearn::host::character

@@ -1,0 +1,109 @@
+// Images of the character pipeline: reading the demonstration (with conversion to 8-bit gray),
+// rendering it from outlines, writing PNGs and scaling an image about a centre.
+#include <cstring>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/glyph/glyph.hpp"
+#include "pipelines/character/character.hpp"
+
+namespace inklearn::host::character {
+namespace {
+
+GrayImage from_mat(const cv::Mat& m) {
+  GrayImage g;
+  g.width = m.cols;
+  g.height = m.rows;
+  g.pixels.resize(static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(m.rows));
+  for (int r = 0; r < m.rows; ++r) std::memcpy(&g.pixels[static_cast<std::size_t>(r) * m.cols], m.ptr<std::uint8_t>(r), m.cols);
+  return g;
+}
+
+cv::Mat to_mat(const GrayImage& g) {
+  return cv::Mat(g.height, g.width, CV_8U, const_cast<std::uint8_t*>(g.pixels.data())).clone();
+}
+
+}  // namespace
+
+InputImage read_image(const std::filesystem::path& file) {
+  cv::Mat m;
+  try {
+    m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw DataError(file.string() + ": cannot read the image: " + e.what());
+  }
+  if (m.empty())
+    throw DataError(file.string() + ": cannot read the image (missing, not an image, or corrupt)");
+  InputImage in;
+  const auto size_text = std::to_string(m.cols) + "x" + std::to_string(m.rows);
+  if (m.depth() == CV_16U) {
+    m.convertTo(m, CV_8U, 1.0 / 257.0);
+    in.notes.push_back("16-bit image (" + size_text + ") scaled to 8 bits (value / 257)");
+  } else if (m.depth() != CV_8U) {
+    throw DataError(file.string() + ": unsupported pixel type (OpenCV depth " + std::to_string(m.depth()) +
+                    "); give an 8- or 16-bit gray or colour image");
+  }
+  if (m.channels() == 4) {  // composite over white paper: gray = alpha * colour + (1 - alpha) * 255
+    std::vector<cv::Mat> ch;
+    cv::split(m, ch);
+    cv::Mat colour, gray, alpha;
+    cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, colour);
+    cv::cvtColor(colour, gray, cv::COLOR_BGR2GRAY);
+    ch[3].convertTo(alpha, CV_32F, 1.0 / 255.0);
+    cv::Mat g32;
+    gray.convertTo(g32, CV_32F);
+    g32 = g32.mul(alpha) + (1.0 - alpha) * 255.0;
+    g32.convertTo(m, CV_8U);
+    in.notes.push_back("colour image with alpha converted to gray (ITU-R BT.601 luma over white paper)");
+  } else if (m.channels() == 3) {
+    cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
+    in.notes.push_back("colour image converted to gray (ITU-R BT.601 luma)");
+  } else if (m.channels() == 2) {  // gray + alpha
+    std::vector<cv::Mat> ch;
+    cv::split(m, ch);
+    cv::Mat g32, alpha;
+    ch[0].convertTo(g32, CV_32F);
+    ch[1].convertTo(alpha, CV_32F, 1.0 / 255.0);
+    g32 = g32.mul(alpha) + (1.0 - alpha) * 255.0;
+    g32.convertTo(m, CV_8U);
+    in.notes.push_back("gray image with alpha composited over white paper");
+  } else if (m.channels() != 1) {
+    throw DataError(file.string() + ": unsupported image with " + std::to_string(m.channels()) + " channels");
+  }
+  in.image = from_mat(m);
+  return in;
+}
+
+GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std::string& source) {
+  const glyph::Glyph g = glyph::parse_glyph(stroke_data, source);
+  return glyph::rasterise(glyph::to_pixels(g, size, size));
+}
+
+void write_image(const GrayImage& image, const std::filesystem::path& file) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.string(), to_mat(image));
+  } catch (const cv::Exception& e) {
+    throw DataError(file.string() + ": cannot write the PNG: " + e.what());
+  }
+  if (!ok) throw DataError(file.string() + ": cannot write the PNG");
+}
+
+GrayImage scale_about(const GrayImage& image, const Eigen::Vector2d& centre, double k) {
+  // Each output pixel is the mean of s x s supersamples; supersample X has its centre at
+  // p' = (X + 0.5) / s - 0.5 in the sample frame, which comes from p = C + (p' - C) / k.
+  constexpr int s = 4;
+  const double a = 1.0 / (s * k);
+  const double bu = (0.5 / s - 0.5 - centre.x()) / k + centre.x();
+  const double bv = (0.5 / s - 0.5 - centre.y()) / k + centre.y();
+  const cv::Mat inverse = (cv::Mat_<double>(2, 3) << a, 0.0, bu, 0.0, a, bv);
+  cv::Mat fine, out;
+  cv::warpAffine(to_mat(image), fine, inverse, cv::Size(image.width * s, image.height * s),
+                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(255));
+  cv::resize(fine, out, cv::Size(image.width, image.height), 0.0, 0.0, cv::INTER_AREA);
+  return from_mat(out);
+}
+
+}  // namespace inklearn::host::character

@@ -1,0 +1,1 @@
+inklearn_add_test(deviation_tests SOURCES deviation_test.cpp LIBS inklearn_deviation)

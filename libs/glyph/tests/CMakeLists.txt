@@ -1,0 +1,1 @@
+inklearn_add_test(glyph_tests SOURCES glyph_test.cpp LIBS inklearn_glyph)

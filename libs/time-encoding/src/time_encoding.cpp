@@ -1,0 +1,323 @@
+// Time encoding of a stroke (method.md §3 and §10; docs/time-and-deviation.md).
+#include "inklearn/time_encoding/time_encoding.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+
+#include "inklearn/core/errors.hpp"
+
+namespace inklearn {
+namespace {
+
+// Samples within this arc-length distance (px) of a border are the ones the continuity offset is
+// measured on; when fewer than kMinBorderSamples are that close, the nearest ones are used.
+constexpr double kBorderBand = 2.0;
+constexpr std::size_t kMinBorderSamples = 6;
+
+// Arc length along the polyline of the foot point of each sample (nearest point of the polyline).
+Eigen::VectorXd median_arc_length(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& median, double* total) {
+  const Eigen::Index m = median.rows();
+  std::vector<double> cumulative(static_cast<std::size_t>(m), 0.0);
+  for (Eigen::Index j = 1; j < m; ++j)
+    cumulative[static_cast<std::size_t>(j)] =
+        cumulative[static_cast<std::size_t>(j - 1)] + (median.row(j) - median.row(j - 1)).norm();
+  *total = cumulative.back();
+  Eigen::VectorXd s(samples.rows());
+  for (Eigen::Index n = 0; n < samples.rows(); ++n) {
+    const Eigen::Vector2d x = samples.row(n).transpose();
+    double best = std::numeric_limits<double>::infinity(), best_s = 0.0;
+    for (Eigen::Index j = 0; j + 1 < m; ++j) {
+      const Eigen::Vector2d a = median.row(j).transpose(), d = median.row(j + 1).transpose() - a;
+      const double len2 = d.squaredNorm();
+      const double u = len2 > 0.0 ? std::clamp((x - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+      const double dist2 = (a + u * d - x).squaredNorm();
+      if (dist2 < best) {
+        best = dist2;
+        best_s = cumulative[static_cast<std::size_t>(j)] + u * std::sqrt(len2);
+      }
+    }
+    s[n] = best_s;
+  }
+  return s;
+}
+
+// L1 of arbitrary points with respect to one component (the same computation as the mixture's
+// own axis coordinates, with the component alone).
+Eigen::VectorXd l1_on_component(const Component& k, const Eigen::MatrixXd& points) {
+  Component alone = k;
+  alone.weight = 1.0;
+  return Mixture(2, {alone}).axis_coordinates(points).l1;
+}
+
+double median_of(std::vector<double> v) {
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  const double upper = v[mid];
+  if (v.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+}
+
+// The arc-length threshold that best separates the samples of `prev` (below) from those of `next`
+// (above): fewest samples on the wrong side; the middle of the best plateau.
+double border_arc(const Eigen::VectorXd& s, const std::vector<Eigen::Index>& prev,
+                  const std::vector<Eigen::Index>& next) {
+  std::vector<std::pair<double, int>> all;
+  all.reserve(prev.size() + next.size());
+  for (Eigen::Index n : prev) all.emplace_back(s[n], 0);
+  for (Eigen::Index n : next) all.emplace_back(s[n], 1);
+  std::sort(all.begin(), all.end());
+  // cost(i): threshold between all[i-1] and all[i] = #next below + #prev at or above.
+  std::size_t cost = prev.size(), best = cost, first = 0, last = 0;
+  for (std::size_t i = 1; i <= all.size(); ++i) {
+    cost += all[i - 1].second == 1 ? 1 : 0;
+    cost -= all[i - 1].second == 0 ? 1 : 0;
+    if (cost < best) best = cost, first = last = i;
+    else if (cost == best) last = i;
+  }
+  auto cut = [&](std::size_t i) {
+    if (i == 0) return all.front().first;
+    if (i == all.size()) return all.back().first;
+    return 0.5 * (all[i - 1].first + all[i].first);
+  };
+  return 0.5 * (cut(first) + cut(last));
+}
+
+// The samples of both components nearest to the border arc length.
+Eigen::MatrixXd border_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const Eigen::VectorXd& s,
+                               double s_border, const std::vector<Eigen::Index>& prev,
+                               const std::vector<Eigen::Index>& next) {
+  std::vector<std::pair<double, Eigen::Index>> by_distance;
+  for (const auto* group : {&prev, &next})
+    for (Eigen::Index n : *group) by_distance.emplace_back(std::abs(s[n] - s_border), n);
+  std::sort(by_distance.begin(), by_distance.end());
+  std::size_t count = 0;
+  while (count < by_distance.size() && by_distance[count].first <= kBorderBand) ++count;
+  count = std::min(by_distance.size(), std::max(count, kMinBorderSamples));
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(count), 2);
+  for (std::size_t i = 0; i < count; ++i) out.row(static_cast<Eigen::Index>(i)) = samples.row(by_distance[i].second);
+  return out;
+}
+
+void check_inputs(const Eigen::Ref<const Eigen::MatrixXd>& samples, const Eigen::Ref<const Eigen::MatrixXd>& median,
+                  const Mixture& mixture, const AxisCoordinates& axes) {
+  if (samples.cols() != 2 || samples.rows() == 0)
+    throw DataError("time encoding: samples must be a non-empty N x 2 matrix, got " + std::to_string(samples.rows()) +
+                    " x " + std::to_string(samples.cols()));
+  if (median.cols() != 2 || median.rows() < 2)
+    throw DataError("time encoding: the median must have at least 2 points of 2 coordinates");
+  if (!samples.allFinite() || !median.allFinite()) throw DataError("time encoding: non-finite samples or median");
+  if (mixture.dim() != 2 || mixture.size() == 0)
+    throw DataError("time encoding: the mixture must be a non-empty 2-D spatial mixture, got dimension " +
+                    std::to_string(mixture.dim()));
+  const Eigen::Index n = samples.rows();
+  if (axes.component.size() != n || axes.l1.size() != n || axes.l2.size() != n)
+    throw DataError("time encoding: axis coordinates are given for " + std::to_string(axes.component.size()) +
+                    " samples, the stroke has " + std::to_string(n));
+  if (!axes.l1.allFinite()) throw DataError("time encoding: non-finite L1");
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (axes.component[i] < 0 || axes.component[i] >= mixture.size())
+      throw DataError("time encoding: sample " + std::to_string(i) + " is assigned to component " +
+                      std::to_string(axes.component[i]) + " of a " + std::to_string(mixture.size()) +
+                      "-component mixture");
+}
+
+// Principal direction of the samples, oriented from the median's first to its last point.
+Eigen::Vector2d principal_direction(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& median) {
+  const Eigen::MatrixXd centred = samples.rowwise() - samples.colwise().mean();
+  const Eigen::Matrix2d cov = centred.transpose() * centred;
+  Eigen::Vector2d dir = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+  const Eigen::Vector2d chord = (median.row(median.rows() - 1) - median.row(0)).transpose();
+  return dir.dot(chord) < 0.0 ? Eigen::Vector2d(-dir) : dir;
+}
+
+}  // namespace
+
+TimeEncodingOptions TimeEncodingOptions::from_json(const nlohmann::json& j) {
+  TimeEncodingOptions o;
+  if (j.is_null()) return o;
+  if (!j.is_object()) throw ConfigError("time encoding options must be a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    const std::string where = "time encoding option '" + key + "'";
+    if (key == "ordering") {
+      const std::string v = value.is_string() ? value.get<std::string>() : "";
+      if (v == "median") o.ordering = ComponentOrdering::kMedian;
+      else if (v == "principal") o.ordering = ComponentOrdering::kPrincipal;
+      else throw ConfigError(where + " must be \"median\" or \"principal\", got " + value.dump());
+    } else if (key == "time_offsets") {
+      const std::string v = value.is_string() ? value.get<std::string>() : "";
+      if (v == "continuous") o.offsets = TimeOffsets::kContinuous;
+      else if (v == "cumulative") o.offsets = TimeOffsets::kCumulative;
+      else if (v == "paper") o.offsets = TimeOffsets::kPaper;
+      else throw ConfigError(where + " must be \"continuous\", \"cumulative\" or \"paper\", got " + value.dump());
+    } else if (key == "duration" || key == "min_time_var") {
+      if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
+        throw ConfigError(where + " must be a finite number >= 0, got " + value.dump());
+      (key == "duration" ? o.duration : o.min_time_var) = value.get<double>();
+    } else {
+      throw ConfigError("unknown " + where + " (known: ordering, time_offsets, duration, min_time_var)");
+    }
+  }
+  return o;
+}
+
+TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples, const Eigen::Ref<const Eigen::MatrixXd>& median,
+                         const Mixture& mixture, const AxisCoordinates& axes, const TimeEncodingOptions& options) {
+  check_inputs(samples, median, mixture, axes);
+  const int n_k = mixture.size();
+  const auto K = static_cast<std::size_t>(n_k);
+  TimeEncoding out;
+  out.median_arc = median_arc_length(samples, median, &out.diagnostics.median_length);
+  const Eigen::VectorXd& s = out.median_arc;
+
+  std::vector<std::vector<Eigen::Index>> members(K);
+  for (Eigen::Index n = 0; n < samples.rows(); ++n) members[static_cast<std::size_t>(axes.component[n])].push_back(n);
+
+  // Sort key and axis sign per component.
+  std::vector<double> key(K, 0.0), sign(K, 1.0);
+  const Eigen::Vector2d principal = options.ordering == ComponentOrdering::kPrincipal
+                                        ? principal_direction(samples, median)
+                                        : Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < K; ++k) {
+    const auto& idx = members[k];
+    if (idx.empty()) continue;
+    if (options.ordering == ComponentOrdering::kPrincipal) {
+      key[k] = principal.dot(mixture.components()[k].mean.head<2>());
+      sign[k] = mixture.components()[k].rotation.row(0).dot(principal) < 0.0 ? -1.0 : 1.0;
+      continue;
+    }
+    double mean_s = 0.0, mean_l = 0.0;
+    for (Eigen::Index n : idx) mean_s += s[n], mean_l += axes.l1[n];
+    mean_s /= static_cast<double>(idx.size());
+    mean_l /= static_cast<double>(idx.size());
+    double cov = 0.0;
+    for (Eigen::Index n : idx) cov += (s[n] - mean_s) * (axes.l1[n] - mean_l);
+    key[k] = mean_s;
+    sign[k] = cov < 0.0 ? -1.0 : 1.0;
+  }
+  ComponentTimeline& tl = out.timeline;
+  for (int k = 0; k < n_k; ++k)
+    if (!members[static_cast<std::size_t>(k)].empty()) tl.order.push_back(k);
+  std::stable_sort(tl.order.begin(), tl.order.end(),
+                   [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
+
+  // Oriented L1 range per component.
+  std::vector<double> lmin(K, 0.0), lmax(K, 0.0);
+  for (int k : tl.order) {
+    const auto kk = static_cast<std::size_t>(k);
+    lmin[kk] = std::numeric_limits<double>::infinity();
+    lmax[kk] = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index n : members[kk]) {
+      lmin[kk] = std::min(lmin[kk], sign[kk] * axes.l1[n]);
+      lmax[kk] = std::max(lmax[kk], sign[kk] * axes.l1[n]);
+    }
+  }
+
+  // Start of each component's clock: t = start + (oriented L1 - lmin).
+  std::vector<double> start(K, 0.0);
+  for (std::size_t i = 1; i < tl.order.size(); ++i) {
+    const auto a = static_cast<std::size_t>(tl.order[i - 1]), b = static_cast<std::size_t>(tl.order[i]);
+    const Eigen::MatrixXd border = border_samples(samples, s, border_arc(s, members[a], members[b]), members[a], members[b]);
+    const Eigen::VectorXd la = l1_on_component(mixture.components()[a], border);
+    const Eigen::VectorXd lb = l1_on_component(mixture.components()[b], border);
+    std::vector<double> gap(static_cast<std::size_t>(border.rows()));
+    for (Eigen::Index r = 0; r < border.rows(); ++r)
+      gap[static_cast<std::size_t>(r)] = (start[a] + sign[a] * la[r] - lmin[a]) - (sign[b] * lb[r] - lmin[b]);
+    const double continuous = median_of(gap);
+    switch (options.offsets) {
+      case TimeOffsets::kContinuous: start[b] = continuous; break;
+      case TimeOffsets::kCumulative: start[b] = start[a] + lmax[a] - lmin[a]; break;
+      case TimeOffsets::kPaper: start[b] = lmax[a]; break;
+    }
+    out.diagnostics.border_jump.push_back(continuous - start[b]);
+  }
+
+  // Per-sample time, shifted so the earliest sample is at 0, then optionally normalised.
+  out.time.resize(samples.rows());
+  for (int k : tl.order) {
+    const auto kk = static_cast<std::size_t>(k);
+    for (Eigen::Index n : members[kk]) out.time[n] = start[kk] + sign[kk] * axes.l1[n] - lmin[kk];
+  }
+  const double shift = out.time.minCoeff();
+  out.time.array() -= shift;
+  const double raw_duration = out.time.maxCoeff();
+  const double scale = options.duration > 0.0 && raw_duration > 0.0 ? options.duration / raw_duration : 1.0;
+  out.time *= scale;
+  for (double& jump : out.diagnostics.border_jump) jump *= scale;
+  out.diagnostics.duration = out.time.maxCoeff();
+
+  tl.start.assign(K, 0.0);
+  tl.span.assign(K, 0.0);
+  tl.l1_origin.assign(K, 0.0);
+  tl.direction.assign(K, 1.0);
+  tl.time_mean.assign(K, 0.0);
+  tl.time_var.assign(K, options.min_time_var * scale * scale);
+  out.diagnostics.samples_per_component.assign(K, 0);
+  for (std::size_t k = 0; k < K; ++k) {
+    const auto& idx = members[k];
+    out.diagnostics.samples_per_component[k] = static_cast<int>(idx.size());
+    if (idx.empty()) {
+      ++out.diagnostics.empty_components;
+      continue;
+    }
+    tl.start[k] = (start[k] - shift) * scale;
+    tl.span[k] = (lmax[k] - lmin[k]) * scale;
+    tl.l1_origin[k] = sign[k] * lmin[k];
+    tl.direction[k] = sign[k] / scale;
+    double mean = 0.0, var = 0.0;
+    for (Eigen::Index n : idx) mean += out.time[n];
+    mean /= static_cast<double>(idx.size());
+    for (Eigen::Index n : idx) var += (out.time[n] - mean) * (out.time[n] - mean);
+    tl.time_mean[k] = mean;
+    tl.time_var[k] = std::max(var / static_cast<double>(idx.size()), options.min_time_var * scale * scale);
+  }
+  return out;
+}
+
+Mixture joint_time_mixture(const Mixture& spatial, const ComponentTimeline& timeline) {
+  if (spatial.dim() != 2) throw DataError("joint time mixture: the spatial mixture must be 2-D");
+  const auto K = static_cast<std::size_t>(spatial.size());
+  for (const auto* v : {&timeline.start, &timeline.span, &timeline.l1_origin, &timeline.direction,
+                        &timeline.time_mean, &timeline.time_var})
+    if (v->size() != K)
+      throw DataError("joint time mixture: the timeline describes " + std::to_string(v->size()) +
+                      " components, the mixture has " + std::to_string(K));
+  if (timeline.order.empty()) throw DataError("joint time mixture: no component has samples (empty order)");
+  std::vector<bool> present(K, false);
+  double total = 0.0;
+  for (int k : timeline.order) {
+    if (k < 0 || static_cast<std::size_t>(k) >= K || present[static_cast<std::size_t>(k)])
+      throw DataError("joint time mixture: bad or repeated component " + std::to_string(k) + " in the order");
+    present[static_cast<std::size_t>(k)] = true;
+    total += spatial[k].weight;
+  }
+  if (!(total > 0.0)) throw DataError("joint time mixture: the ordered components have zero total weight");
+  std::vector<Component> comps;
+  for (std::size_t k = 0; k < K; ++k) {
+    const Component& c = spatial.components()[k];
+    if (!(timeline.time_var[k] > 0.0))
+      throw DataError("joint time mixture: component " + std::to_string(k) + " has time variance <= 0");
+    Eigen::Vector3d mean(timeline.time_mean[k], c.mean[0], c.mean[1]);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    cov(0, 0) = timeline.time_var[k];
+    const Eigen::Matrix2d spatial_cov =
+        c.rotation.transpose() * Eigen::Vector2d(c.sigma1, c.sigma2).asDiagonal() * c.rotation;
+    cov.block<2, 2>(1, 1) = 0.5 * (spatial_cov + spatial_cov.transpose());
+    Component j = Mixture::linear_component(present[k] ? c.weight / total : 0.0, mean, cov);
+    j.translation = c.translation;
+    j.rotation = c.rotation;
+    j.curvature = c.curvature;
+    j.offset = c.offset;
+    j.sigma1 = c.sigma1;
+    j.sigma2 = c.sigma2;
+    comps.push_back(std::move(j));
+  }
+  return Mixture(3, std::move(comps));
+}
+
+}  // namespace inklearn

@@ -1,0 +1,1 @@
+inklearn_add_test(time_encoding_tests SOURCES time_encoding_test.cpp LIBS inklearn_time_encoding)
