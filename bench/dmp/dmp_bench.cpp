@@ -13,8 +13,8 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Core>
 #include <matio.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "bench_util.hpp"
@@ -53,7 +53,8 @@ Demo lasa_demo(const std::string& path) {
   Demo d;
   try {
     matvar_t* first = Mat_VarGetCell(demos, 0);
-    if (first == nullptr || first->class_type != MAT_C_STRUCT) throw std::runtime_error(path + ": demos{1} is not a struct");
+    if (first == nullptr || first->class_type != MAT_C_STRUCT)
+      throw std::runtime_error(path + ": demos{1} is not a struct");
     d.trajectory.time = lasa_field(first, "t", 1, path).transpose();
     d.trajectory.position = lasa_field(first, "pos", 2, path).transpose();
   } catch (...) {
@@ -100,8 +101,8 @@ int main(int argc, char** argv) {
 
   double learn_median = 0.0, rollout_median = 0.0;
   for (const char* integrator : {"euler", "rk4"}) {
-    const auto dmp = registry.create_as<inklearn::MovementPrimitive>(
-        "dmp", {{"n_basis", kBasis}, {"integrator", integrator}});
+    const auto dmp =
+        registry.create_as<inklearn::MovementPrimitive>("dmp", {{"n_basis", kBasis}, {"integrator", integrator}});
     nlohmann::json fields = base;
     fields["impl"] = "inklearn dmp";
     fields["integrator"] = integrator;

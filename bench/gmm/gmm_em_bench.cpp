@@ -166,11 +166,16 @@ int main(int argc, char** argv) {
   double reps_scale = 1.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
-    if (key == "--out") out_dir = value;
-    else if (key == "--plugin-dir") plugin_dir = value;
-    else if (key == "--sizes") sizes = parse_sizes(value);
-    else if (key == "--iters") iters = std::stoi(value);
-    else if (key == "--reps-scale") reps_scale = std::stod(value);
+    if (key == "--out")
+      out_dir = value;
+    else if (key == "--plugin-dir")
+      plugin_dir = value;
+    else if (key == "--sizes")
+      sizes = parse_sizes(value);
+    else if (key == "--iters")
+      iters = std::stoi(value);
+    else if (key == "--reps-scale")
+      reps_scale = std::stod(value);
     else {
       std::fprintf(stderr, "gmm_em_bench: unknown option %s\n", key.c_str());
       return 2;
@@ -203,9 +208,11 @@ int main(int argc, char** argv) {
     const nlohmann::json common = {{"N", n}, {"D", kDim}, {"K", kComponents}, {"threads", 1}};
 
     // inklearn, exactly `iters` iterations.
-    const auto plugin = registry.create_as<inklearn::MixtureModel>(
-        "gmm", {{"init", "mixture"}, {"init_mixture", init_path.string()}, {"max_iter", iters}, {"tol", 0},
-                {"reg_covar", kRegCovar}});
+    const auto plugin = registry.create_as<inklearn::MixtureModel>("gmm", {{"init", "mixture"},
+                                                                           {"init_mixture", init_path.string()},
+                                                                           {"max_iter", iters},
+                                                                           {"tol", 0},
+                                                                           {"reg_covar", kRegCovar}});
     inklearn::FitResult fitted;
     const auto [t_ink, cpu_ink] = time_with_cpu([&] { fitted = plugin->fit(x, ctx); }, reps);
     nlohmann::json line = common;
@@ -241,9 +248,11 @@ int main(int argc, char** argv) {
     inklearn::bench::emit(line, t_arma);
 
     // inklearn to convergence at tol = 1e-6 (relative change of the total log-likelihood).
-    const auto converging = registry.create_as<inklearn::MixtureModel>(
-        "gmm", {{"init", "mixture"}, {"init_mixture", init_path.string()}, {"max_iter", 100000}, {"tol", 1e-6},
-                {"reg_covar", kRegCovar}});
+    const auto converging = registry.create_as<inklearn::MixtureModel>("gmm", {{"init", "mixture"},
+                                                                               {"init_mixture", init_path.string()},
+                                                                               {"max_iter", 100000},
+                                                                               {"tol", 1e-6},
+                                                                               {"reg_covar", kRegCovar}});
     const auto t_tol = inklearn::bench::time_it([&] { fitted = converging->fit(x, ctx); }, std::max(1, reps / 2), 0);
     line = common;
     line["task"] = "gmm_em_tol";

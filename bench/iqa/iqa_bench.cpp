@@ -62,9 +62,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> ids = {"psnr", "mse", "ssim", "fsim", "vsi", "vif", "ifc", "voi"};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--reps") reps = std::atoi(argv[i + 1]);
-    else if (flag == "--plugin-dir") plugin_dir = argv[i + 1];
-    else if (flag == "--data") data = argv[i + 1];
+    if (flag == "--reps")
+      reps = std::atoi(argv[i + 1]);
+    else if (flag == "--plugin-dir")
+      plugin_dir = argv[i + 1];
+    else if (flag == "--data")
+      data = argv[i + 1];
     else if (flag == "--metrics") {
       ids.clear();
       std::stringstream list(argv[i + 1]);
@@ -86,14 +89,16 @@ int main(int argc, char** argv) {
     const nlohmann::json size = {ref.width, ref.height};
     for (std::size_t k = 0; k < ids.size(); ++k) {
       const inklearn::MetricValue v = metrics[k]->evaluate(ref, dist);
-      measure({{"task", "iqa-metric"}, {"impl", ids[k]}, {"pair", pair}, {"size", size}, {"value", v.value}},
-              [&] { metrics[k]->evaluate(ref, dist); }, reps);
+      measure(
+          {{"task", "iqa-metric"}, {"impl", ids[k]}, {"pair", pair}, {"size", size}, {"value", v.value}},
+          [&] { metrics[k]->evaluate(ref, dist); }, reps);
     }
-    measure({{"task", "iqa-all"}, {"impl", "iqa"}, {"pair", pair}, {"size", size}},
-            [&] {
-              for (const auto& m : metrics) m->evaluate(ref, dist);
-            },
-            reps);
+    measure(
+        {{"task", "iqa-all"}, {"impl", "iqa"}, {"pair", pair}, {"size", size}},
+        [&] {
+          for (const auto& m : metrics) m->evaluate(ref, dist);
+        },
+        reps);
   }
   return 0;
 }

@@ -47,10 +47,10 @@ struct Bench {
   inklearn::PluginRegistry registry;
   fs::path hanzi;
   int reps = 5;
-  int cpu_runs = 2;                 // fuzzy study: CPU time = least of this many runs
-  std::vector<std::string> only;    // fuzzy study: variant names to run (empty: all)
+  int cpu_runs = 2;                                     // fuzzy study: CPU time = least of this many runs
+  std::vector<std::string> only;                        // fuzzy study: variant names to run (empty: all)
   std::vector<std::string> impls = {"acagmm", "fgmm"};  // chars task
-  json extra = json::object();      // --param: added to the params of every plugin that declares them
+  json extra = json::object();  // --param: added to the params of every plugin that declares them
 
   std::vector<std::string> mixture_plugins() const {
     std::vector<std::string> ids;
@@ -83,7 +83,8 @@ struct Bench {
   }
 
   // A fit and the least CPU time of `runs` identical runs (robust to other load on the machine).
-  FitResult fit_min_cpu(const std::string& id, const json& params, const Eigen::MatrixXd& X, int runs, double& cpu) const {
+  FitResult fit_min_cpu(const std::string& id, const json& params, const Eigen::MatrixXd& X, int runs,
+                        double& cpu) const {
     FitResult r = fit_once(id, params, X, &cpu);
     for (int i = 1; i < runs; ++i) {
       double c = 0.0;
@@ -112,9 +113,15 @@ struct Bench {
     one["max_iter"] = 1;
     double init_cpu = 0.0;
     fit_min_cpu(id, one, X, 2, init_cpu);
-    json f = {{"task", task}, {"impl", id}, {"data", data}, {"n", X.rows()}, {"k", params.at("components")},
-              {"iterations", last.iterations}, {"log_likelihood", last.mixture.log_likelihood(X)},
-              {"cpu_median_s", cpu_med}, {"cpu_init_s", init_cpu},
+    json f = {{"task", task},
+              {"impl", id},
+              {"data", data},
+              {"n", X.rows()},
+              {"k", params.at("components")},
+              {"iterations", last.iterations},
+              {"log_likelihood", last.mixture.log_likelihood(X)},
+              {"cpu_median_s", cpu_med},
+              {"cpu_init_s", init_cpu},
               {"cpu_per_iter_s", (cpu_med - init_cpu) / std::max(1, last.iterations - 1)}};
     if (last.details.contains("curved_components")) f["curved_components"] = last.details["curved_components"];
     if (!extra.empty()) f["params"] = with_extra(id, json::object());
@@ -140,8 +147,8 @@ struct Bench {
   }
 
   // fgmm formulations against acagmm at K = 7, same seed; ratios where the final logL agree (1e-4
-// relative) and over all characters. CPU time: the least of 2 identical runs, acagmm timed right
-// before each fgmm fit so that drifting load on a shared machine cancels.
+  // relative) and over all characters. CPU time: the least of 2 identical runs, acagmm timed right
+  // before each fgmm fit so that drifting load on a shared machine cancels.
   void fuzzy_task() const {
     const std::vector<std::pair<std::string, json>> variants = {
         {"m2_probability", {{"fuzzy_m", 2.0}}},
@@ -158,7 +165,11 @@ struct Bench {
         {"m2_only", {{"fuzzy_m", 2.0}, {"fuzzy_schedule", "only"}}},
     };
     const std::vector<fs::path> files = characters();
-    struct Base { Eigen::MatrixXd X; double logl; int iterations; };
+    struct Base {
+      Eigen::MatrixXd X;
+      double logl;
+      int iterations;
+    };
     std::vector<Base> base;
     for (const auto& f : files) {
       Base b{inklearn::bench::ink_pixels(f.string()), 0, 0};
@@ -185,17 +196,31 @@ struct Bench {
           it_eq.push_back(ri);
           cpu_eq.push_back(rc);
         }
-        std::cout << json{{"task", "fuzzy_char"}, {"variant", name}, {"image", files[i].filename().string()},
-                          {"n", base[i].X.rows()}, {"acagmm_iterations", base[i].iterations},
-                          {"fgmm_iterations", r.iterations}, {"fuzzy_iterations", r.details.value("fuzzy_iterations", 0)},
-                          {"acagmm_cpu_s", base_cpu}, {"fgmm_cpu_s", cpu}, {"acagmm_log_likelihood", base[i].logl},
-                          {"fgmm_log_likelihood", logl}, {"equal_log_likelihood", equal}}.dump()
+        std::cout << json{{"task", "fuzzy_char"},
+                          {"variant", name},
+                          {"image", files[i].filename().string()},
+                          {"n", base[i].X.rows()},
+                          {"acagmm_iterations", base[i].iterations},
+                          {"fgmm_iterations", r.iterations},
+                          {"fuzzy_iterations", r.details.value("fuzzy_iterations", 0)},
+                          {"acagmm_cpu_s", base_cpu},
+                          {"fgmm_cpu_s", cpu},
+                          {"acagmm_log_likelihood", base[i].logl},
+                          {"fgmm_log_likelihood", logl},
+                          {"equal_log_likelihood", equal}}
+                         .dump()
                   << std::endl;
       }
-      std::cout << json{{"task", "fuzzy_summary"}, {"variant", name}, {"params", extra}, {"characters", files.size()},
-                        {"equal_log_likelihood", it_eq.size()}, {"median_iteration_ratio_equal", median(it_eq)},
-                        {"median_cpu_ratio_equal", median(cpu_eq)}, {"median_iteration_ratio_all", median(it_all)},
-                        {"median_cpu_ratio_all", median(cpu_all)}}.dump()
+      std::cout << json{{"task", "fuzzy_summary"},
+                        {"variant", name},
+                        {"params", extra},
+                        {"characters", files.size()},
+                        {"equal_log_likelihood", it_eq.size()},
+                        {"median_iteration_ratio_equal", median(it_eq)},
+                        {"median_cpu_ratio_equal", median(cpu_eq)},
+                        {"median_iteration_ratio_all", median(it_all)},
+                        {"median_cpu_ratio_all", median(cpu_all)}}
+                       .dump()
                 << std::endl;
     }
   }
@@ -215,8 +240,13 @@ struct Bench {
       for (const auto& id : impls) {
         double cpu = 0.0;
         const FitResult r = fit_min_cpu(id, {{"components", 7}}, X, cpu_runs, cpu);
-        json line = {{"task", "chars"}, {"impl", id}, {"image", f.filename().string()}, {"n", X.rows()},
-                     {"iterations", r.iterations}, {"log_likelihood", r.mixture.log_likelihood(X)}, {"cpu_s", cpu},
+        json line = {{"task", "chars"},
+                     {"impl", id},
+                     {"image", f.filename().string()},
+                     {"n", X.rows()},
+                     {"iterations", r.iterations},
+                     {"log_likelihood", r.mixture.log_likelihood(X)},
+                     {"cpu_s", cpu},
                      {"params", with_extra(id, json::object())}};
         if (r.details.contains("guard_kept")) line["guard_kept"] = r.details["guard_kept"];
         std::cout << line.dump() << std::endl;
@@ -229,10 +259,16 @@ struct Bench {
     for (const auto& id : {"gmm", "acagmm", "fgmm"}) {
       if (!registry.contains(id)) continue;
       double cpu = 0.0;
-      const FitResult r = fit_once(id, {{"components", "auto"}, {"components_min", 1}, {"components_max", 30}}, X, &cpu);
-      std::cout << json{{"task", "auto_water"}, {"impl", id}, {"chosen_k", r.mixture.size()},
-                        {"bic", r.mixture.bic(X)}, {"log_likelihood", r.mixture.log_likelihood(X)}, {"cpu_s", cpu},
-                        {"details", r.details}}.dump()
+      const FitResult r =
+          fit_once(id, {{"components", "auto"}, {"components_min", 1}, {"components_max", 30}}, X, &cpu);
+      std::cout << json{{"task", "auto_water"},
+                        {"impl", id},
+                        {"chosen_k", r.mixture.size()},
+                        {"bic", r.mixture.bic(X)},
+                        {"log_likelihood", r.mixture.log_likelihood(X)},
+                        {"cpu_s", cpu},
+                        {"details", r.details}}
+                       .dump()
                 << std::endl;
     }
   }
@@ -251,10 +287,14 @@ int main(int argc, char** argv) {
   fs::path plugins = INKLEARN_PLUGIN_DIR;
   b.hanzi = fs::path(INKLEARN_SHARED_DIR) / "data" / "hanzi";
   for (std::size_t i = 1; i + 1 < args.size(); i += 2) {
-    if (args[i] == "--reps") b.reps = std::stoi(args[i + 1]);
-    else if (args[i] == "--plugins") plugins = args[i + 1];
-    else if (args[i] == "--hanzi") b.hanzi = args[i + 1];
-    else if (args[i] == "--cpu-runs") b.cpu_runs = std::stoi(args[i + 1]);
+    if (args[i] == "--reps")
+      b.reps = std::stoi(args[i + 1]);
+    else if (args[i] == "--plugins")
+      plugins = args[i + 1];
+    else if (args[i] == "--hanzi")
+      b.hanzi = args[i + 1];
+    else if (args[i] == "--cpu-runs")
+      b.cpu_runs = std::stoi(args[i + 1]);
     else if (args[i] == "--variants") {
       std::stringstream list(args[i + 1]);
       for (std::string v; std::getline(list, v, ',');) b.only.push_back(v);
@@ -275,11 +315,16 @@ int main(int argc, char** argv) {
   }
   b.registry.add_directory(plugins);
   const std::string task = args[0];
-  if (task == "fit") b.fit_task();
-  else if (task == "scaling") b.scaling_task();
-  else if (task == "fuzzy") b.fuzzy_task();
-  else if (task == "auto") b.auto_task();
-  else if (task == "chars") b.chars_task();
+  if (task == "fit")
+    b.fit_task();
+  else if (task == "scaling")
+    b.scaling_task();
+  else if (task == "fuzzy")
+    b.fuzzy_task();
+  else if (task == "auto")
+    b.auto_task();
+  else if (task == "chars")
+    b.chars_task();
   else {
     std::cerr << "unknown task '" << task << "'\n";
     return 2;

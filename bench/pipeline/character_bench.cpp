@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
     inklearn::bench::PreparedRun run = inklearn::bench::prepare(doc);
     const inklearn::RunContext ctx{run.options.seed, nullptr};
     std::map<std::string, std::vector<double>> wall, cpu;
-    std::string variant = run.plugins.mixture.id + "+" + run.plugins.regressor.id + (run.options.deviation ? "+DA" : "");
+    std::string variant =
+        run.plugins.mixture.id + "+" + run.plugins.regressor.id + (run.options.deviation ? "+DA" : "");
     for (int i = 0; i <= reps; ++i) {
       auto result = inklearn::host::character::learn_character(run.options, run.plugins, ctx);
       inklearn::host::character::StageClock clock(result.seconds);
@@ -53,8 +54,11 @@ int main(int argc, char** argv) {
     }
     for (const auto& [clock_name, table] : {std::pair{"cpu", &cpu}, std::pair{"wall", &wall}})
       for (const auto& [stage, values] : *table)
-        inklearn::bench::emit({{"task", "character-pipeline"}, {"config", config}, {"variant", variant},
-                               {"stage", stage}, {"clock", clock_name}},
+        inklearn::bench::emit({{"task", "character-pipeline"},
+                               {"config", config},
+                               {"variant", variant},
+                               {"stage", stage},
+                               {"clock", clock_name}},
                               timing(values));
   } catch (const std::exception& e) {
     std::cerr << "character_bench: " << e.what() << "\n";

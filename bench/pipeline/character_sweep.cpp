@@ -94,10 +94,13 @@ int main(int argc, char** argv) {
           ++strokes;
           if (rel < max_dmp_error) continue;
           ++over_bound;
-          const Eigen::MatrixXd at = inklearn::host::interpolate(s.reproduction.time, s.reproduction.position, s.learnt.time);
+          const Eigen::MatrixXd at =
+              inklearn::host::interpolate(s.reproduction.time, s.reproduction.position, s.learnt.time);
           Eigen::Index worst_step = 0;
           (at - s.learnt.position).rowwise().norm().maxCoeff(&worst_step);
-          over.push_back({{"stroke", s.index + 1}, {"length", s.length}, {"relative_error", rel},
+          over.push_back({{"stroke", s.index + 1},
+                          {"length", s.length},
+                          {"relative_error", rel},
                           {"at", s.learnt.time[worst_step] / s.learnt.time[s.learnt.steps() - 1]}});
         }
         if (!over.empty()) line["dmp_over_bound"] = over;

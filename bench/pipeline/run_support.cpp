@@ -1,7 +1,7 @@
 #include "run_support.hpp"
 
-#include <fstream>
 #include <unistd.h>
+#include <fstream>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"

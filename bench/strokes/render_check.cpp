@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
   app.add_option("--min-iou", min_iou, "fail when a compared character's ink IoU is below this");
   CLI11_PARSE(app, argc, argv);
   if (!fs::is_directory(data)) {
-    std::fprintf(stderr, "render_check: %s is not a folder (run scripts/setup-hanzi.sh for the full set)\n", data.c_str());
+    std::fprintf(stderr, "render_check: %s is not a folder (run scripts/setup-hanzi.sh for the full set)\n",
+                 data.c_str());
     return 2;
   }
   if (ref.empty()) ref = data;
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
     try {
       const auto t0 = std::chrono::steady_clock::now();
       const g::Glyph glyph = g::load_glyph(file.json);
-      const inklearn::GrayImage img = g::rasterise(g::to_pixels(glyph, size, size), {subsamples, g::FillRule::kNonZero});
+      const inklearn::GrayImage img =
+          g::rasterise(g::to_pixels(glyph, size, size), {subsamples, g::FillRule::kNonZero});
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       total_s += s;
       ++rendered;
@@ -110,12 +112,18 @@ int main(int argc, char** argv) {
     std::printf("%s\n", line.dump().c_str());
   }
   const double iou_min = ious.empty() ? 0 : *std::min_element(ious.begin(), ious.end());
-  const nlohmann::json total{{"task", "render_summary"},     {"data", data},
-                             {"size", size},                 {"subsamples", subsamples},
-                             {"rendered", rendered},         {"errors", errors},
-                             {"compared", ious.size()},      {"iou_min", iou_min},
-                             {"iou_median", median_of(ious)}, {"below_min_iou", failed},
-                             {"min_iou", min_iou},           {"render_seconds_total", total_s},
+  const nlohmann::json total{{"task", "render_summary"},
+                             {"data", data},
+                             {"size", size},
+                             {"subsamples", subsamples},
+                             {"rendered", rendered},
+                             {"errors", errors},
+                             {"compared", ious.size()},
+                             {"iou_min", iou_min},
+                             {"iou_median", median_of(ious)},
+                             {"below_min_iou", failed},
+                             {"min_iou", min_iou},
+                             {"render_seconds_total", total_s},
                              {"render_ms_mean", rendered ? 1000 * total_s / rendered : 0.0}};
   std::printf("%s\n", total.dump().c_str());
   if (!summary.empty()) {

@@ -25,9 +25,9 @@
 
 #include "char_files.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "stroke_metrics.hpp"
 
 namespace fs = std::filesystem;
@@ -113,9 +113,15 @@ int main(int argc, char** argv) {
       order_agree += c.order_agree;
       chamfer_sum += c.mean_chamfer;
       glyph_chamfer_sum += c.glyph_chamfer;
-      line.update({{"true_strokes", c.n_true}, {"strokes", c.n_pred}, {"chamfer", c.mean_chamfer},
-                   {"glyph_chamfer", c.glyph_chamfer}, {"matches", c.matches}, {"direction_right", c.direction_right},
-                   {"order_pairs", c.order_pairs}, {"order_agree", c.order_agree}, {"seconds", dt}});
+      line.update({{"true_strokes", c.n_true},
+                   {"strokes", c.n_pred},
+                   {"chamfer", c.mean_chamfer},
+                   {"glyph_chamfer", c.glyph_chamfer},
+                   {"matches", c.matches},
+                   {"direction_right", c.direction_right},
+                   {"order_pairs", c.order_pairs},
+                   {"order_agree", c.order_agree},
+                   {"seconds", dt}});
     } catch (const inklearn::Error& e) {
       ++errors;
       line["error"] = e.what();

@@ -89,8 +89,8 @@ std::vector<int> hungarian(const Eigen::MatrixXd& cost) {
   return result;
 }
 
-StrokeComparison compare_strokes(const std::vector<Eigen::MatrixXd>& predicted, const std::vector<Eigen::MatrixXd>& truth,
-                                 double match_threshold) {
+StrokeComparison compare_strokes(const std::vector<Eigen::MatrixXd>& predicted,
+                                 const std::vector<Eigen::MatrixXd>& truth, double match_threshold) {
   StrokeComparison r;
   r.n_pred = static_cast<int>(predicted.size());
   r.n_true = static_cast<int>(truth.size());

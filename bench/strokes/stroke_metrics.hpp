@@ -29,15 +29,15 @@ std::vector<int> hungarian(const Eigen::MatrixXd& cost);
 struct StrokeComparison {
   int n_true = 0;
   int n_pred = 0;
-  double mean_chamfer = 0;  ///< over the Hungarian pairs
-  double glyph_chamfer = 0; ///< all predicted medians against all true medians, as point sets
-  int matches = 0;          ///< pairs below the threshold
-  int direction_right = 0;  ///< of the matches
-  int order_pairs = 0;      ///< pairs of matches
-  int order_agree = 0;      ///< of those, in the true relative order
+  double mean_chamfer = 0;   ///< over the Hungarian pairs
+  double glyph_chamfer = 0;  ///< all predicted medians against all true medians, as point sets
+  int matches = 0;           ///< pairs below the threshold
+  int direction_right = 0;   ///< of the matches
+  int order_pairs = 0;       ///< pairs of matches
+  int order_agree = 0;       ///< of those, in the true relative order
 };
 
-StrokeComparison compare_strokes(const std::vector<Eigen::MatrixXd>& predicted, const std::vector<Eigen::MatrixXd>& truth,
-                                 double match_threshold);
+StrokeComparison compare_strokes(const std::vector<Eigen::MatrixXd>& predicted,
+                                 const std::vector<Eigen::MatrixXd>& truth, double match_threshold);
 
 }  // namespace inklearn::bench

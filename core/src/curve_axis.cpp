@@ -35,7 +35,10 @@ double monotone_root(const Cubic& q) {
   for (int i = 0; i < 100; ++i) {
     const double fz = q.f(z);
     if (fz == 0.0) return z;
-    if (fz > 0.0) hi = z; else lo = z;
+    if (fz > 0.0)
+      hi = z;
+    else
+      lo = z;
     double next = z - fz / q.df(z);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - z) <= 1e-16 * (1.0 + std::abs(z))) return next;
@@ -86,7 +89,13 @@ Projection project(double c, double b, double y1, double y2, ProjectionRule rule
     if (rule == ProjectionRule::kMinima && !minimum && n > 1) continue;
     const double d = distance(z);
     if (rule == ProjectionRule::kNearest) {
-      if (best_j < 0 || d < best) { best = d; best_j = j; out.z[0] = z; out.distance[0] = d; out.count = 1; }
+      if (best_j < 0 || d < best) {
+        best = d;
+        best_j = j;
+        out.z[0] = z;
+        out.distance[0] = d;
+        out.count = 1;
+      }
       continue;
     }
     out.z[static_cast<std::size_t>(out.count)] = z;

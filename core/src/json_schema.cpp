@@ -25,9 +25,12 @@ std::string to_pointer(const std::vector<std::string>& context) {
     if (token.size() >= 2 && token.front() == '"' && token.back() == '"') token = token.substr(1, token.size() - 2);
     std::string escaped;
     for (char ch : token) {
-      if (ch == '~') escaped += "~0";
-      else if (ch == '/') escaped += "~1";
-      else escaped += ch;
+      if (ch == '~')
+        escaped += "~0";
+      else if (ch == '/')
+        escaped += "~1";
+      else
+        escaped += ch;
     }
     out += "/" + escaped;
   }
@@ -38,10 +41,10 @@ std::string to_pointer(const std::vector<std::string>& context) {
 // ("Failed to validate against schema associated with property name 'x'"); those add no
 // information, so only the violations themselves are listed.
 bool is_enclosing_failure(const std::string& message) {
-  for (const char* prefix : {"Failed to validate against schema associated with property name",
-                             "Failed to validate against schema associated with item",
-                             "Failed to validate against a conditional schema", "Failed to validate against child schema",
-                             "Failed to validate item #"})
+  for (const char* prefix :
+       {"Failed to validate against schema associated with property name",
+        "Failed to validate against schema associated with item", "Failed to validate against a conditional schema",
+        "Failed to validate against child schema", "Failed to validate item #"})
     if (message.rfind(prefix, 0) == 0) return true;
   return false;
 }

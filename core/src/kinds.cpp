@@ -20,8 +20,8 @@ void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::strin
     for (Eigen::Index r = 0; r < m.rows(); ++r)
       for (Eigen::Index c = 0; c < m.cols(); ++c)
         if (!std::isfinite(m(r, c)))
-          throw DataError(what + " has a non-finite value (NaN or inf) at row " + std::to_string(r) +
-                          ", column " + std::to_string(c));
+          throw DataError(what + " has a non-finite value (NaN or inf) at row " + std::to_string(r) + ", column " +
+                          std::to_string(c));
   }
 }
 
@@ -44,8 +44,8 @@ FitResult MixtureModel::fit(const Eigen::Ref<const Eigen::MatrixXd>& samples, co
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (result.mixture.dim() != samples.cols())
     throw AlgorithmError("plugin '" + label() + "' fit: returned a mixture of dimension " +
-                         std::to_string(result.mixture.dim()) + " for " +
-                         std::to_string(samples.cols()) + "-D samples");
+                         std::to_string(result.mixture.dim()) + " for " + std::to_string(samples.cols()) +
+                         "-D samples");
   try {
     result.mixture.validate();
   } catch (const AlgorithmError& e) {
@@ -62,13 +62,15 @@ RegressionResult Regressor::predict(const RegressionQuery& q) const {
     throw ConfigError("regression: input_dims and output_dims must both be non-empty");
   std::set<int> seen;
   for (int i : q.input_dims) {
-    if (i < 0 || i >= d) throw ConfigError("regression: input dimension " + std::to_string(i) +
-                                           " is outside the model's 0.." + std::to_string(d - 1));
+    if (i < 0 || i >= d)
+      throw ConfigError("regression: input dimension " + std::to_string(i) + " is outside the model's 0.." +
+                        std::to_string(d - 1));
     if (!seen.insert(i).second) throw ConfigError("regression: dimension " + std::to_string(i) + " given twice");
   }
   for (int o : q.output_dims) {
-    if (o < 0 || o >= d) throw ConfigError("regression: output dimension " + std::to_string(o) +
-                                           " is outside the model's 0.." + std::to_string(d - 1));
+    if (o < 0 || o >= d)
+      throw ConfigError("regression: output dimension " + std::to_string(o) + " is outside the model's 0.." +
+                        std::to_string(d - 1));
     if (!seen.insert(o).second)
       throw ConfigError("regression: dimension " + std::to_string(o) + " is both input and output or repeated");
   }
@@ -87,8 +89,9 @@ RegressionResult Regressor::predict(const RegressionQuery& q) const {
 }
 
 void MovementPrimitive::learn(const Trajectory& demo, const RunContext& ctx) {
-  if (demo.steps() < 3) throw DataError("movement primitive: the demonstration has " +
-                                        std::to_string(demo.steps()) + " steps; at least 3 are needed");
+  if (demo.steps() < 3)
+    throw DataError("movement primitive: the demonstration has " + std::to_string(demo.steps()) +
+                    " steps; at least 3 are needed");
   if (demo.time.size() != demo.steps())
     throw DataError("movement primitive: " + std::to_string(demo.time.size()) + " time stamps for " +
                     std::to_string(demo.steps()) + " positions");

@@ -101,12 +101,14 @@ void PluginRegistry::load_file(const std::filesystem::path& file) {
     if (d->abi_version != kAbiVersion)
       throw PluginLoadError(path + ": plugin " + std::to_string(i) + " has ABI version " +
                             std::to_string(d->abi_version) + ", this host expects " + std::to_string(kAbiVersion));
-    if (d->id == nullptr || *d->id == '\0' || d->version == nullptr || d->summary == nullptr ||
-        d->create == nullptr || d->build_id == nullptr || (d->n_params > 0 && d->params == nullptr))
-      throw PluginLoadError(path + ": incomplete descriptor (id, version, summary, build id, params or factory missing)");
+    if (d->id == nullptr || *d->id == '\0' || d->version == nullptr || d->summary == nullptr || d->create == nullptr ||
+        d->build_id == nullptr || (d->n_params > 0 && d->params == nullptr))
+      throw PluginLoadError(path +
+                            ": incomplete descriptor (id, version, summary, build id, params or factory missing)");
     if (std::string(d->build_id) != core_build_id())
       throw PluginLoadError(path + ": built with '" + d->build_id + "' but this inklearn core with '" +
-                            core_build_id() + "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
+                            core_build_id() +
+                            "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
     if (std::string(kind_name(d->kind)) == "unknown")
       throw PluginLoadError(path + ": plugin '" + d->id + "' declares unknown kind " +
                             std::to_string(static_cast<std::uint32_t>(d->kind)));

@@ -204,7 +204,8 @@ void Mixture::validate() const {
       throw AlgorithmError(name + ": non-finite parameter");
     if (!(c.sigma1 > 0.0) || !(c.sigma2 > 0.0) || !std::isfinite(c.sigma1) || !std::isfinite(c.sigma2))
       throw AlgorithmError(name + ": axis variances must be finite and > 0");
-    if ((c.covariance - c.covariance.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + c.covariance.cwiseAbs().maxCoeff()))
+    if ((c.covariance - c.covariance.transpose()).cwiseAbs().maxCoeff() >
+        1e-9 * (1.0 + c.covariance.cwiseAbs().maxCoeff()))
       throw AlgorithmError(name + ": covariance is not symmetric");
     if (Eigen::LLT<Eigen::MatrixXd>(c.covariance).info() != Eigen::Success)
       throw AlgorithmError(name + ": covariance is not positive definite");
@@ -232,8 +233,10 @@ nlohmann::json Mixture::to_json() const {
 
 Mixture Mixture::from_json(const nlohmann::json& j) {
   try {
-    if (j.value("format", "") != "inklearn.mixture") throw DataError("mixture JSON: 'format' must be \"inklearn.mixture\"");
-    if (j.value("version", 0) != 1) throw DataError("mixture JSON: unsupported version " + j.value("version", nlohmann::json()).dump());
+    if (j.value("format", "") != "inklearn.mixture")
+      throw DataError("mixture JSON: 'format' must be \"inklearn.mixture\"");
+    if (j.value("version", 0) != 1)
+      throw DataError("mixture JSON: unsupported version " + j.value("version", nlohmann::json()).dump());
     const int dim = j.at("dim").get<int>();
     std::vector<Component> comps;
     for (const auto& cj : j.at("components")) {

@@ -27,11 +27,21 @@ std::vector<std::string> split_choices(const char* choices) {
 nlohmann::json value_schema(const ParamSpec& s) {
   nlohmann::json v;
   switch (s.type) {
-    case ParamType::kInteger: v = {{"type", "integer"}, {"minimum", s.min}, {"maximum", s.max}}; break;
-    case ParamType::kNumber: v = {{"type", "number"}, {"minimum", s.min}, {"maximum", s.max}}; break;
-    case ParamType::kBoolean: v = {{"type", "boolean"}}; break;
-    case ParamType::kString: v = {{"type", "string"}}; break;
-    case ParamType::kEnum: v = {{"type", "string"}, {"enum", split_choices(s.choices)}}; break;
+    case ParamType::kInteger:
+      v = {{"type", "integer"}, {"minimum", s.min}, {"maximum", s.max}};
+      break;
+    case ParamType::kNumber:
+      v = {{"type", "number"}, {"minimum", s.min}, {"maximum", s.max}};
+      break;
+    case ParamType::kBoolean:
+      v = {{"type", "boolean"}};
+      break;
+    case ParamType::kString:
+      v = {{"type", "string"}};
+      break;
+    case ParamType::kEnum:
+      v = {{"type", "string"}, {"enum", split_choices(s.choices)}};
+      break;
   }
   if (s.type == ParamType::kInteger) {
     // JSON Schema bounds for integers are written as integers when they are whole numbers.
@@ -121,8 +131,7 @@ bool Params::is_auto(const std::string& name) const {
 
 void parse_param_assignment(const std::string& assignment, nlohmann::json& into) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--param '" + assignment + "': expected key=value");
+  if (eq == std::string::npos || eq == 0) throw ConfigError("--param '" + assignment + "': expected key=value");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   try {

@@ -11,12 +11,18 @@ namespace inklearn {
 
 const char* kind_name(PluginKind kind) {
   switch (kind) {
-    case PluginKind::kMixtureModel: return "mixture-model";
-    case PluginKind::kRegressor: return "regressor";
-    case PluginKind::kMovementPrimitive: return "movement-primitive";
-    case PluginKind::kStrokeExtractor: return "stroke-extractor";
-    case PluginKind::kRenderer: return "renderer";
-    case PluginKind::kMetric: return "metric";
+    case PluginKind::kMixtureModel:
+      return "mixture-model";
+    case PluginKind::kRegressor:
+      return "regressor";
+    case PluginKind::kMovementPrimitive:
+      return "movement-primitive";
+    case PluginKind::kStrokeExtractor:
+      return "stroke-extractor";
+    case PluginKind::kRenderer:
+      return "renderer";
+    case PluginKind::kMetric:
+      return "metric";
   }
   return "unknown";
 }

@@ -16,12 +16,18 @@ double brute_min_distance(double c, double b, double y1, double y2) {
   const int n = 20000;
   for (int i = 0; i <= n; ++i) {
     const double z = -span + 2.0 * span * i / n;
-    if (d2(z) < best) { best = d2(z); best_z = z; }
+    if (d2(z) < best) {
+      best = d2(z);
+      best_z = z;
+    }
   }
   double lo = best_z - 2.0 * span / n, hi = best_z + 2.0 * span / n;  // golden section
   for (int it = 0; it < 200; ++it) {
     const double m1 = lo + (hi - lo) * 0.381966, m2 = hi - (hi - lo) * 0.381966;
-    if (d2(m1) < d2(m2)) hi = m2; else lo = m1;
+    if (d2(m1) < d2(m2))
+      hi = m2;
+    else
+      lo = m1;
   }
   return std::sqrt(d2(0.5 * (lo + hi)));
 }
@@ -45,7 +51,10 @@ TEST_CASE("projection agrees with a brute-force search on 10000 random cases") {
     REQUIRE(p.count == 1);
     const double brute = brute_min_distance(c, b, y1, y2);
     const double err = std::abs(p.distance[0] - brute);
-    if (err > worst) { worst = err; worst_case = i; }
+    if (err > worst) {
+      worst = err;
+      worst_case = i;
+    }
     // The foot is a stationary point of the distance: the residual must be tiny.
     const double z = p.z[0];
     const double stationarity = (z - y1) + 2 * c * z * (c * z * z + b - y2);

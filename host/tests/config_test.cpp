@@ -39,7 +39,8 @@ TEST_CASE("config: every example config validates, and its plugins resolve when 
   const auto registry = make_registry({});
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kConfigs)) {
-    if (entry.path().extension() != ".json" || inklearn::host::study::is_study_file(entry.path())) continue;  // studies: e2e
+    if (entry.path().extension() != ".json" || inklearn::host::study::is_study_file(entry.path()))
+      continue;  // studies: e2e
     INFO(entry.path());
     LoadedConfig c = load_config(entry.path());
     CHECK(c.resolved.at("schema_version") == kConfigSchemaVersion);
@@ -52,12 +53,16 @@ TEST_CASE("config: every example config validates, and its plugins resolve when 
     ++count;
   }
   CHECK(count >= 3);
-  if (!has_lasa_plugins(*registry)) WARN("plugin checks SKIPPED: gmm, gmr, dmp are not built in " INKLEARN_TEST_PLUGIN_DIR);
+  if (!has_lasa_plugins(*registry))
+    WARN("plugin checks SKIPPED: gmm, gmr, dmp are not built in " INKLEARN_TEST_PLUGIN_DIR);
 }
 
 TEST_CASE("config: defaults are filled from the schema, including the pipeline's branch") {
-  nlohmann::json doc = {{"schema_version", 1}, {"pipeline", "lasa"}, {"data", {{"shapes", {"CShape"}}}},
-                        {"mixture", {{"plugin", "gmm"}}}, {"regressor", {{"plugin", "gmr"}}},
+  nlohmann::json doc = {{"schema_version", 1},
+                        {"pipeline", "lasa"},
+                        {"data", {{"shapes", {"CShape"}}}},
+                        {"mixture", {{"plugin", "gmm"}}},
+                        {"regressor", {{"plugin", "gmr"}}},
                         {"primitive", {{"plugin", "dmp"}}}};
   const LoadedConfig odd = load(doc, "my config (2)");
   CHECK(odd.resolved["name"] == "my-config--2-");  // the file stem, fitted to the name pattern
@@ -116,7 +121,8 @@ TEST_CASE("config: unknown plugins, wrong kinds and bad plugin params are reject
   auto unknown = cshape();
   unknown["mixture"]["plugin"] = "gmx";
   LoadedConfig c = load(unknown);
-  CHECK_THROWS_WITH(resolve_slots(lasa, c, *registry), Contains("/mixture/plugin: unknown plugin 'gmx'; loaded plugins:"));
+  CHECK_THROWS_WITH(resolve_slots(lasa, c, *registry),
+                    Contains("/mixture/plugin: unknown plugin 'gmx'; loaded plugins:"));
   if (!has_lasa_plugins(*registry)) {
     WARN("SKIPPED kind/params checks: gmm, gmr, dmp are not built in " INKLEARN_TEST_PLUGIN_DIR);
     return;
@@ -124,7 +130,8 @@ TEST_CASE("config: unknown plugins, wrong kinds and bad plugin params are reject
   auto kind = cshape();
   kind["mixture"]["plugin"] = "dmp";
   c = load(kind);
-  CHECK_THROWS_WITH(resolve_slots(lasa, c, *registry), Contains("/mixture/plugin: plugin 'dmp' is a movement-primitive"));
+  CHECK_THROWS_WITH(resolve_slots(lasa, c, *registry),
+                    Contains("/mixture/plugin: plugin 'dmp' is a movement-primitive"));
   auto param = cshape();
   param["mixture"]["params"]["tolx"] = 1e-3;
   c = load(param);
@@ -139,12 +146,13 @@ TEST_CASE("config: unknown plugins, wrong kinds and bad plugin params are reject
 }
 
 TEST_CASE("schemas: every embedded schema parses and unknown names are listed") {
-  for (const auto& name : {"config", "fit-result", "lasa-metrics", "lasa-summary", "resolved-config", "character-summary",
-                            "character-metrics", "character-stroke"}) {
+  for (const auto& name : {"config", "fit-result", "lasa-metrics", "lasa-summary", "resolved-config",
+                           "character-summary", "character-metrics", "character-stroke"}) {
     INFO(name);
     CHECK(has_schema(name));
     CHECK(schema(name).at("$schema") == "http://json-schema.org/draft-07/schema#");
   }
   CHECK_THROWS_WITH(schema("nope"), Contains("unknown schema 'nope'") && Contains("fit-result"));
-  CHECK_THROWS_WITH(find_pipeline("nope"), Contains("/pipeline: unknown pipeline 'nope'; known pipelines: character lasa"));
+  CHECK_THROWS_WITH(find_pipeline("nope"),
+                    Contains("/pipeline: unknown pipeline 'nope'; known pipelines: character lasa"));
 }

@@ -35,7 +35,8 @@ TEST_CASE("csv: numbers with an optional header, blank lines and CRLF") {
 TEST_CASE("csv: bad files are DataErrors naming the file and the line") {
   CHECK_THROWS_WITH(read_points_csv(write_file("ragged.csv", "x,y\n1,2\n3\n")),
                     Contains("ragged.csv:3") && Contains("ragged row"));
-  CHECK_THROWS_WITH(read_points_csv(write_file("nan.csv", "1,2\nnan,4\n")), Contains("nan.csv:2") && Contains("finite"));
+  CHECK_THROWS_WITH(read_points_csv(write_file("nan.csv", "1,2\nnan,4\n")),
+                    Contains("nan.csv:2") && Contains("finite"));
   CHECK_THROWS_WITH(read_points_csv(write_file("inf.csv", "1,inf\n")), Contains("inf.csv:1") && Contains("finite"));
   CHECK_THROWS_WITH(read_points_csv(write_file("word.csv", "a,b\n1,2\n3,abc\n")),
                     Contains("word.csv:3") && Contains("'abc'") && Contains("not a number"));

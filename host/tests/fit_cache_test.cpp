@@ -38,12 +38,12 @@ TEST_CASE("FitCache reuses a fit only when plugin, parameters, seed and samples 
   CHECK(cache.reused() == 1);
   CHECK(fit.calls == 1);
 
-  CHECK(get("fgmm", params, 1, x) == 2);  // another plugin
+  CHECK(get("fgmm", params, 1, x) == 2);                             // another plugin
   CHECK(get("gmm", {{"components", 3}, {"tol", 1e-6}}, 1, x) == 3);  // other parameters
-  CHECK(get("gmm", params, 2, x) == 4);  // another seed
+  CHECK(get("gmm", params, 2, x) == 4);                              // another seed
   Eigen::MatrixXd y = x;
   y(2, 1) = std::nextafter(5.0, 6.0);
-  CHECK(get("gmm", params, 1, y) == 5);  // samples differing in one bit
+  CHECK(get("gmm", params, 1, y) == 5);             // samples differing in one bit
   CHECK(get("gmm", params, 1, x.topRows(2)) == 6);  // fewer samples
   CHECK(fit.calls == 6);
   CHECK(cache.reused() == 1);
@@ -57,7 +57,15 @@ TEST_CASE("FitCache reuses a fit only when plugin, parameters, seed and samples 
 TEST_CASE("FitCache caches nothing when the fit throws", "[fit_cache]") {
   FitCache cache;
   const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(4, 2);
-  CHECK_THROWS_AS(cache.get("gmm", {}, 1, x, []() -> FitResult { throw std::runtime_error("no"); }), std::runtime_error);
-  CHECK(cache.get("gmm", {}, 1, x, [] { FitResult r; r.iterations = 7; return r; }).iterations == 7);
+  CHECK_THROWS_AS(cache.get("gmm", {}, 1, x, []() -> FitResult { throw std::runtime_error("no"); }),
+                  std::runtime_error);
+  CHECK(cache
+            .get("gmm", {}, 1, x,
+                 [] {
+                   FitResult r;
+                   r.iterations = 7;
+                   return r;
+                 })
+            .iterations == 7);
   CHECK(cache.reused() == 0);
 }

@@ -20,7 +20,7 @@ TEST_CASE("nice ticks are round numbers covering the range") {
   const auto small = nice_ticks(0.0, 1.0, 5);
   REQUIRE(small.size() == 6);
   CHECK(small[1] == Approx(0.2));
-  CHECK(nice_ticks(3.0, 3.0, 4).size() >= 1);  // a degenerate range still gets a tick
+  CHECK(nice_ticks(3.0, 3.0, 4).size() >= 1);       // a degenerate range still gets a tick
   const auto whole = nice_ticks(0.8, 2.2, 6, 1.0);  // iterations: no 1.2, 1.4, ...
   REQUIRE(whole.size() == 2);
   CHECK(whole[0] == 1.0);
@@ -67,7 +67,7 @@ TEST_CASE("a figure with every element kind writes a PNG of the requested size")
 }
 
 TEST_CASE("scatter colours, arrows, an image frame and a grid of panels") {
-  CHECK(sequential(0.0).r == 68);   // viridis ends
+  CHECK(sequential(0.0).r == 68);  // viridis ends
   CHECK(sequential(1.0).g == 231);
   CHECK(sequential(2.0).b == sequential(1.0).b);  // clamped
   Figure fig(300, 240);
@@ -142,8 +142,8 @@ TEST_CASE("component axis: a straight axis is the major line, a curved one the p
 
   const Eigen::MatrixXd o = p.outline(3.0);
   REQUIRE(o.rows() == 2 * 200 + 1);
-  CHECK((o.row(0) - o.row(400)).norm() == 0.0);                      // closed
-  CHECK((o.row(0) - o.row(399)).norm() == Approx(6.0));             // both sides of the first point
+  CHECK((o.row(0) - o.row(400)).norm() == 0.0);          // closed
+  CHECK((o.row(0) - o.row(399)).norm() == Approx(6.0));  // both sides of the first point
   CHECK((o.row(199).transpose() - (p.axis.row(199) - 3.0 * p.normal.row(199)).transpose()).norm() < 1e-12);
 }
 
@@ -172,8 +172,8 @@ TEST_CASE("mixture figure: 1- and 3-sigma bands, samples and axes; a 3-D mixture
   CHECK(e[2].colors[5].g == palette(3).g);
   CHECK(e[3].kind == Figure::Kind::kLine);
   CHECK((e[3].xy.row(0) - e[3].xy.row(e[3].xy.rows() - 2)).norm() == Approx(2.0 * 2.0));  // 1-sigma outline
-  CHECK(e[4].style == LineStyle::kSolid);   // curved axis
-  CHECK(e[6].style == LineStyle::kDashed);  // straight axis
+  CHECK(e[4].style == LineStyle::kSolid);                                                 // curved axis
+  CHECK(e[6].style == LineStyle::kDashed);                                                // straight axis
   add_mixture_legend(fig);
   CHECK(fig.elements().size() == 7 + 4);
   fig.save_png(inklearn::test::scratch("plot_mixture_test.png"));
@@ -184,7 +184,8 @@ TEST_CASE("mixture figure: 1- and 3-sigma bands, samples and axes; a 3-D mixture
   CHECK(one.elements().size() == 1 + 1 + 2);
 
   Eigen::MatrixXd x3 = Eigen::MatrixXd::Zero(6, 3);
-  const inklearn::Mixture m3(3, {inklearn::Mixture::linear_component(1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity())});
+  const inklearn::Mixture m3(
+      3, {inklearn::Mixture::linear_component(1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity())});
   CHECK_THROWS_AS(add_mixture(one, m3, x3, axes, 0, 2.0), inklearn::DataError);
   axes.l1.resize(3);
   CHECK_THROWS_AS(add_mixture(one, m, x, axes, 0, 2.0), inklearn::DataError);

@@ -46,8 +46,7 @@ TEST_CASE("results: a failure before commit leaves no folder at all") {
     ResultsDir r(out, false);
     r.write_json("half.json", {{"x", 1}});
     throw inklearn::DataError("simulated failure");
-  } catch (const inklearn::DataError&) {
-  }
+  } catch (const inklearn::DataError&) {}
   CHECK_FALSE(fs::exists(out));
   CHECK(entries_beside(out) == 0);
 }

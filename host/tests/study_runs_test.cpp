@@ -33,14 +33,16 @@ TEST_CASE("study: merge patch follows RFC 7386") {
   CHECK(merge_patch(json{{"a", json::array({"b"})}}, json{{"a", "c"}}) == json{{"a", "c"}});
   CHECK(merge_patch(json{{"a", "c"}}, json{{"a", json::array({"b"})}}) == json{{"a", json::array({"b"})}});
   CHECK(merge_patch(json{{"a", {{"b", "c"}}}}, json{{"a", {{"b", "d"}, {"c", nullptr}}}}) == json{{"a", {{"b", "d"}}}});
-  CHECK(merge_patch(json{{"a", json::array({{{"b", "c"}}})}}, json{{"a", json::array({1})}}) == json{{"a", json::array({1})}});
+  CHECK(merge_patch(json{{"a", json::array({{{"b", "c"}}})}}, json{{"a", json::array({1})}}) ==
+        json{{"a", json::array({1})}});
   CHECK(merge_patch(json::array({"a", "b"}), json::array({"c", "d"})) == json::array({"c", "d"}));
   CHECK(merge_patch(json{{"a", "b"}}, json::array({"c"})) == json::array({"c"}));
   CHECK(merge_patch(json{{"a", "foo"}}, nullptr) == nullptr);
   CHECK(merge_patch(json{{"a", "foo"}}, "bar") == "bar");
   CHECK(merge_patch(json{{"e", nullptr}}, json{{"a", 1}}) == json({{"e", nullptr}, {"a", 1}}));
   CHECK(merge_patch(json::array({1, 2}), json({{"a", "b"}, {"c", nullptr}})) == json{{"a", "b"}});
-  CHECK(merge_patch(json::object(), json{{"a", {{"bb", {{"ccc", nullptr}}}}}}) == json{{"a", {{"bb", json::object()}}}});
+  CHECK(merge_patch(json::object(), json{{"a", {{"bb", {{"ccc", nullptr}}}}}}) ==
+        json{{"a", {{"bb", json::object()}}}});
   // A pipeline-config shaped example: swap a plugin and change one parameter, keep the rest.
   const json base = {{"mixture", {{"plugin", "gmm"}, {"params", {{"components", 6}, {"tol", 1e-6}}}}}, {"seed", 1}};
   const json patched = merge_patch(base, {{"mixture", {{"plugin", "fgmm"}, {"params", {{"components", 7}}}}}});
@@ -83,7 +85,8 @@ TEST_CASE("study: an absent runs.jsonl is an empty study; a damaged middle line 
   CHECK(none.rows.empty());
   CHECK(none.valid_bytes == 0);
   const fs::path file = inklearn::test::scratch("runs-damaged.jsonl");
-  std::ofstream(file, std::ios::binary) << row("a", "X", 1).dump() << "\n{not json\n" << row("b", "X", 1).dump() << "\n";
+  std::ofstream(file, std::ios::binary) << row("a", "X", 1).dump() << "\n{not json\n"
+                                        << row("b", "X", 1).dump() << "\n";
   CHECK_THROWS_WITH(read_run_log(file), Catch::Matchers::Contains("runs-damaged.jsonl:2: not a run record"));
   const fs::path blank = inklearn::test::scratch("runs-blank.jsonl");
   std::ofstream(blank, std::ios::binary) << row("a", "X", 1).dump() << "\n\n" << row("b", "X", 1).dump() << "\n";

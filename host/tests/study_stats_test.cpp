@@ -106,7 +106,7 @@ TEST_CASE("study stats: ordering share counts units where every step is at least
   // Three variants (worst first) on four units; higher is better.
   const std::vector<std::vector<double>> chain = {{1, 1, 3, 2}, {2, 1, 2, 2}, {3, 1, 4, 1}};
   CHECK(ordering_share(chain, MetricDirection::kHigherIsBetter) == Approx(0.5));  // units 0 and 1
-  CHECK(ordering_share(chain, MetricDirection::kLowerIsBetter) == Approx(0.5));  // units 1 and 3 (ties count)
+  CHECK(ordering_share(chain, MetricDirection::kLowerIsBetter) == Approx(0.5));   // units 1 and 3 (ties count)
   CHECK(ordering_share({{}, {}}, MetricDirection::kHigherIsBetter) == 0.0);
   CHECK(at_least_as_good(2, 2, MetricDirection::kLowerIsBetter));
   CHECK_FALSE(at_least_as_good(std::nan(""), 2, MetricDirection::kHigherIsBetter));

@@ -66,10 +66,10 @@ TEST_CASE("tube fraction counts Mahalanobis distances up to n sigma") {
   Eigen::MatrixXd cov(2, 2);
   cov << 4, 0, 0, 1;
   Eigen::MatrixXd means = Eigen::MatrixXd::Zero(4, 2), pts(4, 2);
-  pts << 5.9, 0,   // 2.95 sigma: inside
-      0, 3.0,      // exactly 3 sigma: inside
-      0, 3.1,      // outside
-      4.8, 2.0;    // sqrt(2.4^2 + 2^2) = 3.12 sigma: outside
+  pts << 5.9, 0,  // 2.95 sigma: inside
+      0, 3.0,     // exactly 3 sigma: inside
+      0, 3.1,     // outside
+      4.8, 2.0;   // sqrt(2.4^2 + 2^2) = 3.12 sigma: outside
   const std::vector<Eigen::MatrixXd> covs(4, cov);
   CHECK(tube_fraction(pts, means, covs, 3.0) == Approx(0.5));
   CHECK(tube_fraction(pts, means, covs, 10.0) == 1.0);

@@ -50,8 +50,10 @@ Eigen::MatrixXd strokes() {
   Eigen::MatrixXd X(600, 2);
   for (int i = 0; i < 600; ++i) {
     const double t = rng.uniform();
-    if (i % 2 == 0) X.row(i) << 40 + 150 * t + rng.normal(), 60 + 40 * t * t + rng.normal();
-    else X.row(i) << 120 + 30 * std::sin(3 * t) + rng.normal(), 80 + 120 * t + rng.normal();
+    if (i % 2 == 0)
+      X.row(i) << 40 + 150 * t + rng.normal(), 60 + 40 * t * t + rng.normal();
+    else
+      X.row(i) << 120 + 30 * std::sin(3 * t) + rng.normal(), 80 + 120 * t + rng.normal();
   }
   return X;
 }
@@ -141,9 +143,21 @@ TEST_CASE("every mixture plugin: degenerate data gives a clear error or a well-d
   const Eigen::MatrixXd three = (Eigen::MatrixXd(3, 2) << 0, 0, 1, 0, 0, 1).finished();
   for (const auto& id : mixture_plugins()) {
     INFO(id);
-    { INFO("collinear"); check_error_or_valid(id, 2, collinear); }
-    { INFO("K > N"); check_error_or_valid(id, 5, three); }
-    { INFO("duplicates"); check_error_or_valid(id, 3, duplicates); }
-    { INFO("single pixel"); check_error_or_valid(id, 1, single); }
+    {
+      INFO("collinear");
+      check_error_or_valid(id, 2, collinear);
+    }
+    {
+      INFO("K > N");
+      check_error_or_valid(id, 5, three);
+    }
+    {
+      INFO("duplicates");
+      check_error_or_valid(id, 3, duplicates);
+    }
+    {
+      INFO("single pixel");
+      check_error_or_valid(id, 1, single);
+    }
   }
 }

@@ -55,7 +55,8 @@ void fixtures(const fs::path& dir, const fs::path& source) {
   }
   cv::Mat colour;  // dark blue ink on white
   cv::cvtColor(gray, colour, cv::COLOR_GRAY2BGR);
-  colour.forEach<cv::Vec3b>([](cv::Vec3b& p, const int*) { p[1] = p[2] = static_cast<std::uint8_t>(std::min(255, p[0] + 40)); });
+  colour.forEach<cv::Vec3b>(
+      [](cv::Vec3b& p, const int*) { p[1] = p[2] = static_cast<std::uint8_t>(std::min(255, p[0] + 40)); });
   write(dir / "colour.png", colour);
   cv::Mat alpha(gray.size(), CV_8UC4);  // black ink whose opacity is the ink, on transparent paper
   alpha.forEach<cv::Vec4b>([&](cv::Vec4b& p, const int* pos) {
@@ -76,15 +77,16 @@ int check(const fs::path& dir, double min_iou, double min_half_iou, double max_e
   half.copyTo(reference(cv::Rect(demo.cols / 4, demo.rows / 4, half.cols, half.rows)));
   const double half_iou = ink_iou(reference, gen);
   bool ok = true;
-  std::cout << "ink IoU " << iou << " (bound >= " << min_iou << ")\nhalf-size ink IoU " << half_iou << " (bound >= "
-            << min_half_iou << ")\n";
+  std::cout << "ink IoU " << iou << " (bound >= " << min_iou << ")\nhalf-size ink IoU " << half_iou
+            << " (bound >= " << min_half_iou << ")\n";
   ok = ok && iou >= min_iou && half_iou >= min_half_iou;
   int strokes = 0;
   for (const auto& e : fs::directory_iterator(dir / "strokes")) {
     const Eigen::MatrixXd learnt = inklearn::host::read_points_csv(e.path() / "learnt.csv");
     const Eigen::MatrixXd repro = inklearn::host::read_points_csv(e.path() / "reproduction.csv");
     double length = 0.0;
-    for (Eigen::Index i = 1; i < learnt.rows(); ++i) length += (learnt.block(i, 1, 1, 2) - learnt.block(i - 1, 1, 1, 2)).norm();
+    for (Eigen::Index i = 1; i < learnt.rows(); ++i)
+      length += (learnt.block(i, 1, 1, 2) - learnt.block(i - 1, 1, 1, 2)).norm();
     const double end = (repro.block(repro.rows() - 1, 1, 1, 2) - learnt.block(learnt.rows() - 1, 1, 1, 2)).norm();
     const bool finite = learnt.allFinite() && repro.allFinite();
     std::cout << "stroke " << e.path().filename().string() << ": DMP end error " << end << " px = " << end / length
@@ -106,8 +108,8 @@ int main(int argc, char** argv) {
       fixtures(argv[2], argv[3]);
       return 0;
     }
-    if (cmd == "check" && argc == 9 && std::string(argv[3]) == "--min-iou" && std::string(argv[5]) == "--min-half-iou" &&
-        std::string(argv[7]) == "--max-end-error")
+    if (cmd == "check" && argc == 9 && std::string(argv[3]) == "--min-iou" &&
+        std::string(argv[5]) == "--min-half-iou" && std::string(argv[7]) == "--max-end-error")
       return check(argv[2], std::stod(argv[4]), std::stod(argv[6]), std::stod(argv[8]));
     std::cerr << "usage: inklearn_character_check fixtures DIR SOURCE_PNG\n"
                  "       inklearn_character_check check RESULTS --min-iou A --min-half-iou B --max-end-error C\n";

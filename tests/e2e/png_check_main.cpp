@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
     int colours = 0;
     for (const auto& [colour, n] : counts) colours += n >= 50;
     const double share = 100.0 * static_cast<double>(not_white) / (static_cast<double>(img.total()));
-    std::printf("%s: %d x %d, %d chromatic colours on >= 50 pixels, %.1f %% not white\n", file.c_str(), img.cols, img.rows,
-                colours, share);
+    std::printf("%s: %d x %d, %d chromatic colours on >= 50 pixels, %.1f %% not white\n", file.c_str(), img.cols,
+                img.rows, colours, share);
     if (img.cols != width || img.rows != height) {
       std::fprintf(stderr, "%s: %d x %d, expected %d x %d\n", file.c_str(), img.cols, img.rows, width, height);
       return 1;

@@ -67,12 +67,12 @@ TEST_CASE("a factory that throws gives a PluginLoadError naming the file and the
 TEST_CASE("bad parameters are config errors with the JSON pointer; unknown keys are never dropped") {
   PluginRegistry reg;
   reg.add_directory(kFixtures / "good");
-  CHECK_THROWS_WITH(reg.create("single-gaussian", inklearn::PluginKind::kMixtureModel, {{"reg_covr", 1.0}},
-                               "/mixture/params"),
-                    Contains("/mixture/params/reg_covr") && Contains("unknown parameter"));
-  CHECK_THROWS_WITH(reg.create("single-gaussian", inklearn::PluginKind::kMixtureModel, {{"reg_covar", -1.0}},
-                               "/mixture/params"),
-                    Contains("/mixture/params/reg_covar"));
+  CHECK_THROWS_WITH(
+      reg.create("single-gaussian", inklearn::PluginKind::kMixtureModel, {{"reg_covr", 1.0}}, "/mixture/params"),
+      Contains("/mixture/params/reg_covr") && Contains("unknown parameter"));
+  CHECK_THROWS_WITH(
+      reg.create("single-gaussian", inklearn::PluginKind::kMixtureModel, {{"reg_covar", -1.0}}, "/mixture/params"),
+      Contains("/mixture/params/reg_covar"));
 }
 
 TEST_CASE("a plugin of the wrong kind for a slot is refused") {

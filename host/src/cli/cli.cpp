@@ -1,6 +1,6 @@
 // The command line of `inklearn` (CLI11): parses arguments and dispatches to commands.hpp.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <ostream>
@@ -32,9 +32,10 @@ struct Args {
 };
 
 void add_plugin_path(CLI::App* cmd, Args& a) {
-  cmd->add_option("--plugin-path", a.plugin_paths, "Extra folder with inklearn_plugin_*.so (repeatable); searched "
-                                                   "before the default path (<exe>/../lib/inklearn/plugins, "
-                                                   "$INKLEARN_PLUGIN_PATH)");
+  cmd->add_option("--plugin-path", a.plugin_paths,
+                  "Extra folder with inklearn_plugin_*.so (repeatable); searched "
+                  "before the default path (<exe>/../lib/inklearn/plugins, "
+                  "$INKLEARN_PLUGIN_PATH)");
 }
 
 std::string one_paragraph(std::string message) {
@@ -51,7 +52,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                                         (*git_revision() != '\0' ? std::string(" (") + git_revision() + ")" : ""));
   Args a;
 
-  CLI::App* plugins = app.add_subcommand("plugins", "List the plugins found (id, kind, version, summary, file) and rejected files");
+  CLI::App* plugins =
+      app.add_subcommand("plugins", "List the plugins found (id, kind, version, summary, file) and rejected files");
   plugins->add_flag("--json", a.json, "Print JSON instead of text");
   add_plugin_path(plugins, a);
 
@@ -60,12 +62,14 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   describe->add_flag("--json", a.json, "Print JSON instead of text");
   add_plugin_path(describe, a);
 
-  CLI::App* schema = app.add_subcommand("schema", "Print a JSON Schema: a plugin's parameters, or a document format "
-                                                  "(config, fit-result, lasa-metrics, lasa-summary, resolved-config)");
+  CLI::App* schema = app.add_subcommand("schema",
+                                        "Print a JSON Schema: a plugin's parameters, or a document format "
+                                        "(config, fit-result, lasa-metrics, lasa-summary, resolved-config)");
   schema->add_option("name", a.id, "Plugin id or document format")->required();
   add_plugin_path(schema, a);
 
-  CLI::App* validate = app.add_subcommand("validate", "Check a config or a study (schema, plugins, parameters) without running it");
+  CLI::App* validate =
+      app.add_subcommand("validate", "Check a config or a study (schema, plugins, parameters) without running it");
   validate->add_option("file", a.file, "Config file (or a document, with --schema)")->required();
   validate->add_option("--schema", a.schema, "Validate against this document schema instead of as a config")
       ->capture_default_str();
@@ -78,37 +82,45 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   run->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
   add_plugin_path(run, a);
 
-  CLI::App* fit = app.add_subcommand("fit", "Fit a mixture-model plugin on a CSV point set; writes DIR/mixture.json "
-                                            "(and with --figures DIR/components.png, DIR/em_trace.png)");
+  CLI::App* fit = app.add_subcommand("fit",
+                                     "Fit a mixture-model plugin on a CSV point set; writes DIR/mixture.json "
+                                     "(and with --figures DIR/components.png, DIR/em_trace.png)");
   fit->add_option("--plugin", a.fit.plugin_id, "Mixture-model plugin id")->required();
-  fit->add_option("--data", a.fit.data, "Points: comma-separated numbers, one point per row, optional header")->required();
+  fit->add_option("--data", a.fit.data, "Points: comma-separated numbers, one point per row, optional header")
+      ->required();
   fit->add_option("--param", a.params, "Plugin parameter key=value (value as JSON, else a string); repeatable");
   fit->add_option("--out", a.fit.out, "Output folder")->required();
   fit->add_option("--seed", a.fit.seed, "Run seed")->capture_default_str();
-  fit->add_flag("--figures", a.fit.figures, "Also write components.png (2-D points: samples coloured by component, "
-                                           "each axis with its 1- and 3-sigma bands) and em_trace.png (log-likelihood "
-                                           "per iteration)");
+  fit->add_flag("--figures", a.fit.figures,
+                "Also write components.png (2-D points: samples coloured by component, "
+                "each axis with its 1- and 3-sigma bands) and em_trace.png (log-likelihood "
+                "per iteration)");
   fit->add_flag("--force", a.fit.force, "Replace an existing output folder");
   fit->add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
   add_plugin_path(fit, a);
 
-  CLI::App* compare = app.add_subcommand("compare", "Every image-quality metric (metric plugins) for a reference image "
-                                                    "(the demonstration) and a test image (the rendering)");
-  compare->add_option("reference", a.compare.reference, "Reference image (PNG, ...; converted to 8-bit gray)")->required();
+  CLI::App* compare = app.add_subcommand("compare",
+                                         "Every image-quality metric (metric plugins) for a reference image "
+                                         "(the demonstration) and a test image (the rendering)");
+  compare->add_option("reference", a.compare.reference, "Reference image (PNG, ...; converted to 8-bit gray)")
+      ->required();
   compare->add_option("test", a.compare.test, "Test image, same size")->required();
-  compare->add_option("--metrics", a.compare.metrics, "Metric plugin ids, comma-separated (default: every metric plugin)")
+  compare
+      ->add_option("--metrics", a.compare.metrics, "Metric plugin ids, comma-separated (default: every metric plugin)")
       ->delimiter(',');
   compare->add_flag("--json", a.compare.json, "Print JSON instead of text");
   add_plugin_path(compare, a);
 
-  CLI::App* bench = app.add_subcommand("bench", "Run a comparison study (items x variants x seeds) into a folder: "
-                                                "runs.jsonl, summary.md, summary.csv, figures (docs/studies.md)");
+  CLI::App* bench = app.add_subcommand("bench",
+                                       "Run a comparison study (items x variants x seeds) into a folder: "
+                                       "runs.jsonl, summary.md, summary.csv, figures (docs/studies.md)");
   bench->add_option("study", a.bench.study_file, "Study file")->required();
   bench->add_option("--out", a.bench.out, "Study folder")->required();
   bench->add_option("--data", a.bench_data, "Run the study on the items of this folder instead");
   bench->add_option("--jobs", a.bench.jobs, "Runs in parallel")->capture_default_str();
   bench->add_flag("--resume", a.bench.resume, "Continue the study in --out: skip the runs already in runs.jsonl");
-  bench->add_option("--stop-after", a.bench.stop_after, "Stop after this many new runs, before the summary (0 = no limit)");
+  bench->add_option("--stop-after", a.bench.stop_after,
+                    "Stop after this many new runs, before the summary (0 = no limit)");
   bench->add_flag("-q,--quiet", a.bench.quiet, "No progress on stderr");
   add_plugin_path(bench, a);
 
@@ -119,13 +131,18 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   }
   try {
     StreamProgress progress(err, a.quiet);
-    if (plugins->parsed()) list_plugins(a.plugin_paths, a.json, out);
-    else if (describe->parsed()) describe_plugin(a.id, a.plugin_paths, a.json, out);
-    else if (schema->parsed()) print_schema(a.id, a.plugin_paths, out);
+    if (plugins->parsed())
+      list_plugins(a.plugin_paths, a.json, out);
+    else if (describe->parsed())
+      describe_plugin(a.id, a.plugin_paths, a.json, out);
+    else if (schema->parsed())
+      print_schema(a.id, a.plugin_paths, out);
     else if (validate->parsed() && a.schema == "config" && study::is_study_file(a.file))
       study::validate_study(a.file, a.plugin_paths, out);
-    else if (validate->parsed()) validate_file(a.file, a.schema, a.plugin_paths, out);
-    else if (run->parsed()) run_config(a.file, a.out, a.force, a.plugin_paths, progress, out);
+    else if (validate->parsed())
+      validate_file(a.file, a.schema, a.plugin_paths, out);
+    else if (run->parsed())
+      run_config(a.file, a.out, a.force, a.plugin_paths, progress, out);
     else if (fit->parsed()) {
       for (const auto& p : a.params) parse_param_assignment(p, a.fit.params);
       fit_points(a.fit, a.plugin_paths, progress, out);

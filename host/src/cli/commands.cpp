@@ -16,8 +16,11 @@ namespace {
 nlohmann::json param_json(const ParamSpec& s) {
   static const char* const kTypes[] = {"?", "integer", "number", "boolean", "string", "enum"};
   const auto t = static_cast<std::uint32_t>(s.type);
-  nlohmann::json j = {{"name", s.name}, {"type", t < 6 ? kTypes[t] : "?"}, {"default", nlohmann::json::parse(s.default_json)},
-                      {"doc", s.doc != nullptr ? s.doc : ""}, {"allow_auto", s.allow_auto}};
+  nlohmann::json j = {{"name", s.name},
+                      {"type", t < 6 ? kTypes[t] : "?"},
+                      {"default", nlohmann::json::parse(s.default_json)},
+                      {"doc", s.doc != nullptr ? s.doc : ""},
+                      {"allow_auto", s.allow_auto}};
   if (s.type == ParamType::kInteger)
     j["range"] = {static_cast<long long>(s.min), static_cast<long long>(s.max)};
   else if (s.type == ParamType::kNumber)
@@ -30,7 +33,9 @@ std::string range_text(const nlohmann::json& p) {
   if (p.contains("choices")) return "one of " + p["choices"].get<std::string>();
   if (p.contains("range")) {
     std::ostringstream r;
-    const auto bound = [](const nlohmann::json& v) { return v.is_number_integer() ? v.dump() : format_number(v.get<double>()); };
+    const auto bound = [](const nlohmann::json& v) {
+      return v.is_number_integer() ? v.dump() : format_number(v.get<double>());
+    };
     r << "[" << bound(p["range"][0]) << ", " << bound(p["range"][1]) << "]";
     return r.str() + (p["allow_auto"].get<bool>() ? " or \"auto\"" : "");
   }
@@ -43,8 +48,11 @@ void list_plugins(const PathList& plugin_dirs, bool json, std::ostream& out) {
   const auto registry = make_registry(plugin_dirs);
   nlohmann::json plugins = nlohmann::json::array(), rejected = nlohmann::json::array(), path = nlohmann::json::array();
   for (const auto& p : registry->plugins())
-    plugins.push_back({{"id", p.descriptor->id}, {"kind", kind_name(p.descriptor->kind)}, {"version", p.descriptor->version},
-                       {"summary", p.descriptor->summary}, {"file", p.path}});
+    plugins.push_back({{"id", p.descriptor->id},
+                       {"kind", kind_name(p.descriptor->kind)},
+                       {"version", p.descriptor->version},
+                       {"summary", p.descriptor->summary},
+                       {"file", p.path}});
   for (const auto& r : registry->rejected()) rejected.push_back({{"file", r.path}, {"reason", r.reason}});
   for (const auto& d : plugin_dirs) path.push_back(d.string());
   for (const auto& d : PluginRegistry::default_search_path()) path.push_back(d.string());
@@ -54,10 +62,12 @@ void list_plugins(const PathList& plugin_dirs, bool json, std::ostream& out) {
   }
   if (plugins.empty()) out << "no plugins found\n";
   for (const auto& p : plugins)
-    out << std::left << std::setw(12) << p["id"].get<std::string>() << " " << std::setw(19) << p["kind"].get<std::string>()
-        << " " << std::setw(8) << p["version"].get<std::string>() << " " << p["summary"].get<std::string>() << "\n"
+    out << std::left << std::setw(12) << p["id"].get<std::string>() << " " << std::setw(19)
+        << p["kind"].get<std::string>() << " " << std::setw(8) << p["version"].get<std::string>() << " "
+        << p["summary"].get<std::string>() << "\n"
         << std::string(13, ' ') << p["file"].get<std::string>() << "\n";
-  for (const auto& r : rejected) out << "rejected: " << r["file"].get<std::string>() << ": " << r["reason"].get<std::string>() << "\n";
+  for (const auto& r : rejected)
+    out << "rejected: " << r["file"].get<std::string>() << ": " << r["reason"].get<std::string>() << "\n";
   out << "search path:";
   for (const auto& d : path) out << " " << d.get<std::string>();
   out << "\n";
@@ -70,8 +80,11 @@ void describe_plugin(const std::string& id, const PathList& plugin_dirs, bool js
   nlohmann::json params = nlohmann::json::array();
   for (const auto& s : ParamTable{d.params, d.n_params}) params.push_back(param_json(s));
   if (json) {
-    out << nlohmann::json{{"id", d.id}, {"kind", kind_name(d.kind)}, {"version", d.version}, {"summary", d.summary},
-                          {"file", info.path}, {"build_id", d.build_id}, {"params", params}}.dump(2) << '\n';
+    out << nlohmann::json{{"id", d.id},           {"kind", kind_name(d.kind)}, {"version", d.version},
+                          {"summary", d.summary}, {"file", info.path},         {"build_id", d.build_id},
+                          {"params", params}}
+               .dump(2)
+        << '\n';
     return;
   }
   out << d.id << " " << d.version << " (" << kind_name(d.kind) << ")\n  " << d.summary << "\n  file: " << info.path

@@ -8,9 +8,9 @@
 #include <limits>
 #include <ostream>
 
-#include "io/image.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/pipeline.hpp"
+#include "io/image.hpp"
 
 namespace inklearn::host {
 namespace {
@@ -28,7 +28,9 @@ std::string value_text(double value, bool available) {
 std::vector<std::string> chosen_metrics(const CompareOptions& options, const PluginRegistry& registry) {
   const std::vector<std::string> all = metric_plugin_ids(registry);
   if (options.metrics.empty()) {
-    if (all.empty()) throw ConfigError("compare: no metric plugins found (is the plugin folder on the search path? see `inklearn plugins`)");
+    if (all.empty())
+      throw ConfigError(
+          "compare: no metric plugins found (is the plugin folder on the search path? see `inklearn plugins`)");
     return all;
   }
   for (const auto& id : options.metrics)
@@ -51,9 +53,8 @@ std::vector<std::string> metric_plugin_ids(const PluginRegistry& registry) {
     const auto* end = std::end(kPaperOrder);
     return static_cast<std::size_t>(std::find(std::begin(kPaperOrder), end, id) - std::begin(kPaperOrder));
   };
-  std::sort(ids.begin(), ids.end(), [&](const std::string& a, const std::string& b) {
-    return rank(a) != rank(b) ? rank(a) < rank(b) : a < b;
-  });
+  std::sort(ids.begin(), ids.end(),
+            [&](const std::string& a, const std::string& b) { return rank(a) != rank(b) ? rank(a) < rank(b) : a < b; });
   return ids;
 }
 
@@ -91,22 +92,31 @@ void compare_images(const CompareOptions& options, const std::vector<std::filesy
   for (const auto& id : chosen_metrics(options, *registry)) {
     const auto metric = registry->create_as<Metric>(id, nlohmann::json::object(), "/" + id);
     const MetricValue v = metric->evaluate(reference.image, test.image);
-    rows.push_back({{"id", id}, {"name", metric->name()}, {"version", metric->descriptor()->version},
-                    {"value", metric_value_json(v.value, v.available)}, {"available", v.available},
-                    {"reason", v.reason}, {"better", direction_name(metric->direction())},
+    rows.push_back({{"id", id},
+                    {"name", metric->name()},
+                    {"version", metric->descriptor()->version},
+                    {"value", metric_value_json(v.value, v.available)},
+                    {"available", v.available},
+                    {"reason", v.reason},
+                    {"better", direction_name(metric->direction())},
                     {"ideal", metric_value_json(metric->ideal(), true)}});
     if (!options.json) {
       out << std::left << std::setw(7) << metric->name() << " " << std::setw(14) << value_text(v.value, v.available)
-          << " " << std::setw(15) << (std::string(direction_name(metric->direction())) + " is better")
-          << " ideal " << value_text(metric->ideal(), true);
+          << " " << std::setw(15) << (std::string(direction_name(metric->direction())) + " is better") << " ideal "
+          << value_text(metric->ideal(), true);
       if (!v.available) out << "  unavailable: " << v.reason;
       out << "\n";
     }
   }
   if (options.json)
-    out << nlohmann::json{{"format", "inklearn.compare"}, {"format_version", 1},
-                          {"reference", options.reference.string()}, {"test", options.test.string()},
-                          {"width", test.image.width}, {"height", test.image.height}, {"metrics", rows}}.dump(2)
+    out << nlohmann::json{{"format", "inklearn.compare"},
+                          {"format_version", 1},
+                          {"reference", options.reference.string()},
+                          {"test", options.test.string()},
+                          {"width", test.image.width},
+                          {"height", test.image.height},
+                          {"metrics", rows}}
+               .dump(2)
         << "\n";
 }
 

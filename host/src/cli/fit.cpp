@@ -28,10 +28,11 @@ void write_fit_figures(const FitResult& fit, const MixtureModel& plugin, const E
     run.notes.push_back("components.png left out: the points are " + std::to_string(samples.cols()) +
                         "-D, the components figure needs 2-D points");
   }
-  plot::Figure trace = plot::trace_figure(
-      {plot::fit_trace(fit, samples.rows(), "K = " + k + ", " + std::to_string(fit.log_likelihood_trace.size()) +
-                                                " iterations" + (fit.converged ? ", converged" : ""))},
-      800, 500);
+  plot::Figure trace =
+      plot::trace_figure({plot::fit_trace(fit, samples.rows(),
+                                          "K = " + k + ", " + std::to_string(fit.log_likelihood_trace.size()) +
+                                              " iterations" + (fit.converged ? ", converged" : ""))},
+                         800, 500);
   trace.set_title(who + "log-likelihood per iteration (" + std::to_string(samples.rows()) + " points)");
   trace.save_png(out.file("em_trace.png"));
   run.figures.push_back("em_trace.png");
@@ -67,15 +68,17 @@ FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, Progre
   if (!registry.contains(options.plugin_id)) {
     std::string known;
     for (const auto& p : registry.plugins())
-      if (p.descriptor->kind == PluginKind::kMixtureModel) known += std::string(known.empty() ? " " : ", ") + p.descriptor->id;
-    throw ConfigError("--plugin: unknown plugin '" + options.plugin_id + "'; loaded mixture-model plugins:" +
-                      (known.empty() ? " none (see `inklearn plugins`)" : known));
+      if (p.descriptor->kind == PluginKind::kMixtureModel)
+        known += std::string(known.empty() ? " " : ", ") + p.descriptor->id;
+    throw ConfigError("--plugin: unknown plugin '" + options.plugin_id +
+                      "'; loaded mixture-model plugins:" + (known.empty() ? " none (see `inklearn plugins`)" : known));
   }
   const auto plugin = registry.create_as<MixtureModel>(options.plugin_id, options.params, "--param");
   const ParamTable table{plugin->descriptor()->params, plugin->descriptor()->n_params};
   const nlohmann::json params = Params::resolve(table, options.params, "--param").json();
-  progress.report("fit", 0.0, plugin->label() + " on " + std::to_string(samples.rows()) + " x " +
-                                  std::to_string(samples.cols()) + " points from " + options.data.string());
+  progress.report("fit", 0.0,
+                  plugin->label() + " on " + std::to_string(samples.rows()) + " x " + std::to_string(samples.cols()) +
+                      " points from " + options.data.string());
   const RunContext ctx{options.seed, &progress};
   const FitResult fit = plugin->fit(samples, ctx);
   FitRun run;
@@ -84,8 +87,9 @@ FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, Progre
   out.write_json("mixture.json", run.document);
   if (options.figures) write_fit_figures(fit, *plugin, samples, out, run);
   out.commit();
-  progress.report("fit", 1.0, std::to_string(fit.mixture.size()) + " components, " + std::to_string(fit.iterations) +
-                                  " iterations, logL " + std::to_string(run.document["log_likelihood"].get<double>()));
+  progress.report("fit", 1.0,
+                  std::to_string(fit.mixture.size()) + " components, " + std::to_string(fit.iterations) +
+                      " iterations, logL " + std::to_string(run.document["log_likelihood"].get<double>()));
   return run;
 }
 

@@ -68,8 +68,7 @@ Eigen::MatrixXd read_points_csv(const std::filesystem::path& file) {
         throw DataError(where + "field " + std::to_string(c + 1) + " ('" + fields[c] +
                         "') is not a number (only the first line may be a header)");
       if (!std::isfinite(row[c]))
-        throw DataError(where + "field " + std::to_string(c + 1) + " is " + fields[c] +
-                        "; every value must be finite");
+        throw DataError(where + "field " + std::to_string(c + 1) + " is " + fields[c] + "; every value must be finite");
     }
     if (columns == 0) columns = row.size();
     if (row.size() != columns)
@@ -78,7 +77,8 @@ Eigen::MatrixXd read_points_csv(const std::filesystem::path& file) {
     values.insert(values.end(), row.begin(), row.end());
     ++rows;
   }
-  if (rows == 0) throw DataError(file.string() + ": no data rows (expected comma-separated numbers, one point per line)");
+  if (rows == 0)
+    throw DataError(file.string() + ": no data rows (expected comma-separated numbers, one point per line)");
   Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(columns));
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t c = 0; c < columns; ++c)
@@ -93,8 +93,7 @@ std::string format_number(double value) {
   return std::string(buffer, ptr);
 }
 
-void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header,
-               const Eigen::MatrixXd& rows) {
+void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header, const Eigen::MatrixXd& rows) {
   if (static_cast<Eigen::Index>(header.size()) != rows.cols())
     throw DataError(file.string() + ": CSV header has " + std::to_string(header.size()) + " names for " +
                     std::to_string(rows.cols()) + " columns");

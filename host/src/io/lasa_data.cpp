@@ -41,8 +41,7 @@ const double* double_field(matvar_t* demo, const char* name, std::size_t rows, s
   if (f->class_type != MAT_C_DOUBLE || f->isComplex || f->rank != 2 || f->data == nullptr)
     throw DataError(where + ": field '" + name + "' must be a real double matrix");
   if (f->dims[0] != rows)
-    throw DataError(where + ": field '" + name + "' is " + dims_of(f) + ", expected " + std::to_string(rows) +
-                    " x T");
+    throw DataError(where + ": field '" + name + "' is " + dims_of(f) + ", expected " + std::to_string(rows) + " x T");
   columns = f->dims[1];
   return static_cast<const double*>(f->data);
 }
@@ -92,8 +91,10 @@ LasaShape read_lasa_shape(const fs::path& mat_file) {
   if (!mat) throw DataError(file + ": not a readable MATLAB .mat file");
   std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));
   if (!demos)
-    throw DataError(file + ": no variable 'demos' (a LASA file holds a 1 x n cell 'demos' of structs with pos and t); "
-                    "variables found: " + variable_names(mat.get()));
+    throw DataError(file +
+                    ": no variable 'demos' (a LASA file holds a 1 x n cell 'demos' of structs with pos and t); "
+                    "variables found: " +
+                    variable_names(mat.get()));
   if (demos->class_type != MAT_C_CELL)
     throw DataError(file + ": 'demos' must be a cell array of structs, it is " + dims_of(demos.get()) +
                     " of another class");
@@ -117,7 +118,8 @@ LasaShape read_lasa_shape(const fs::path& mat_file) {
     shape.dt = *static_cast<const double*>(dt->data);
   } else {
     double sum = 0.0;
-    for (const auto& d : shape.demos) sum += (d.time[d.time.size() - 1] - d.time[0]) / static_cast<double>(d.time.size() - 1);
+    for (const auto& d : shape.demos)
+      sum += (d.time[d.time.size() - 1] - d.time[0]) / static_cast<double>(d.time.size() - 1);
     shape.dt = sum / static_cast<double>(shape.demos.size());
   }
   return shape;
@@ -151,8 +153,10 @@ fs::path resolve_lasa_dir(const std::optional<std::string>& configured, const fs
     looked += "\n  " + candidate.string();
     if (p == p.root_path() || p.parent_path() == p) break;
   }
-  throw DataError("cannot find the LASA data: no data.lasa_dir in the config, no $INKLEARN_LASA_DIR, and no "
-                  "shared/data/lasa/mat above the config file; looked at:" + looked);
+  throw DataError(
+      "cannot find the LASA data: no data.lasa_dir in the config, no $INKLEARN_LASA_DIR, and no "
+      "shared/data/lasa/mat above the config file; looked at:" +
+      looked);
 }
 
 }  // namespace inklearn::host

@@ -31,7 +31,8 @@ ResultsDir::ResultsDir(fs::path final_dir, bool force) : force_(force) {
   if (!final_.has_filename()) final_ = final_.parent_path();  // "out/" -> "out"
   std::error_code ec;
   if (fs::exists(final_, ec) && !force_)
-    throw ConfigError(final_.string() + ": the results folder already exists; choose another --out or pass --force to replace it");
+    throw ConfigError(final_.string() +
+                      ": the results folder already exists; choose another --out or pass --force to replace it");
   fs::create_directories(final_.parent_path(), ec);
   if (ec) throw DataError(final_.parent_path().string() + ": cannot create the folder (" + ec.message() + ")");
   staging_ = make_unique_dir(final_, "tmp");
@@ -62,7 +63,9 @@ void ResultsDir::commit() {
   std::error_code ec;
   fs::path old;
   if (fs::exists(final_, ec)) {
-    if (!force_) throw ConfigError(final_.string() + ": the results folder appeared while running; not replacing it without --force");
+    if (!force_)
+      throw ConfigError(final_.string() +
+                        ": the results folder appeared while running; not replacing it without --force");
     // Move the old results aside first so the final name is never half-replaced.
     old = make_unique_dir(final_, "old");
     fs::remove(old, ec);

@@ -39,9 +39,11 @@ std::vector<ResolvedSlot> resolve_slots(const Pipeline& pipeline, LoadedConfig& 
     if (!registry.contains(id)) {
       std::string known;
       for (const auto& p : registry.plugins())
-        known += std::string(known.empty() ? " " : ", ") + p.descriptor->id + " (" + kind_name(p.descriptor->kind) + ")";
-      throw ConfigError(where + "/plugin: unknown plugin '" + id + "'; loaded plugins:" +
-                        (known.empty() ? " none (is the plugin folder on the search path? see `inklearn plugins`)" : known));
+        known +=
+            std::string(known.empty() ? " " : ", ") + p.descriptor->id + " (" + kind_name(p.descriptor->kind) + ")";
+      throw ConfigError(
+          where + "/plugin: unknown plugin '" + id + "'; loaded plugins:" +
+          (known.empty() ? " none (is the plugin folder on the search path? see `inklearn plugins`)" : known));
     }
     const PluginInfo& info = registry.get(id);
     if (info.descriptor->kind != spec.kind)
@@ -58,8 +60,11 @@ std::vector<ResolvedSlot> resolve_slots(const Pipeline& pipeline, LoadedConfig& 
 nlohmann::json resolved_config_document(const LoadedConfig& config, const std::vector<ResolvedSlot>& slots) {
   nlohmann::json plugins = nlohmann::json::object();
   for (const auto& s : slots)
-    plugins[s.key] = {{"id", s.plugin_id}, {"kind", kind_name(s.kind)}, {"version", s.info->descriptor->version},
-                      {"file", s.info->path}, {"build_id", s.info->descriptor->build_id}};
+    plugins[s.key] = {{"id", s.plugin_id},
+                      {"kind", kind_name(s.kind)},
+                      {"version", s.info->descriptor->version},
+                      {"file", s.info->path},
+                      {"build_id", s.info->descriptor->build_id}};
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

@@ -44,7 +44,10 @@ struct Bounds {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   void add(double x, double y) {
     if (!std::isfinite(x) || !std::isfinite(y)) return;
-    x0 = std::min(x0, x); x1 = std::max(x1, x); y0 = std::min(y0, y); y1 = std::max(y1, y);
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
   }
   void add_rows(const Eigen::MatrixXd& xy) {
     for (Eigen::Index i = 0; i < xy.rows(); ++i) add(xy(i, 0), xy(i, 1));
@@ -59,7 +62,8 @@ Bounds data_bounds(const std::vector<Figure::Element>& elements) {
     for (std::size_t i = 0; i < e.covariances.size(); ++i) {
       const auto& c = e.covariances[i];
       const Eigen::Index r = static_cast<Eigen::Index>(i);
-      const double dx = e.n_sigma * std::sqrt(std::max(c(0, 0), 0.0)), dy = e.n_sigma * std::sqrt(std::max(c(1, 1), 0.0));
+      const double dx = e.n_sigma * std::sqrt(std::max(c(0, 0), 0.0)),
+                   dy = e.n_sigma * std::sqrt(std::max(c(1, 1), 0.0));
       b.add(e.xy(r, 0) - dx, e.xy(r, 1) - dy);
       b.add(e.xy(r, 0) + dx, e.xy(r, 1) + dy);
     }
@@ -70,7 +74,8 @@ Bounds data_bounds(const std::vector<Figure::Element>& elements) {
 
 // `min_y_span`: the y range is widened about its centre to at least this; `integer_x`: x ticks at
 // whole numbers only.
-Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_down, double min_y_span, bool integer_x) {
+Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_down, double min_y_span,
+                     bool integer_x) {
   Mapping m;
   m.area = area;
   m.y_down = y_down;
@@ -81,8 +86,10 @@ Mapping make_mapping(const Bounds& b, cv::Rect area, bool equal_aspect, bool y_d
     h = scale * area.height;
   }
   const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
-  m.x0 = cx - 0.53 * w; m.x1 = cx + 0.53 * w;  // 3% padding on each side
-  m.y0 = cy - 0.53 * h; m.y1 = cy + 0.53 * h;
+  m.x0 = cx - 0.53 * w;
+  m.x1 = cx + 0.53 * w;  // 3% padding on each side
+  m.y0 = cy - 0.53 * h;
+  m.y1 = cy + 0.53 * h;
   m.x_ticks = nice_ticks(m.x0, m.x1, 6, integer_x ? 1.0 : 0.0);
   m.y_ticks = nice_ticks(m.y0, m.y1);
   return m;
@@ -133,7 +140,9 @@ void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
   for (Eigen::Index i = 0; i < e.xy.rows(); ++i) pts.push_back(m.fixed(e.xy(i, 0), e.xy(i, 1)));
   const int thickness = std::max(1, static_cast<int>(std::lround(e.size)));
   switch (e.kind) {
-    case Figure::Kind::kLine: draw_polyline(img, pts, bgr(e.color), thickness, e.style); break;
+    case Figure::Kind::kLine:
+      draw_polyline(img, pts, bgr(e.color), thickness, e.style);
+      break;
     case Figure::Kind::kPoint:
       for (std::size_t i = 0; i < pts.size(); ++i)
         cv::circle(img, pts[i], static_cast<int>(std::lround(e.size * kSub)),
@@ -150,7 +159,10 @@ void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
       const double sx = m.area.width / (m.x1 - m.x0), sy = m.area.height / (m.y1 - m.y0);
       for (std::size_t i = 0; i < e.covariances.size(); ++i) {
         Eigen::Matrix2d c = e.covariances[i].topLeftCorner<2, 2>();
-        c(0, 0) *= sx * sx; c(1, 1) *= sy * sy; c(0, 1) *= (m.y_down ? sx : -sx) * sy; c(1, 0) = c(0, 1);  // pixel frame
+        c(0, 0) *= sx * sx;
+        c(1, 1) *= sy * sy;
+        c(0, 1) *= (m.y_down ? sx : -sx) * sy;
+        c(1, 0) = c(0, 1);  // pixel frame
         const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c);
         const Eigen::Vector2d major = es.eigenvectors().col(1);
         const double a = e.n_sigma * std::sqrt(std::max(es.eigenvalues()[1], 0.0));
@@ -209,7 +221,8 @@ void draw_axes(cv::Mat& img, const Mapping& m, const std::string& x_label, const
     cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
     const int x = std::max(0, std::min(a.x - 70, a.x - 13 - widest - rotated.cols));  // left of the tick labels
     const int y = std::max(0, a.y + a.height / 2 - rotated.rows / 2);
-    if (x + rotated.cols <= img.cols && y + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(x, y, rotated.cols, rotated.rows)));
+    if (x + rotated.cols <= img.cols && y + rotated.rows <= img.rows)
+      rotated.copyTo(img(cv::Rect(x, y, rotated.cols, rotated.rows)));
   }
 }
 
@@ -244,17 +257,20 @@ Legend legend_layout(const std::vector<Figure::Element>& elements) {
 }
 
 // A plot corner where the legend covers no drawn point, if there is one.
-std::optional<cv::Rect> free_corner(const Legend& legend, const std::vector<Figure::Element>& elements, const Mapping& m) {
+std::optional<cv::Rect> free_corner(const Legend& legend, const std::vector<Figure::Element>& elements,
+                                    const Mapping& m) {
   const cv::Rect& a = m.area;
   const cv::Size& b = legend.box;
-  const cv::Point corners[] = {{a.x + a.width - b.width - 8, a.y + 8}, {a.x + 8, a.y + 8},
+  const cv::Point corners[] = {{a.x + a.width - b.width - 8, a.y + 8},
+                               {a.x + 8, a.y + 8},
                                {a.x + a.width - b.width - 8, a.y + a.height - b.height - 8},
                                {a.x + 8, a.y + a.height - b.height - 8}};
   for (const auto& c : corners) {
     const cv::Rect r(c, b);
     bool covers = false;
     for (const auto& e : elements)
-      for (Eigen::Index i = 0; i < e.xy.rows() && !covers; ++i) covers = r.contains(cv::Point(m.px(e.xy(i, 0), e.xy(i, 1))));
+      for (Eigen::Index i = 0; i < e.xy.rows() && !covers; ++i)
+        covers = r.contains(cv::Point(m.px(e.xy(i, 0), e.xy(i, 1))));
     if (!covers) return r;
   }
   return std::nullopt;
@@ -300,8 +316,9 @@ struct FigureRenderer {
 };
 
 Figure::Figure(int width, int height) : width_(width), height_(height) {
-  if (width < 200 || height < 150) throw DataError("figure: size " + std::to_string(width) + " x " +
-                                                   std::to_string(height) + " is too small (minimum 200 x 150)");
+  if (width < 200 || height < 150)
+    throw DataError("figure: size " + std::to_string(width) + " x " + std::to_string(height) +
+                    " is too small (minimum 200 x 150)");
 }
 
 void Figure::set_labels(std::string x_label, std::string y_label) {
@@ -314,7 +331,8 @@ void Figure::add_line(const Eigen::MatrixXd& xy, Color color, double thickness, 
 }
 
 void Figure::add_point(const Eigen::Vector2d& xy, Color color, double radius, std::string label) {
-  elements_.push_back({Kind::kPoint, color, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.transpose(), {}, {}, {}});
+  elements_.push_back(
+      {Kind::kPoint, color, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.transpose(), {}, {}, {}});
 }
 
 void Figure::add_points(const Eigen::MatrixXd& xy, std::vector<Color> colors, double radius, std::string label) {
@@ -323,7 +341,16 @@ void Figure::add_points(const Eigen::MatrixXd& xy, std::vector<Color> colors, do
                     " points (give 1 or one per point)");
   const Color first = colors.front();
   if (colors.size() == 1) colors.clear();
-  elements_.push_back({Kind::kPoint, first, radius, 1.0, 1.0, LineStyle::kSolid, std::move(label), xy.leftCols(2), {}, {},
+  elements_.push_back({Kind::kPoint,
+                       first,
+                       radius,
+                       1.0,
+                       1.0,
+                       LineStyle::kSolid,
+                       std::move(label),
+                       xy.leftCols(2),
+                       {},
+                       {},
                        std::move(colors)});
 }
 
@@ -339,14 +366,32 @@ void Figure::add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<
   if (static_cast<Eigen::Index>(covariances.size()) != centres.rows())
     throw DataError("figure: " + std::to_string(covariances.size()) + " covariances for " +
                     std::to_string(centres.rows()) + " band centres");
-  elements_.push_back({Kind::kEllipses, color, 1.0, alpha, n_sigma, LineStyle::kSolid, std::move(label),
-                       centres.leftCols(2), {}, covariances, {}});
+  elements_.push_back({Kind::kEllipses,
+                       color,
+                       1.0,
+                       alpha,
+                       n_sigma,
+                       LineStyle::kSolid,
+                       std::move(label),
+                       centres.leftCols(2),
+                       {},
+                       covariances,
+                       {}});
 }
 
 void Figure::add_band(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& upper, Color color, double alpha,
                       std::string label) {
-  elements_.push_back({Kind::kBand, color, 1.0, alpha, 1.0, LineStyle::kSolid, std::move(label), lower.leftCols(2),
-                       upper.leftCols(2), {}, {}});
+  elements_.push_back({Kind::kBand,
+                       color,
+                       1.0,
+                       alpha,
+                       1.0,
+                       LineStyle::kSolid,
+                       std::move(label),
+                       lower.leftCols(2),
+                       upper.leftCols(2),
+                       {},
+                       {}});
 }
 
 cv::Mat FigureRenderer::render(const Figure& f) {
@@ -400,9 +445,9 @@ void save_png_grid(const std::vector<Figure>& panels, int columns, const std::fi
   const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
   cv::Mat grid(rows * cell_h, cols * cell_w, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int i = 0; i < n; ++i)
-    images[static_cast<std::size_t>(i)].copyTo(grid(cv::Rect((i % cols) * cell_w, (i / cols) * cell_h,
-                                                              images[static_cast<std::size_t>(i)].cols,
-                                                              images[static_cast<std::size_t>(i)].rows)));
+    images[static_cast<std::size_t>(i)].copyTo(
+        grid(cv::Rect((i % cols) * cell_w, (i / cols) * cell_h, images[static_cast<std::size_t>(i)].cols,
+                      images[static_cast<std::size_t>(i)].rows)));
   write_png(grid, file);
 }
 

@@ -46,7 +46,8 @@ AxisBand component_axis(const Component& c, double l1_lo, double l1_hi, int poin
   for (int i = 0; i < n; ++i) {
     const double l = l1_lo + (l1_hi - l1_lo) * i / (n - 1);
     const double z = curved ? curve::abscissa_at_arc_length(curvature, l) : l;
-    band.axis.row(i) = (c.translation + c.rotation.transpose() * Eigen::Vector2d(z, curvature * z * z + offset)).transpose();
+    band.axis.row(i) =
+        (c.translation + c.rotation.transpose() * Eigen::Vector2d(z, curvature * z * z + offset)).transpose();
     band.normal.row(i) = (c.rotation.transpose() * Eigen::Vector2d(-2.0 * curvature * z, 1.0).normalized()).transpose();
   }
   return band;
@@ -77,7 +78,8 @@ void add_mixture(Figure& fig, const Mixture& m, const Eigen::MatrixXd& samples, 
   for (int k = 0; k < m.size(); ++k) {  // 3 sigma: a halo under the samples
     const AxisBand& b = bands[static_cast<std::size_t>(k)];
     if (b.axis.rows() > 0)
-      fig.add_band(b.axis - 3.0 * sigma(k) * b.normal, b.axis + 3.0 * sigma(k) * b.normal, palette(first_colour + k), 0.2, "");
+      fig.add_band(b.axis - 3.0 * sigma(k) * b.normal, b.axis + 3.0 * sigma(k) * b.normal, palette(first_colour + k),
+                   0.2, "");
   }
   std::vector<Color> colours;
   colours.reserve(static_cast<std::size_t>(n));

@@ -8,7 +8,7 @@ namespace inklearn::host::plot {
 
 Color palette(int index) {
   // Okabe & Ito (2008), without black: distinguishable with the common colour-vision deficiencies.
-  static const Color kColors[] = {{0, 114, 178}, {230, 159, 0}, {0, 158, 115}, {213, 94, 0},
+  static const Color kColors[] = {{0, 114, 178},   {230, 159, 0},  {0, 158, 115}, {213, 94, 0},
                                   {204, 121, 167}, {86, 180, 233}, {240, 228, 66}};
   constexpr int n = static_cast<int>(sizeof(kColors) / sizeof(kColors[0]));
   return kColors[((index % n) + n) % n];
@@ -16,8 +16,8 @@ Color palette(int index) {
 
 Color sequential(double f) {
   // viridis (matplotlib) at 9 evenly spaced stops, interpolated linearly.
-  static const Color kStops[] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
-                                 {39, 173, 129}, {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+  static const Color kStops[] = {{68, 1, 84},    {71, 44, 122}, {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
+                                 {39, 173, 129}, {92, 200, 99}, {170, 220, 50}, {253, 231, 37}};
   constexpr int n = static_cast<int>(sizeof(kStops) / sizeof(kStops[0]));
   const double x = (std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : 0.0) * (n - 1);
   const int i = std::min(static_cast<int>(x), n - 2);

@@ -17,8 +17,8 @@ namespace inklearn::host::study {
 
 /// One thing a variant runs on.
 struct Item {
-  std::string key;    ///< file-safe and unique ("6c34", "CShape"): run folders, runs.jsonl
-  std::string label;  ///< as a person names it ("水", "CShape")
+  std::string key;             ///< file-safe and unique ("6c34", "CShape"): run folders, runs.jsonl
+  std::string label;           ///< as a person names it ("水", "CShape")
   std::filesystem::path file;  ///< the item's main input file (an image, a .mat file)
 };
 
@@ -31,12 +31,12 @@ struct ReportedMetric {
 
 /// What one finished run produced, read back from its results folder.
 struct RunReport {
-  std::map<std::string, double> metrics;    ///< reported metric id -> value (NaN: not computed)
+  std::map<std::string, double> metrics;           ///< reported metric id -> value (NaN: not computed)
   std::map<std::string, std::string> unavailable;  ///< metric id -> reason, for metrics the run could not compute
-  std::map<std::string, double> stages;     ///< stage -> seconds
-  std::filesystem::path demonstration;      ///< the image the result is compared with ("" = none)
-  std::filesystem::path result;             ///< the run's rendering, or its figure ("" = none)
-  bool images_comparable = false;           ///< demonstration and result are the pair the metric plugins compare
+  std::map<std::string, double> stages;            ///< stage -> seconds
+  std::filesystem::path demonstration;             ///< the image the result is compared with ("" = none)
+  std::filesystem::path result;                    ///< the run's rendering, or its figure ("" = none)
+  bool images_comparable = false;                  ///< demonstration and result are the pair the metric plugins compare
 };
 
 class PipelineAdapter {

@@ -27,7 +27,8 @@ const std::vector<ReportedMetric>& character_metrics() {
 }
 
 bool is_hex(const std::string& s) {
-  return s.size() >= 4 && s.size() <= 6 && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
+  return s.size() >= 4 && s.size() <= 6 &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
 }
 
 std::string lower(std::string s) {
@@ -40,7 +41,8 @@ std::string utf8(long cp) {
   if (cp < 0x80) return std::string(1, static_cast<char>(cp));
   if (cp < 0x800) return {static_cast<char>(0xC0 | (cp >> 6)), static_cast<char>(0x80 | (cp & 0x3F))};
   if (cp < 0x10000)
-    return {static_cast<char>(0xE0 | (cp >> 12)), static_cast<char>(0x80 | ((cp >> 6) & 0x3F)), static_cast<char>(0x80 | (cp & 0x3F))};
+    return {static_cast<char>(0xE0 | (cp >> 12)), static_cast<char>(0x80 | ((cp >> 6) & 0x3F)),
+            static_cast<char>(0x80 | (cp & 0x3F))};
   return {static_cast<char>(0xF0 | (cp >> 18)), static_cast<char>(0x80 | ((cp >> 12) & 0x3F)),
           static_cast<char>(0x80 | ((cp >> 6) & 0x3F)), static_cast<char>(0x80 | (cp & 0x3F))};
 }
@@ -49,7 +51,11 @@ std::string utf8(long cp) {
 long single_code_point(const std::string& s) {
   const auto* b = reinterpret_cast<const unsigned char*>(s.data());
   if (s.empty()) return -1;
-  std::size_t len = b[0] < 0x80 ? 1 : (b[0] & 0xE0) == 0xC0 ? 2 : (b[0] & 0xF0) == 0xE0 ? 3 : (b[0] & 0xF8) == 0xF0 ? 4 : 0;
+  std::size_t len = b[0] < 0x80             ? 1
+                    : (b[0] & 0xE0) == 0xC0 ? 2
+                    : (b[0] & 0xF0) == 0xE0 ? 3
+                    : (b[0] & 0xF8) == 0xF0 ? 4
+                                            : 0;
   if (len == 0 || len != s.size()) return -1;
   long cp = len == 1 ? b[0] : b[0] & (0x7F >> len);
   for (std::size_t i = 1; i < len; ++i) {
@@ -101,10 +107,13 @@ class CharacterAdapter final : public PipelineAdapter {
     std::vector<Item> items;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       const std::string stem = e.path().stem().string();
-      if (e.path().extension() == ".json" && is_hex(stem) && stem == lower(stem)) items.push_back(character_item(dir, stem));
+      if (e.path().extension() == ".json" && is_hex(stem) && stem == lower(stem))
+        items.push_back(character_item(dir, stem));
     }
     if (items.empty())
-      throw DataError(dir.string() + ": the data folder holds no characters (hanzi-writer-data <hex>.json files named by code point, e.g. 6c34.json)");
+      throw DataError(dir.string() +
+                      ": the data folder holds no characters (hanzi-writer-data <hex>.json files named by code point, "
+                      "e.g. 6c34.json)");
     std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
     return items;
   }
@@ -112,7 +121,8 @@ class CharacterAdapter final : public PipelineAdapter {
   Item find_item(const std::string& spec, const fs::path& dir, const fs::path& study_dir) const override {
     if (is_image_name(spec)) {
       const fs::path file = (fs::path(spec).is_absolute() ? fs::path(spec) : study_dir / spec).lexically_normal();
-      if (!fs::is_regular_file(file)) throw DataError("unknown item '" + spec + "': " + file.string() + " is not a file");
+      if (!fs::is_regular_file(file))
+        throw DataError("unknown item '" + spec + "': " + file.string() + " is not a file");
       std::string key = "image-" + file.stem().string();
       for (char& c : key)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
@@ -120,7 +130,8 @@ class CharacterAdapter final : public PipelineAdapter {
     }
     const std::string hex = hex_of(spec);
     if (hex.empty())
-      throw DataError("unknown item '" + spec + "': name a character (\"水\"), its code point (\"6c34\", \"U+6C34\") or an image file");
+      throw DataError("unknown item '" + spec +
+                      "': name a character (\"水\"), its code point (\"6c34\", \"U+6C34\") or an image file");
     if (!fs::is_regular_file(dir / (hex + ".json"))) {
       std::string known;
       for (const auto& item : list_items(dir)) known += " " + item.label;
@@ -131,7 +142,8 @@ class CharacterAdapter final : public PipelineAdapter {
 
   nlohmann::json apply_item(nlohmann::json config, const Item& item, const fs::path& dir) const override {
     nlohmann::json data = nlohmann::json::object();
-    if (config.contains("data") && config["data"].contains("render_size")) data["render_size"] = config["data"]["render_size"];
+    if (config.contains("data") && config["data"].contains("render_size"))
+      data["render_size"] = config["data"]["render_size"];
     if (item.key.rfind("image-", 0) == 0) {
       data["image"] = item.file.string();
     } else {

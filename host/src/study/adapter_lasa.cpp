@@ -33,9 +33,9 @@ class LasaAdapter final : public PipelineAdapter {
 
   fs::path default_data_dir(const nlohmann::json& config, const fs::path& config_dir) const override {
     const nlohmann::json data = config.value("data", nlohmann::json::object());
-    return resolve_lasa_dir(data.contains("lasa_dir") ? std::optional<std::string>(data["lasa_dir"].get<std::string>())
-                                                      : std::nullopt,
-                            config_dir);
+    return resolve_lasa_dir(
+        data.contains("lasa_dir") ? std::optional<std::string>(data["lasa_dir"].get<std::string>()) : std::nullopt,
+        config_dir);
   }
 
   bool gives_images() const override { return false; }
@@ -53,7 +53,8 @@ class LasaAdapter final : public PipelineAdapter {
       if (item.key == spec) return item;
     std::string known;
     for (const auto& item : all) known += " " + item.key;
-    throw DataError("unknown item '" + spec + "' (no " + spec + ".mat in " + data_dir.string() + "); available:" + known);
+    throw DataError("unknown item '" + spec + "' (no " + spec + ".mat in " + data_dir.string() +
+                    "); available:" + known);
   }
 
   nlohmann::json apply_item(nlohmann::json config, const Item& item, const fs::path& data_dir) const override {

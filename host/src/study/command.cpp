@@ -34,16 +34,30 @@ nlohmann::json resolved_study(const Plan& plan) {
   for (std::size_t v = 0; v < plan.variants.size(); ++v) {
     const PreparedRun& run = plan.runs.front()[v];
     nlohmann::json doc = resolved_config_document(run.config, run.slots);
-    variants.push_back({{"name", plan.variants[v].name}, {"description", plan.variants[v].description},
-                        {"config", doc["config"]}, {"plugins", doc["plugins"]}});
+    variants.push_back({{"name", plan.variants[v].name},
+                        {"description", plan.variants[v].description},
+                        {"config", doc["config"]},
+                        {"plugins", doc["plugins"]}});
   }
   for (const auto& m : plan.metrics)
-    metrics.push_back({{"id", m.id}, {"name", m.name}, {"better", m.direction == MetricDirection::kHigherIsBetter ? "higher" : "lower"},
-                       {"source", m.plugin ? "plugin" : "pipeline"}, {"version", m.version}, {"params", m.params}});
-  return {{"format", "inklearn.study-resolved"}, {"format_version", 1}, {"study_file", plan.study_file.string()},
-          {"name", plan.name}, {"study", plan.study}, {"pipeline", plan.pipeline->name()},
-          {"data_dir", plan.data_dir.string()}, {"items", items}, {"variants", variants}, {"metrics", metrics},
-          {"seeds", plan.seeds}, {"identity", plan.identity()},
+    metrics.push_back({{"id", m.id},
+                       {"name", m.name},
+                       {"better", m.direction == MetricDirection::kHigherIsBetter ? "higher" : "lower"},
+                       {"source", m.plugin ? "plugin" : "pipeline"},
+                       {"version", m.version},
+                       {"params", m.params}});
+  return {{"format", "inklearn.study-resolved"},
+          {"format_version", 1},
+          {"study_file", plan.study_file.string()},
+          {"name", plan.name},
+          {"study", plan.study},
+          {"pipeline", plan.pipeline->name()},
+          {"data_dir", plan.data_dir.string()},
+          {"items", items},
+          {"variants", variants},
+          {"metrics", metrics},
+          {"seeds", plan.seeds},
+          {"identity", plan.identity()},
           {"host", {{"program", "inklearn"}, {"version", version()}, {"git_revision", git_revision()}}},
           {"created_utc", utc_now()}};
 }
@@ -60,11 +74,13 @@ void prepare_out_dir(const Plan& plan, const fs::path& dir, bool resume) {
   const fs::path resolved = dir / "study.resolved.json";
   if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
     if (!resume)
-      throw ConfigError(dir.string() + ": the study folder already exists; pass --resume to continue it, or choose another --out");
+      throw ConfigError(dir.string() +
+                        ": the study folder already exists; pass --resume to continue it, or choose another --out");
     if (fs::exists(resolved, ec)) {
       const nlohmann::json before = read_json_file(resolved.string());
       if (before.value("identity", nlohmann::json()) != plan.identity())
-        throw ConfigError(dir.string() + ": the study changed since this folder was started (items, variants, metrics, "
+        throw ConfigError(dir.string() +
+                          ": the study changed since this folder was started (items, variants, metrics, "
                           "seeds or data differ from study.resolved.json); choose another --out to run the new study");
       return;
     }
@@ -85,8 +101,8 @@ bool is_study_file(const fs::path& file) {
 void validate_study(const fs::path& file, const std::vector<fs::path>& plugin_dirs, std::ostream& out) {
   const Plan plan = make_plan(file, std::nullopt, plugin_dirs);
   out << file.string() << ": valid study of the " << plan.pipeline->name() << " pipeline; " << plan.items.size()
-      << " items x " << plan.variants.size() << " variants x " << plan.seeds.size() << " seeds = "
-      << plan.items.size() * plan.variants.size() * plan.seeds.size() << " runs; metrics";
+      << " items x " << plan.variants.size() << " variants x " << plan.seeds.size()
+      << " seeds = " << plan.items.size() * plan.variants.size() * plan.seeds.size() << " runs; metrics";
   for (const auto& m : plan.metrics) out << " " << m.id;
   out << "\n";
 }
@@ -103,8 +119,9 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
   if (before.partial_tail && !options.quiet)
     err << "inklearn: note: " << log_file.string() << ": dropped a partly written last line (the study was killed)\n";
   RunLog log(log_file, before.valid_bytes);
-  const RunnerResult r = execute_runs(plan, dir, completed_runs(before), log,
-                                      RunnerOptions{options.jobs, options.stop_after, options.quiet, options.terminal}, err);
+  const RunnerResult r =
+      execute_runs(plan, dir, completed_runs(before), log,
+                   RunnerOptions{options.jobs, options.stop_after, options.quiet, options.terminal}, err);
   out << "runs: " << r.ran << " run now (" << r.failed << " failed), " << r.skipped << " already done, of " << r.total
       << " (" << std::fixed << std::setprecision(2) << r.seconds << " s)\n";
   if (!r.complete) {

@@ -30,7 +30,8 @@ Eigen::MatrixXd segment(double x0, double y0, double x1, double y1) {
 void box_plot(const Plan& plan, const Results& r, std::size_t m, const fs::path& file) {
   const MetricSpec& spec = plan.metrics[m];
   plot::Figure fig(std::max(640, 200 + 140 * static_cast<int>(plan.variants.size())), 520);
-  fig.set_title(spec.name + " (" + direction_name(spec.direction) + " is better), " + std::to_string(r.units) + " units");
+  fig.set_title(spec.name + " (" + direction_name(spec.direction) + " is better), " + std::to_string(r.units) +
+                " units");
   fig.set_labels("variant (1 = " + plan.variants.front().name + ", see legend)", spec.name);
   bool any = false;
   for (std::size_t v = 0; v < plan.variants.size(); ++v) {
@@ -67,14 +68,17 @@ void put_cell(cv::Mat& canvas, int row, int col, const fs::path& image, const st
   cv::rectangle(canvas, cell, cv::Scalar(200, 200, 200), 1);
   cv::Mat im = image.empty() ? cv::Mat() : cv::imread(image.string(), cv::IMREAD_COLOR);
   if (im.empty()) {
-    cv::putText(canvas, note, {cell.x + 10, cell.y + kCell / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 160), 1, cv::LINE_AA);
+    cv::putText(canvas, note, {cell.x + 10, cell.y + kCell / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 160),
+                1, cv::LINE_AA);
     return;
   }
   const double scale = std::min((kCell - 8.0) / im.cols, (kCell - 8.0) / im.rows);
   cv::Mat small;
-  cv::resize(im, small, cv::Size(std::max(1, static_cast<int>(im.cols * scale)), std::max(1, static_cast<int>(im.rows * scale))),
+  cv::resize(im, small,
+             cv::Size(std::max(1, static_cast<int>(im.cols * scale)), std::max(1, static_cast<int>(im.rows * scale))),
              0, 0, cv::INTER_AREA);
-  small.copyTo(canvas(cv::Rect(cell.x + (kCell - small.cols) / 2, cell.y + (kCell - small.rows) / 2, small.cols, small.rows)));
+  small.copyTo(
+      canvas(cv::Rect(cell.x + (kCell - small.cols) / 2, cell.y + (kCell - small.rows) / 2, small.cols, small.rows)));
 }
 
 void label(cv::Mat& canvas, const std::string& text, cv::Point at) {
@@ -91,7 +95,8 @@ void grid(const Plan& plan, const Results& r, const fs::path& out_dir, const fs:
                  cv::Scalar(255, 255, 255));
   if (demo_column) label(canvas, "demonstration", {kSide + 8, kHead - 9});
   for (std::size_t v = 0; v < plan.variants.size(); ++v)
-    label(canvas, plan.variants[v].name, {kSide + (static_cast<int>(v) + (demo_column ? 1 : 0)) * kCell + 8, kHead - 9});
+    label(canvas, plan.variants[v].name,
+          {kSide + (static_cast<int>(v) + (demo_column ? 1 : 0)) * kCell + 8, kHead - 9});
   for (std::size_t g = 0; g < plan.grid_items.size(); ++g) {
     const std::size_t item = plan.grid_items[g];
     const std::size_t unit = item * plan.seeds.size();
@@ -104,7 +109,8 @@ void grid(const Plan& plan, const Results& r, const fs::path& out_dir, const fs:
         put_cell(canvas, row, col, {}, run == nullptr ? "not run" : "failed");
         continue;
       }
-      const RunReport report = plan.adapter->read_report(out_dir / (*run)["run_dir"].get<std::string>(), plan.items[item]);
+      const RunReport report =
+          plan.adapter->read_report(out_dir / (*run)["run_dir"].get<std::string>(), plan.items[item]);
       if (demo_column && v == 0) put_cell(canvas, row, 0, report.demonstration, "no image");
       put_cell(canvas, row, col, report.result, "no image");
     }
@@ -127,7 +133,8 @@ fs::path draw_strokes(const fs::path& run_dir, const fs::path& demonstration, co
     const plot::Color c = plot::palette(k - 1);
     for (Eigen::Index i = 0; i < uv.rows(); ++i) {
       const int col = static_cast<int>(std::lround(uv(i, 0))), row = static_cast<int>(std::lround(uv(i, 1)));
-      if (col >= 0 && row >= 0 && col < canvas.cols && row < canvas.rows) canvas.at<cv::Vec3b>(row, col) = cv::Vec3b(c.b, c.g, c.r);
+      if (col >= 0 && row >= 0 && col < canvas.cols && row < canvas.rows)
+        canvas.at<cv::Vec3b>(row, col) = cv::Vec3b(c.b, c.g, c.r);
     }
   }
   if (!cv::imwrite(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
@@ -157,9 +164,11 @@ void panel(const Plan& plan, const Results& r, const fs::path& out_dir, const fs
     const RunReport report = plan.adapter->read_report(dir, plan.items[item]);
     if (cells.empty()) {
       cells.push_back({"demonstration", report.demonstration, "no image"});
-      cells.push_back({"strokes", draw_strokes(dir, report.demonstration, out_dir / "figures" / "panel_strokes.png"), "no strokes"});
+      cells.push_back({"strokes", draw_strokes(dir, report.demonstration, out_dir / "figures" / "panel_strokes.png"),
+                       "no strokes"});
     }
-    const std::string mixture = plan.runs[item][v].config.resolved.value("mixture", nlohmann::json::object()).value("plugin", "");
+    const std::string mixture =
+        plan.runs[item][v].config.resolved.value("mixture", nlohmann::json::object()).value("plugin", "");
     if (std::find(mixtures.begin(), mixtures.end(), mixture) == mixtures.end()) {
       mixtures.push_back(mixture);
       cells.push_back({mixture + " components", dir / "figures" / "components.png", "no figure"});
@@ -184,7 +193,8 @@ void write_figures(const Plan& plan, const Results& results, const fs::path& out
   fs::create_directories(dir, ec);
   if (ec) throw DataError(dir.string() + ": cannot create the folder (" + ec.message() + ")");
   if (plan.study.at("figures").at("box_plots").get<bool>())
-    for (std::size_t m = 0; m < plan.metrics.size(); ++m) box_plot(plan, results, m, dir / ("box_" + plan.metrics[m].id + ".png"));
+    for (std::size_t m = 0; m < plan.metrics.size(); ++m)
+      box_plot(plan, results, m, dir / ("box_" + plan.metrics[m].id + ".png"));
   grid(plan, results, out_dir, dir / "grid.png");
   panel(plan, results, out_dir, dir / "panel.png");
 }

@@ -85,8 +85,9 @@ std::vector<Variant> make_variants(const nlohmann::json& study, const Base& base
   for (std::size_t i = 0; i < vs.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (vs[i]["name"] == vs[j]["name"])
-        check.fail("/variants/" + std::to_string(i) + "/name",
-                   "duplicate variant name '" + vs[i]["name"].get<std::string>() + "' (also /variants/" + std::to_string(j) + ")");
+        check.fail("/variants/" + std::to_string(i) + "/name", "duplicate variant name '" +
+                                                                   vs[i]["name"].get<std::string>() +
+                                                                   "' (also /variants/" + std::to_string(j) + ")");
   std::vector<int> state(vs.size(), 0);
   std::vector<nlohmann::json> done(vs.size());
   std::vector<Variant> out;
@@ -120,7 +121,8 @@ std::vector<Item> make_items(const nlohmann::json& items, const PipelineAdapter&
       check.fail(where, e.what());
     }
     for (std::size_t j = 0; j + 1 < out.size(); ++j)
-      if (out[j].key == out.back().key) check.fail(where, "the same item as /items/" + std::to_string(j) + " (" + out[j].key + ")");
+      if (out[j].key == out.back().key)
+        check.fail(where, "the same item as /items/" + std::to_string(j) + " (" + out[j].key + ")");
   }
   return out;
 }
@@ -206,7 +208,8 @@ void choose_figure_items(Plan& plan, const fs::path& study_dir, bool data_overri
     for (std::size_t i = 0; i < std::min<std::size_t>(4, plan.items.size()); ++i) plan.grid_items.push_back(i);
   if (!f.contains("panel")) return;
   if (!plan.adapter->gives_images())
-    check.fail("/figures/panel", "the panel needs images; runs of the " + plan.adapter->pipeline() + " pipeline give none");
+    check.fail("/figures/panel",
+               "the panel needs images; runs of the " + plan.adapter->pipeline() + " pipeline give none");
   plan.panel_item = figure_item(plan, f["panel"].get<std::string>(), study_dir, "/figures/panel", data_override, check);
 }
 
@@ -256,7 +259,7 @@ nlohmann::json Plan::identity() const {
   for (const auto& v : variants) variants_json.push_back({{"name", v.name}, {"config", v.config}});
   for (const auto& m : metrics) metrics_json.push_back({{"id", m.id}, {"params", m.params}});
   return {{"pipeline", pipeline->name()}, {"data_dir", data_dir.string()}, {"items", items_json},
-          {"variants", variants_json}, {"metrics", metrics_json}, {"seeds", seeds}};
+          {"variants", variants_json},    {"metrics", metrics_json},       {"seeds", seeds}};
 }
 
 Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_override,
@@ -274,11 +277,13 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
   const Base base = load_base(plan.study.at("base"), plan.study_file, check);
   plan.variants = make_variants(plan.study, base, check);
   const nlohmann::json& first = plan.variants.front().config;
-  if (!first.contains("pipeline") || !first["pipeline"].is_string()) check.fail("/base/pipeline", "the base config names no pipeline");
+  if (!first.contains("pipeline") || !first["pipeline"].is_string())
+    check.fail("/base/pipeline", "the base config names no pipeline");
   const std::string pipeline = first["pipeline"].get<std::string>();
   for (std::size_t i = 0; i < plan.variants.size(); ++i)
     if (plan.variants[i].config.value("pipeline", nlohmann::json()) != pipeline)
-      check.fail("/variants/" + std::to_string(i) + "/patch/pipeline", "every variant must run the base's pipeline ('" + pipeline + "')");
+      check.fail("/variants/" + std::to_string(i) + "/patch/pipeline",
+                 "every variant must run the base's pipeline ('" + pipeline + "')");
   try {
     plan.pipeline = &find_pipeline(pipeline);
   } catch (const ConfigError& e) {

@@ -21,7 +21,7 @@ namespace inklearn::host::study {
 /// A metric of the study and where its values come from.
 struct MetricSpec {
   std::string id;
-  std::string name;       ///< as printed ("PSNR"; reported metrics: the id)
+  std::string name;  ///< as printed ("PSNR"; reported metrics: the id)
   MetricDirection direction;
   bool plugin = false;    ///< a metric plugin evaluated on the run's images (else reported by the run)
   std::string version;    ///< the plugin's version ("" for reported metrics)
@@ -42,7 +42,7 @@ struct PreparedRun {
 
 struct Plan {
   std::filesystem::path study_file;
-  nlohmann::json study;                 ///< the study document with defaults filled
+  nlohmann::json study;  ///< the study document with defaults filled
   std::string name;
   std::filesystem::path data_dir;
   const Pipeline* pipeline = nullptr;

@@ -12,10 +12,10 @@
 #include <thread>
 #include <tuple>
 
-#include "io/image.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/compare.hpp"
 #include "inklearn/host/results_dir.hpp"
+#include "io/image.hpp"
 
 namespace inklearn::host::study {
 namespace {
@@ -63,12 +63,14 @@ struct Worker {
   std::vector<std::shared_ptr<Metric>> metrics;  // parallel to plan.metrics (null: reported metric)
   explicit Worker(const Plan& plan) {
     for (const auto& m : plan.metrics)
-      metrics.push_back(m.plugin ? plan.registry->create_as<Metric>(m.id, m.params, "/metric_params/" + m.id) : nullptr);
+      metrics.push_back(m.plugin ? plan.registry->create_as<Metric>(m.id, m.params, "/metric_params/" + m.id)
+                                 : nullptr);
   }
 };
 
 // The metric values of a finished run: reported ones from its report, plugin ones on its images.
-void measure(const Plan& plan, Worker& worker, const RunReport& report, nlohmann::json& values, nlohmann::json& unavailable) {
+void measure(const Plan& plan, Worker& worker, const RunReport& report, nlohmann::json& values,
+             nlohmann::json& unavailable) {
   std::optional<LoadedImage> demo, result;
   for (std::size_t k = 0; k < plan.metrics.size(); ++k) {
     const MetricSpec& m = plan.metrics[k];
@@ -109,7 +111,10 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const T
   const Variant& variant = plan.variants[t.variant];
   const std::uint64_t seed = plan.seeds[t.seed];
   const fs::path folder = run_folder(item, variant, seed);
-  nlohmann::json row = {{"item", item.key}, {"label", item.label}, {"variant", variant.name}, {"seed", seed},
+  nlohmann::json row = {{"item", item.key},
+                        {"label", item.label},
+                        {"variant", variant.name},
+                        {"seed", seed},
                         {"run_dir", folder.string()}};
   nlohmann::json values = nlohmann::json::object(), unavailable = nlohmann::json::object(),
                  stages = nlohmann::json::object();
@@ -160,9 +165,10 @@ class Progress {
       constexpr int kWidth = 30;
       const int filled = static_cast<int>(kWidth * done_ / std::max<std::size_t>(todo_, 1));
       const double eta = done_ > 0 ? elapsed / static_cast<double>(done_) * static_cast<double>(todo_ - done_) : 0.0;
-      out_ << "\r[" << std::string(static_cast<std::size_t>(filled), '#') << std::string(static_cast<std::size_t>(kWidth - filled), '.')
-           << "] " << done_ << "/" << todo_ << "  failed " << failed_ << "  " << std::lround(elapsed) << " s, eta "
-           << std::lround(eta) << " s   " << std::flush;
+      out_ << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+           << std::string(static_cast<std::size_t>(kWidth - filled), '.') << "] " << done_ << "/" << todo_
+           << "  failed " << failed_ << "  " << std::lround(elapsed) << " s, eta " << std::lround(eta) << " s   "
+           << std::flush;
       if (done_ == todo_) out_ << "\n";
       return;
     }
@@ -195,8 +201,10 @@ RunnerResult execute_runs(const Plan& plan, const fs::path& out_dir, const std::
     for (std::size_t v = 0; v < plan.variants.size(); ++v)
       for (std::size_t s = 0; s < plan.seeds.size(); ++s) {
         ++r.total;
-        if (completed.count(RunKey{plan.items[i].key, plan.variants[v].name, plan.seeds[s]}) != 0) ++r.skipped;
-        else tasks.push_back({i, v, s});
+        if (completed.count(RunKey{plan.items[i].key, plan.variants[v].name, plan.seeds[s]}) != 0)
+          ++r.skipped;
+        else
+          tasks.push_back({i, v, s});
       }
   const std::size_t todo = options.stop_after > 0 ? std::min(options.stop_after, tasks.size()) : tasks.size();
   const std::vector<std::vector<Task>> groups = group_tasks(plan, tasks);
@@ -223,8 +231,8 @@ RunnerResult execute_runs(const Plan& plan, const fs::path& out_dir, const std::
       next_group = groups.size();
     }
   };
-  const int jobs =
-      std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(std::min(todo, groups.size()), 1))));
+  const int jobs = std::max(
+      1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(std::min(todo, groups.size()), 1))));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
   work();

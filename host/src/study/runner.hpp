@@ -16,7 +16,7 @@ struct RunnerOptions {
   int jobs = 1;
   std::size_t stop_after = 0;  ///< start at most this many runs (0 = all)
   bool quiet = false;
-  bool terminal = false;       ///< a progress bar redrawn in place, else one line per run
+  bool terminal = false;  ///< a progress bar redrawn in place, else one line per run
 };
 
 struct RunnerResult {

@@ -59,14 +59,17 @@ Wilcoxon wilcoxon_signed_rank(const std::vector<double>& differences) {
   Wilcoxon w;
   std::vector<double> d;
   for (double x : differences) {
-    if (x == 0.0) ++w.zeros;
-    else d.push_back(x);
+    if (x == 0.0)
+      ++w.zeros;
+    else
+      d.push_back(x);
   }
   w.n = d.size();
   if (w.n == 0) return w;
   std::vector<std::size_t> order(w.n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::fabs(d[a]) < std::fabs(d[b]); });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return std::fabs(d[a]) < std::fabs(d[b]); });
   // Average ranks over groups of equal magnitude; collect the tie sizes.
   std::vector<double> rank(w.n);
   double tie_term = 0.0;

@@ -57,7 +57,8 @@ std::string csv_field(const std::string& s) {
 const char* arrow(const MetricSpec& m) { return m.direction == MetricDirection::kHigherIsBetter ? "↑" : "↓"; }
 
 // Values of variant v available on every unit where all of `variants` are available.
-std::vector<std::vector<double>> paired(const Results& r, std::size_t metric, const std::vector<std::size_t>& variants) {
+std::vector<std::vector<double>> paired(const Results& r, std::size_t metric,
+                                        const std::vector<std::size_t>& variants) {
   std::vector<std::vector<double>> out(variants.size());
   for (std::size_t u = 0; u < r.units; ++u) {
     bool all = true;
@@ -102,8 +103,10 @@ struct Writer {
     std::size_t ok = 0, failed = 0, missing = 0;
     for (const auto& per_variant : r.rows)
       for (const auto* row : per_variant) {
-        if (row == nullptr) ++missing;
-        else ((*row)["status"] == "ok" ? ok : failed) += 1;
+        if (row == nullptr)
+          ++missing;
+        else
+          ((*row)["status"] == "ok" ? ok : failed) += 1;
       }
     md << "# Study " << plan.name << "\n\n";
     if (plan.study.contains("description")) md << plan.study["description"].get<std::string>() << "\n\n";
@@ -163,7 +166,8 @@ struct Writer {
     if (!plan.study.contains("reference")) return;
     const nlohmann::json& ref = plan.study["reference"];
     md << "## Beside " << ref["source"].get<std::string>() << "\n\n"
-       << (r.units == 1 ? "This study's value" : "This study's median over the units") << " (\"here\") next to the published figure.\n\n| metric |";
+       << (r.units == 1 ? "This study's value" : "This study's median over the units")
+       << " (\"here\") next to the published figure.\n\n| metric |";
     for (const auto& v : plan.variants) md << " " << v.name << " here | " << v.name << " published |";
     md << "\n|---|";
     for (std::size_t v = 0; v < plan.variants.size(); ++v) md << "---|---|";
@@ -188,7 +192,8 @@ struct Writer {
           "the two-sided Wilcoxon signed-rank p-value of the paired differences.\n\n";
     for (std::size_t m = 0; m < plan.metrics.size(); ++m) {
       const MetricSpec& spec = plan.metrics[m];
-      md << "### " << spec.name << " " << arrow(spec) << "\n\n| A vs B | n | A better | B better | tied | Wilcoxon p |\n"
+      md << "### " << spec.name << " " << arrow(spec)
+         << "\n\n| A vs B | n | A better | B better | tied | Wilcoxon p |\n"
          << "|---|---|---|---|---|---|\n";
       for (std::size_t a = 0; a < plan.variants.size(); ++a)
         for (std::size_t b = a + 1; b < plan.variants.size(); ++b) {
@@ -196,7 +201,8 @@ struct Writer {
           const PairShares s = compare_pairs(pv[0], pv[1], spec.direction);
           const std::string na = plan.variants[a].name, nb = plan.variants[b].name;
           md << "| " << na << " vs " << nb << " | " << s.n << " | " << (s.n ? pct(s.a_better) : "n/a") << " | "
-             << (s.n ? pct(s.b_better) : "n/a") << " | " << (s.n ? pct(s.tied) : "n/a") << " | " << p_text(s.test) << " |\n";
+             << (s.n ? pct(s.b_better) : "n/a") << " | " << (s.n ? pct(s.tied) : "n/a") << " | " << p_text(s.test)
+             << " |\n";
           csv << "pair," << spec.id << "," << direction_name(spec.direction) << "," << csv_field(na) << ","
               << csv_field(nb) << "," << s.n << std::string(9, ',');
           if (s.n > 0)
@@ -239,8 +245,8 @@ struct Writer {
         md << " " << (n == 1 ? (s == 1.0 ? "yes" : "no") : pct(s)) << " |";
       }
       md << "\n";
-      csv << "ordering," << spec.id << "," << direction_name(spec.direction) << "," << csv_field(chain_text(plan, chain))
-          << ",," << n << std::string(15, ',') << csv_number(share) << ",\n";
+      csv << "ordering," << spec.id << "," << direction_name(spec.direction) << ","
+          << csv_field(chain_text(plan, chain)) << ",," << n << std::string(15, ',') << csv_number(share) << ",\n";
       for (std::size_t u = 0; u < r.units; ++u) {
         bool all = true, holds = true;
         for (std::size_t j = 0; j < chain.size(); ++j) all = all && !std::isnan(r.values[m][chain[j]][u]);
@@ -266,7 +272,8 @@ struct Writer {
     for (const auto& per_variant : r.rows)
       for (const auto* row : per_variant) {
         if (row == nullptr) continue;
-        if ((*row)["status"] == "failed") failed.push_back(row);
+        if ((*row)["status"] == "failed")
+          failed.push_back(row);
         else
           for (const auto& [id, reason] : (*row)["unavailable"].items()) ++reasons[id][reason.get<std::string>()];
       }
@@ -334,15 +341,16 @@ Results arrange(const Plan& plan, const std::vector<nlohmann::json>& rows) {
     const std::size_t u = item->second * seeds + seed->second;
     if (r.rows[v][u] == nullptr) r.rows[v][u] = &row;
   }
-  r.values.assign(plan.metrics.size(), std::vector<std::vector<double>>(
-                                           plan.variants.size(), std::vector<double>(r.units, std::nan(""))));
+  r.values.assign(plan.metrics.size(),
+                  std::vector<std::vector<double>>(plan.variants.size(), std::vector<double>(r.units, std::nan(""))));
   for (std::size_t v = 0; v < plan.variants.size(); ++v)
     for (std::size_t u = 0; u < r.units; ++u) {
       const nlohmann::json* row = r.rows[v][u];
       if (row == nullptr || (*row)["status"] != "ok") continue;
       for (std::size_t m = 0; m < plan.metrics.size(); ++m) {
         const nlohmann::json& metrics = (*row)["metrics"];
-        if (metrics.contains(plan.metrics[m].id)) r.values[m][v][u] = metric_value_from_json(metrics[plan.metrics[m].id]);
+        if (metrics.contains(plan.metrics[m].id))
+          r.values[m][v][u] = metric_value_from_json(metrics[plan.metrics[m].id]);
       }
     }
   return r;

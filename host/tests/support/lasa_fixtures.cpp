@@ -46,9 +46,10 @@ void write_lasa_mat(const std::filesystem::path& file, const std::vector<host::L
       }
       size_t one[2] = {1, 1}, pos_dims[2] = {2, t_len}, t_dims[2] = {1, t_len};
       matvar_t* st = Mat_VarCreateStruct(nullptr, 2, one, fields, 2);
-      Mat_VarSetStructFieldByName(st, "pos", 0, Mat_VarCreate("pos", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, pos_dims, pos.data(), 0));
-      Mat_VarSetStructFieldByName(st, "t", 0, Mat_VarCreate("t", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, t_dims,
-                                                            const_cast<double*>(d.time.data()), 0));
+      Mat_VarSetStructFieldByName(st, "pos", 0,
+                                  Mat_VarCreate("pos", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, pos_dims, pos.data(), 0));
+      Mat_VarSetStructFieldByName(
+          st, "t", 0, Mat_VarCreate("t", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, t_dims, const_cast<double*>(d.time.data()), 0));
       Mat_VarSetCell(cell, static_cast<int>(i), st);
     }
     Mat_VarWrite(mat, cell, MAT_COMPRESSION_NONE);

@@ -11,8 +11,8 @@ namespace inklearn::test {
 
 inline std::filesystem::path scratch(const std::string& name) {
   struct Root {
-    std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                 ("inklearn_host_tests_" + std::to_string(::getpid()));
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("inklearn_host_tests_" + std::to_string(::getpid()));
     Root() { std::filesystem::create_directories(path); }
     ~Root() {
       std::error_code ec;

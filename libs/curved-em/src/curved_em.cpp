@@ -27,9 +27,12 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 int max_roots(curve::ProjectionRule rule) {
   switch (rule) {
-    case curve::ProjectionRule::kNearest: return 1;
-    case curve::ProjectionRule::kMinima: return 2;
-    case curve::ProjectionRule::kAllRoots: return 3;
+    case curve::ProjectionRule::kNearest:
+      return 1;
+    case curve::ProjectionRule::kMinima:
+      return 2;
+    case curve::ProjectionRule::kAllRoots:
+      return 3;
   }
   return 3;
 }
@@ -83,9 +86,8 @@ Frame principal_frame(const Eigen::Matrix2d& covariance, const Eigen::Vector2d* 
     const double angle = 0.5 * std::atan2(2.0 * b, a - d);
     major = Eigen::Vector2d(std::cos(angle), std::sin(angle));
   }
-  const bool flip = previous != nullptr
-                        ? major.dot(*previous) < 0.0
-                        : (std::abs(major[0]) >= std::abs(major[1]) ? major[0] < 0.0 : major[1] < 0.0);
+  const bool flip = previous != nullptr ? major.dot(*previous) < 0.0
+                                        : (std::abs(major[0]) >= std::abs(major[1]) ? major[0] < 0.0 : major[1] < 0.0);
   if (flip) major = -major;
   f.rotation << major[0], major[1], -major[1], major[0];
   return f;
@@ -154,7 +156,10 @@ double monotone_root(double c2x2, double k, double y1, double start) {
   for (int i = 0; i < 60; ++i) {
     const double f = (c2x2 * z * z + k) * z - y1;
     if (f == 0.0) return z;
-    if (f > 0.0) hi = z; else lo = z;
+    if (f > 0.0)
+      hi = z;
+    else
+      lo = z;
     const double step = f / (3.0 * c2x2 * z * z + k);
     double next = z - step;
     if (!(next >= lo && next <= hi)) {
@@ -222,9 +227,10 @@ double log_kernel(const RootSet& g, double inv_s1, double inv_s2) {
 
 }  // namespace
 
-AxisVariances axis_second_moments(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::VectorXd>& w,
-                                  const Component& axis, double previous_sigma1, double previous_sigma2,
-                                  curve::ProjectionRule rule, RootWeights root_weights, double sigma_min2) {
+AxisVariances axis_second_moments(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                  const Eigen::Ref<const Eigen::VectorXd>& w, const Component& axis,
+                                  double previous_sigma1, double previous_sigma2, curve::ProjectionRule rule,
+                                  RootWeights root_weights, double sigma_min2) {
   double a1 = 0, a2 = 0, total = 0;
   for (Eigen::Index n = 0; n < X.rows(); ++n) {
     if (!(w[n] > 0.0)) continue;
@@ -256,10 +262,10 @@ struct Work {
   double c = 0.0, b = 0.0, s1 = 1.0, s2 = 1.0;
   Eigen::Matrix2d S = Eigen::Matrix2d::Identity();  // LINEAR covariance
   double lambda_major = 1.0;
-  int disagree = 0;            // hysteresis counter of the degenerate rule
-  std::uint32_t version = 0;   // curve version: keys the projection cache
+  int disagree = 0;           // hysteresis counter of the degenerate rule
+  std::uint32_t version = 0;  // curve version: keys the projection cache
   // Derived by prepare():
-  double log_norm = 0.0;       // log alpha + log of the density's normaliser
+  double log_norm = 0.0;  // log alpha + log of the density's normaliser
   double inv_s1 = 1.0, inv_s2 = 1.0;
   double p00 = 1.0, p01 = 0.0, p11 = 1.0;  // LINEAR precision
 };
@@ -649,8 +655,8 @@ class MStep {
       const Eigen::Vector2d y = local(X, n, k);
       scratch_.push_back(project_roots_from(k.c, k.b, y[0], y[1], o_.projection, cache.hint(i, n)));
     });
-    const AxisFit proposal =
-        axis_fit(in, i, N, prev1, prev2, true, [&](Eigen::Index, std::size_t m) -> const RootSet& { return scratch_[m]; });
+    const AxisFit proposal = axis_fit(in, i, N, prev1, prev2, true,
+                                      [&](Eigen::Index, std::size_t m) -> const RootSet& { return scratch_[m]; });
     if (kept.score > proposal.score) {
       const int disagree = k.disagree;
       k = before;  // with its curve version: its cache entries are still exact
@@ -785,7 +791,8 @@ class Lloyd {
       }
       if (!changed || iter == 99) {
         sse = 0.0;
-        for (Eigen::Index n = 0; n < N; ++n) sse += squared_distance(X, n, centres[static_cast<std::size_t>(labels[n])]);
+        for (Eigen::Index n = 0; n < N; ++n)
+          sse += squared_distance(X, n, centres[static_cast<std::size_t>(labels[n])]);
       }
       if (!changed) break;
       for (std::size_t i = 0; i < k; ++i) {
@@ -841,7 +848,8 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
     std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
     std::iota(order.begin(), order.end(), Eigen::Index{0});
     std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return t[a] < t[b]; });
-    for (Eigen::Index r = 0; r < N; ++r) w(static_cast<Eigen::Index>(r * K / N), order[static_cast<std::size_t>(r)]) = 1.0;
+    for (Eigen::Index r = 0; r < N; ++r)
+      w(static_cast<Eigen::Index>(r * K / N), order[static_cast<std::size_t>(r)]) = 1.0;
     return w;
   }
   if (o.init == Init::kFcm) {
@@ -856,7 +864,8 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
       for (Eigen::Index n = 0; n < N; ++n) {  // m = 2: u_in proportional to 1 / d_in^2
         double* u = w.col(n).data();
         double s = 0.0;
-        for (int i = 0; i < K; ++i) s += (u[i] = 1.0 / std::max(squared_distance(X, n, centres[static_cast<std::size_t>(i)]), 1e-12));
+        for (int i = 0; i < K; ++i)
+          s += (u[i] = 1.0 / std::max(squared_distance(X, n, centres[static_cast<std::size_t>(i)]), 1e-12));
         const Eigen::Vector2d x(X(n, 0), X(n, 1));
         for (int i = 0; i < K; ++i) {
           u[i] /= s;
@@ -883,7 +892,10 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
   for (int r = 0; r < o.kmeans_restarts; ++r) {
     std::vector<Eigen::Vector2d> centres = kmeanspp_seeds(X, K, rng, d2);
     const double sse = lloyd.run(X, centres, labels);
-    if (sse < best) { best = sse; best_labels.swap(labels); }
+    if (sse < best) {
+      best = sse;
+      best_labels.swap(labels);
+    }
   }
   for (Eigen::Index n = 0; n < N; ++n) w(best_labels[n], n) = 1.0;
   return w;
@@ -905,8 +917,12 @@ void fuzzy_weights(const FuzzyOptions& f, const Eigen::MatrixXd& lw, const std::
       double v = kNegInf;
       if (lw(i, n) > kNegInf) {
         switch (f.dissimilarity) {
-          case Dissimilarity::kProbability: v = e * lw(i, n); break;
-          case Dissimilarity::kNegLog: v = -e * std::log(std::max(-lw(i, n), 1e-300)); break;
+          case Dissimilarity::kProbability:
+            v = e * lw(i, n);
+            break;
+          case Dissimilarity::kNegLog:
+            v = -e * std::log(std::max(-lw(i, n), 1e-300));
+            break;
           case Dissimilarity::kDistance: {
             const double d = -2.0 * (lw(i, n) - comps[static_cast<std::size_t>(i)].log_norm);
             v = -e * std::log(std::max(d, 1e-12));
@@ -1134,15 +1150,15 @@ int Result::curved_components() const {
 
 nlohmann::json Result::details() const {
   nlohmann::json d = {{"iterations", iterations},
-          {"fuzzy_iterations", fuzzy_iterations},
-          {"em_iterations", iterations - fuzzy_iterations},
-          {"converged", converged},
-          {"log_likelihood", log_likelihood},
-          {"components", mixture.size()},
-          {"curved_components", curved_components()},
-          {"reseeds", reseeds},
-          {"init_seconds", init_seconds},
-          {"iteration_seconds", iteration_seconds}};
+                      {"fuzzy_iterations", fuzzy_iterations},
+                      {"em_iterations", iterations - fuzzy_iterations},
+                      {"converged", converged},
+                      {"log_likelihood", log_likelihood},
+                      {"components", mixture.size()},
+                      {"curved_components", curved_components()},
+                      {"reseeds", reseeds},
+                      {"init_seconds", init_seconds},
+                      {"iteration_seconds", iteration_seconds}};
   if (guard_kept) d["guard_kept"] = *guard_kept;
   return d;
 }
@@ -1154,8 +1170,8 @@ Result fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& options) {
 
 Selection select_components(const Eigen::Ref<const Eigen::MatrixXd>& X, Options options, int k_min, int k_max) {
   if (k_min < 1 || k_min > k_max)
-    throw ConfigError("components \"auto\": need 1 <= components_min <= components_max (got " +
-                      std::to_string(k_min) + ", " + std::to_string(k_max) + ")");
+    throw ConfigError("components \"auto\": need 1 <= components_min <= components_max (got " + std::to_string(k_min) +
+                      ", " + std::to_string(k_max) + ")");
   k_max = static_cast<int>(std::min<Eigen::Index>(k_max, X.rows()));
   k_min = std::min(k_min, k_max);
   Selection sel;
@@ -1178,8 +1194,11 @@ nlohmann::json Selection::details() const {
   nlohmann::json d = best.details();
   nlohmann::json rows = nlohmann::json::array();
   for (const Candidate& c : candidates)
-    rows.push_back({{"components", c.components}, {"bic", c.bic}, {"log_likelihood", c.log_likelihood},
-                    {"iterations", c.iterations}, {"curved_components", c.curved}});
+    rows.push_back({{"components", c.components},
+                    {"bic", c.bic},
+                    {"log_likelihood", c.log_likelihood},
+                    {"iterations", c.iterations},
+                    {"curved_components", c.curved}});
   d["bic_per_k"] = rows;
   return d;
 }
@@ -1196,7 +1215,8 @@ double log_likelihood(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>&
   return EStep(rule, std::numeric_limits<double>::infinity()).run(X, comps, cache, lw, post, logp, active);
 }
 
-AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X, curve::ProjectionRule rule) {
+AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                 curve::ProjectionRule rule) {
   AxisCoordinates a = m.axis_coordinates(X);
   for (Eigen::Index n = 0; n < X.rows(); ++n) {
     const Component& k = m[a.component[n]];
@@ -1233,11 +1253,13 @@ const ParamSpec kEmParams[21] = {
     {"max_iter", ParamType::kInteger, "300", 1, 100000, nullptr, false, "maximum EM iterations per run"},
     {"tol", ParamType::kNumber, "1e-6", 0, 1, nullptr, false,
      "EM stops when the relative log-likelihood change falls below this"},
-    {"seed", ParamType::kInteger, "0", 0, kMaxSeed, nullptr, false, "random seed of the initialisation; 0 = the run seed"},
+    {"seed", ParamType::kInteger, "0", 0, kMaxSeed, nullptr, false,
+     "random seed of the initialisation; 0 = the run seed"},
     {"reg_covar", ParamType::kNumber, "1e-6", 0, 1e6, nullptr, false,
      "added to every covariance diagonal and to sigma1, sigma2 (px^2)"},
     {"init", ParamType::kEnum, "\"kmeans++\"", 0, 0, "kmeans++|chunks|fcm", false,
-     "initial partition: k-means++ (best SSE of kmeans_restarts), equal chunks along the principal axis, or fuzzy C-means"},
+     "initial partition: k-means++ (best SSE of kmeans_restarts), equal chunks along the principal axis, or fuzzy "
+     "C-means"},
     {"n_init", ParamType::kInteger, "10", 1, 1000, nullptr, false,
      "k-means++ restarts of init kmeans++; the partition with the lowest SSE starts EM"},
     {"projection", ParamType::kEnum, "\"minima\"", 0, 0, "minima|all_roots|nearest", false,
@@ -1250,7 +1272,8 @@ const ParamSpec kEmParams[21] = {
      "degenerate rule: |c| 2 sqrt(lambda_major) >= kappa_min, or |c| >= epsilon"},
     {"kappa_min", ParamType::kNumber, "0.05", 0, 100, nullptr, false,
      "scale-free curvature threshold (sagitta / half-length over +-1 sigma); larger keeps more components straight"},
-    {"epsilon", ParamType::kNumber, "1e-3", 0, 100, nullptr, false, "absolute curvature threshold (1/px) of curvature_test absolute"},
+    {"epsilon", ParamType::kNumber, "1e-3", 0, 100, nullptr, false,
+     "absolute curvature threshold (1/px) of curvature_test absolute"},
     {"hysteresis", ParamType::kInteger, "2", 1, 100, nullptr, false,
      "consecutive M-steps the curvature test must disagree before a component changes type"},
     {"sigma_min2", ParamType::kNumber, "0.25", 1e-12, 1e6, nullptr, false,
@@ -1274,9 +1297,12 @@ const ParamSpec kFuzzyParams[7] = {
     {"fuzzy_dissimilarity", ParamType::kEnum, "\"probability\"", 0, 0, "probability|neg_log|distance", false,
      "d = 1/(alpha p), d = -log(alpha p), or the squared axis Mahalanobis distance"},
     {"fuzzy_schedule", ParamType::kEnum, "\"until_tol\"", 0, 0, "until_tol|fixed|only", false,
-     "fuzzy phase until the relative logL change < fuzzy_switch_tol, or for fuzzy_iterations, then EM; or only fuzzy to tol"},
-    {"fuzzy_switch_tol", ParamType::kNumber, "1e-3", 0, 1, nullptr, false, "relative logL change that ends the fuzzy phase"},
-    {"fuzzy_iterations", ParamType::kInteger, "10", 0, 100000, nullptr, false, "length of the fuzzy phase of schedule fixed"},
+     "fuzzy phase until the relative logL change < fuzzy_switch_tol, or for fuzzy_iterations, then EM; or only fuzzy "
+     "to tol"},
+    {"fuzzy_switch_tol", ParamType::kNumber, "1e-3", 0, 1, nullptr, false,
+     "relative logL change that ends the fuzzy phase"},
+    {"fuzzy_iterations", ParamType::kInteger, "10", 0, 100000, nullptr, false,
+     "length of the fuzzy phase of schedule fixed"},
     {"fuzzy_mixing", ParamType::kEnum, "\"powered\"", 0, 0, "powered|plain", false,
      "fuzzy-phase mixing weights from sum u^m, or from sum u"},
 };

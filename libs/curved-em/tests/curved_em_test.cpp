@@ -9,9 +9,9 @@
 
 #include <Eigen/LU>
 
-#include "inklearn/curved_em/curved_em.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/rng.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
 
 namespace curved = inklearn::curved;
 using inklearn::AxisType;
@@ -27,8 +27,8 @@ Eigen::Matrix2d rotation(double angle) {
 
 // Samples of a curved component: arc position s ~ N(0, s1), normal offset d ~ N(0, s2) about the
 // parabola y2 = c y1^2 + b in the frame (T, Q).
-Eigen::MatrixXd curved_samples(int n, double c, double b, const Eigen::Matrix2d& Q, const Eigen::Vector2d& T,
-                               double s1, double s2, std::uint64_t seed) {
+Eigen::MatrixXd curved_samples(int n, double c, double b, const Eigen::Matrix2d& Q, const Eigen::Vector2d& T, double s1,
+                               double s2, std::uint64_t seed) {
   inklearn::Rng rng(seed);
   Eigen::MatrixXd X(n, 2);
   for (int i = 0; i < n; ++i) {
@@ -69,8 +69,8 @@ double largest_relative_drop(const std::vector<double>& trace) {
 
 TEST_CASE("principal_frame: major row first, det +1, dominant coordinate positive, tracks the previous sign") {
   const Eigen::Vector2d along = Eigen::Vector2d(-1.0, -0.3).normalized();  // major direction, pointing left
-  Eigen::Matrix2d C = 9.0 * along * along.transpose() + 1.0 * Eigen::Vector2d(-along[1], along[0]) *
-                                                            Eigen::Vector2d(-along[1], along[0]).transpose();
+  Eigen::Matrix2d C = 9.0 * along * along.transpose() +
+                      1.0 * Eigen::Vector2d(-along[1], along[0]) * Eigen::Vector2d(-along[1], along[0]).transpose();
   const curved::Frame f = curved::principal_frame(C);
   CHECK(f.lambda_major == Approx(9.0));
   CHECK(f.lambda_minor == Approx(1.0));
@@ -153,9 +153,9 @@ TEST_CASE("c -> 0: the curved M-step moments tend to the weighted PCA eigenvalue
   axis.rotation = f.rotation;
   for (const double c : {1e-4, 1e-6, 1e-9}) {
     axis.curvature = c;
-    const curved::AxisVariances v = curved::axis_second_moments(
-        X, w, axis, f.lambda_major, f.lambda_minor, inklearn::curve::ProjectionRule::kMinima, curved::RootWeights::kJoint,
-        1e-9);
+    const curved::AxisVariances v =
+        curved::axis_second_moments(X, w, axis, f.lambda_major, f.lambda_minor,
+                                    inklearn::curve::ProjectionRule::kMinima, curved::RootWeights::kJoint, 1e-9);
     const double tol = 1e-4 + c * 1e3;
     CHECK(v.sigma1 == Approx(f.lambda_major).epsilon(tol));
     CHECK(v.sigma2 == Approx(f.lambda_minor).epsilon(tol));
@@ -255,7 +255,10 @@ TEST_CASE("every engine option gives a valid mixture on two curved strokes") {
   add("hard", [](curved::Options& o) { o.lsfm_assignment = curved::LsfmAssignment::kHard; });
   add("per_coordinate", [](curved::Options& o) { o.root_weights = curved::RootWeights::kPerCoordinate; });
   add("absolute", [](curved::Options& o) { o.curvature_test = curved::CurvatureTest::kAbsolute; });
-  add("drop", [](curved::Options& o) { o.empty_policy = curved::EmptyPolicy::kDrop; o.components = 12; });
+  add("drop", [](curved::Options& o) {
+    o.empty_policy = curved::EmptyPolicy::kDrop;
+    o.components = 12;
+  });
   add("linear only", [](curved::Options& o) { o.curved = false; });
   add("fuzzy neg_log", [](curved::Options& o) {
     o.fuzzy.enabled = true;

@@ -19,7 +19,8 @@ void check_inputs(const Trajectory& tr, const Eigen::Ref<const Eigen::MatrixXd>&
                   const Eigen::Ref<const Eigen::VectorXd>& time, const Eigen::Ref<const Eigen::VectorXd>& l2,
                   const DeviationOptions& o) {
   const Eigen::Index steps = tr.steps();
-  if (steps < 1 || tr.dim() != 2) throw DataError("deviation analysis: the trajectory must have >= 1 step of 2-D positions");
+  if (steps < 1 || tr.dim() != 2)
+    throw DataError("deviation analysis: the trajectory must have >= 1 step of 2-D positions");
   if (tr.time.size() != steps || tr.covariance.size() != static_cast<std::size_t>(steps))
     throw DataError("deviation analysis: the trajectory needs one time stamp and one covariance per step (" +
                     std::to_string(tr.time.size()) + " times, " + std::to_string(tr.covariance.size()) +
@@ -44,7 +45,8 @@ void check_inputs(const Trajectory& tr, const Eigen::Ref<const Eigen::MatrixXd>&
   if (!(o.window >= 0.0) || !std::isfinite(o.window)) throw ConfigError("deviation analysis: window must be >= 0");
   if (!(o.l2_search >= 0.0) || !std::isfinite(o.l2_search))
     throw ConfigError("deviation analysis: l2_search must be >= 0");
-  if (o.smoothing < 1 || o.smoothing % 2 == 0) throw ConfigError("deviation analysis: smoothing must be an odd number >= 1");
+  if (o.smoothing < 1 || o.smoothing % 2 == 0)
+    throw ConfigError("deviation analysis: smoothing must be an odd number >= 1");
   if (!(o.percentile >= 0.0 && o.percentile <= 100.0))
     throw ConfigError("deviation analysis: percentile must be in [0, 100]");
 }
@@ -77,7 +79,8 @@ Eigen::VectorXd l2_to_trajectory(const Trajectory& tr, const Eigen::Ref<const Ei
     const Eigen::Vector2d x = samples.row(n).transpose();
     const double t = std::clamp(time[n], tr.time[0], tr.time[steps - 1]);
     if (search > 0.0) {
-      const Eigen::Index lo = std::max<Eigen::Index>(std::upper_bound(t_begin, t_begin + steps, t - search) - t_begin - 1, 0);
+      const Eigen::Index lo =
+          std::max<Eigen::Index>(std::upper_bound(t_begin, t_begin + steps, t - search) - t_begin - 1, 0);
       const Eigen::Index hi =
           std::min<Eigen::Index>(std::lower_bound(t_begin, t_begin + steps, t + search) - t_begin, steps - 1);
       double best = (x - tr.position.row(lo).transpose()).norm(), best_t = tr.time[lo];
@@ -109,12 +112,14 @@ Eigen::VectorXd l2_to_trajectory(const Trajectory& tr, const Eigen::Ref<const Ei
 
 double window_statistic(std::vector<double>& v, const DeviationOptions& o) {
   switch (o.statistic) {
-    case WidthStatistic::kMax: return *std::max_element(v.begin(), v.end());
+    case WidthStatistic::kMax:
+      return *std::max_element(v.begin(), v.end());
     case WidthStatistic::kRms: {
       const double ms = std::inner_product(v.begin(), v.end(), v.begin(), 0.0) / static_cast<double>(v.size());
       return std::sqrt(3.0 * ms);
     }
-    case WidthStatistic::kPercentile: break;
+    case WidthStatistic::kPercentile:
+      break;
   }
   std::sort(v.begin(), v.end());
   const double pos = o.percentile / 100.0 * static_cast<double>(v.size() - 1);
@@ -190,7 +195,10 @@ Eigen::MatrixXd rescale(const Eigen::MatrixXd& sigma, const std::optional<Eigen:
     along = lambda[1];
   } else {
     // Without a tangent (a trajectory that never moves) the smaller eigenvalue is the width.
-    const int w = tangent && std::abs(es.eigenvectors().col(1).dot(*tangent)) < std::abs(es.eigenvectors().col(0).dot(*tangent)) ? 1 : 0;
+    const int w =
+        tangent && std::abs(es.eigenvectors().col(1).dot(*tangent)) < std::abs(es.eigenvectors().col(0).dot(*tangent))
+            ? 1
+            : 0;
     width_dir = es.eigenvectors().col(w);
     along_dir = es.eigenvectors().col(1 - w);
     along = lambda[1 - w];
@@ -213,23 +221,35 @@ DeviationOptions DeviationOptions::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw ConfigError("deviation analysis options must be a JSON object");
   for (const auto& [key, value] : j.items()) {
     const std::string where = "deviation option '" + key + "'";
-    auto bad = [&](const char* expected) { return ConfigError(where + " must be " + expected + ", got " + value.dump()); };
+    auto bad = [&](const char* expected) {
+      return ConfigError(where + " must be " + expected + ", got " + value.dump());
+    };
     if (key == "l2_source") {
       const std::string v = string_option(key, value);
-      if (v == "trajectory") o.l2_source = L2Source::kTrajectory;
-      else if (v == "component") o.l2_source = L2Source::kComponent;
-      else throw bad("\"trajectory\" or \"component\"");
+      if (v == "trajectory")
+        o.l2_source = L2Source::kTrajectory;
+      else if (v == "component")
+        o.l2_source = L2Source::kComponent;
+      else
+        throw bad("\"trajectory\" or \"component\"");
     } else if (key == "statistic") {
       const std::string v = string_option(key, value);
-      if (v == "max") o.statistic = WidthStatistic::kMax;
-      else if (v == "percentile") o.statistic = WidthStatistic::kPercentile;
-      else if (v == "rms") o.statistic = WidthStatistic::kRms;
-      else throw bad("\"max\", \"percentile\" or \"rms\"");
+      if (v == "max")
+        o.statistic = WidthStatistic::kMax;
+      else if (v == "percentile")
+        o.statistic = WidthStatistic::kPercentile;
+      else if (v == "rms")
+        o.statistic = WidthStatistic::kRms;
+      else
+        throw bad("\"max\", \"percentile\" or \"rms\"");
     } else if (key == "width_convention") {
       const std::string v = string_option(key, value);
-      if (v == "consistent") o.convention = WidthConvention::kConsistent;
-      else if (v == "paper") o.convention = WidthConvention::kPaper;
-      else throw bad("\"consistent\" or \"paper\"");
+      if (v == "consistent")
+        o.convention = WidthConvention::kConsistent;
+      else if (v == "paper")
+        o.convention = WidthConvention::kPaper;
+      else
+        throw bad("\"consistent\" or \"paper\"");
     } else if (key == "percentile" || key == "window" || key == "l2_search") {
       if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0 ||
           (key == "percentile" && value.get<double>() > 100.0))

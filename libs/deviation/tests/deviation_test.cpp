@@ -11,8 +11,8 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/core/errors.hpp"
+#include "inklearn/deviation/deviation.hpp"
 
 using inklearn::DeviationOptions;
 using inklearn::DeviationResult;

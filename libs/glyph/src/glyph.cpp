@@ -53,10 +53,20 @@ class PathParser {
     PathCommand cmd;
     int n = 1;
     switch (command) {
-      case 'M': cmd.op = PathCommand::Op::kMove; break;
-      case 'L': cmd.op = PathCommand::Op::kLine; break;
-      case 'Q': cmd.op = PathCommand::Op::kQuad; n = 2; break;
-      default: cmd.op = PathCommand::Op::kCubic; n = 3; break;
+      case 'M':
+        cmd.op = PathCommand::Op::kMove;
+        break;
+      case 'L':
+        cmd.op = PathCommand::Op::kLine;
+        break;
+      case 'Q':
+        cmd.op = PathCommand::Op::kQuad;
+        n = 2;
+        break;
+      default:
+        cmd.op = PathCommand::Op::kCubic;
+        n = 3;
+        break;
     }
     for (int k = 0; k < n; ++k) {
       const double x = read_number(command);
@@ -71,8 +81,7 @@ class PathParser {
     double value = 0;
     const char* first = d_.data() + pos_;
     const auto [ptr, ec] = std::from_chars(first, d_.data() + d_.size(), value);
-    if (ec != std::errc() || !std::isfinite(value))
-      fail(std::string("expected a finite number for '") + command + "'");
+    if (ec != std::errc() || !std::isfinite(value)) fail(std::string("expected a finite number for '") + command + "'");
     pos_ += static_cast<std::size_t>(ptr - first);
     return value;
   }
@@ -91,8 +100,7 @@ class PathParser {
 };
 
 Eigen::MatrixXd parse_median(const nlohmann::json& m, const std::string& where) {
-  if (!m.is_array() || m.size() < 2)
-    throw DataError(where + ": a median must be an array of at least 2 [x, y] points");
+  if (!m.is_array() || m.size() < 2) throw DataError(where + ": a median must be an array of at least 2 [x, y] points");
   Eigen::MatrixXd out(static_cast<Eigen::Index>(m.size()), 2);
   for (std::size_t i = 0; i < m.size(); ++i) {
     const auto& p = m[i];
@@ -189,8 +197,7 @@ class ScanConverter {
     for (std::size_t i = 0; i + 1 < crossings_.size(); ++i) {
       winding += crossings_[i].second;
       const bool filled = rule_ == FillRule::kNonZero ? winding != 0 : (winding & 1) != 0;
-      if (filled && crossings_[i + 1].first > crossings_[i].first)
-        span(crossings_[i].first, crossings_[i + 1].first);
+      if (filled && crossings_[i + 1].first > crossings_[i].first) span(crossings_[i].first, crossings_[i + 1].first);
     }
   }
 
@@ -230,8 +237,8 @@ Glyph parse_glyph(const nlohmann::json& doc, const std::string& source) {
   const auto& medians = doc.at("medians");
   if (strokes.empty()) throw DataError(source + ": the document has no strokes");
   if (strokes.size() != medians.size())
-    throw DataError(source + ": " + std::to_string(strokes.size()) + " strokes but " +
-                    std::to_string(medians.size()) + " medians");
+    throw DataError(source + ": " + std::to_string(strokes.size()) + " strokes but " + std::to_string(medians.size()) +
+                    " medians");
   Glyph g;
   for (std::size_t i = 0; i < strokes.size(); ++i) {
     const std::string where = source + ": stroke " + std::to_string(i + 1);
@@ -243,7 +250,8 @@ Glyph parse_glyph(const nlohmann::json& doc, const std::string& source) {
     const auto& rad = doc.at("radStrokes");
     if (!rad.is_array()) throw DataError(source + ": \"radStrokes\" must be an array of stroke indices");
     for (const auto& r : rad) {
-      if (!r.is_number_integer() || r.get<long long>() < 0 || r.get<long long>() >= static_cast<long long>(strokes.size()))
+      if (!r.is_number_integer() || r.get<long long>() < 0 ||
+          r.get<long long>() >= static_cast<long long>(strokes.size()))
         throw DataError(source + ": \"radStrokes\" holds " + r.dump() + ", not a stroke index below " +
                         std::to_string(strokes.size()));
       g.radical_strokes.push_back(r.get<int>());
@@ -307,8 +315,7 @@ Outline flatten(const Path& path, const EmTransform& transform, double tolerance
       flatten_quad(pen, c, e, tolerance, 0, emit);
       pen = e;
     } else {
-      const Eigen::Vector2d c1 = transform(cmd.points[0]), c2 = transform(cmd.points[1]),
-                            e = transform(cmd.points[2]);
+      const Eigen::Vector2d c1 = transform(cmd.points[0]), c2 = transform(cmd.points[1]), e = transform(cmd.points[2]);
       flatten_cubic(pen, c1, c2, e, tolerance, 0, emit);
       pen = e;
     }
@@ -333,9 +340,7 @@ PixelGlyph to_pixels(const Glyph& glyph, int width, int height, double tolerance
   return out;
 }
 
-Eigen::MatrixXd to_sample_frame(const Eigen::MatrixXd& image_points) {
-  return image_points.array() - 0.5;
-}
+Eigen::MatrixXd to_sample_frame(const Eigen::MatrixXd& image_points) { return image_points.array() - 0.5; }
 
 int winding_number(const Outline& outline, const Eigen::Vector2d& p) {
   int winding = 0;
@@ -449,8 +454,8 @@ GrayImage rasterise(const PixelGlyph& glyph, const RasterOptions& options) {
 
 double ink_iou(const GrayImage& a, const GrayImage& b, int threshold) {
   if (a.width != b.width || a.height != b.height || a.pixels.size() != b.pixels.size())
-    throw DataError("ink_iou: the images differ in size (" + std::to_string(a.width) + "x" +
-                    std::to_string(a.height) + " and " + std::to_string(b.width) + "x" + std::to_string(b.height) + ")");
+    throw DataError("ink_iou: the images differ in size (" + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                    " and " + std::to_string(b.width) + "x" + std::to_string(b.height) + ")");
   std::size_t both = 0, either = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
     const bool ia = a.pixels[i] < threshold, ib = b.pixels[i] < threshold;

@@ -21,8 +21,8 @@ const std::string kDataDir = std::string(INKLEARN_SOURCE_DIR) + "/tests/data/han
 std::string square_path(double u0, double v0, double u1, double v1) {
   auto x = [](double u) { return std::to_string(4 * u); };
   auto y = [](double v) { return std::to_string(g::kEmTop - 4 * v); };
-  return "M " + x(u0) + " " + y(v0) + " L " + x(u1) + " " + y(v0) + " L " + x(u1) + " " + y(v1) + " L " + x(u0) +
-         " " + y(v1) + " Z";
+  return "M " + x(u0) + " " + y(v0) + " L " + x(u1) + " " + y(v0) + " L " + x(u1) + " " + y(v1) + " L " + x(u0) + " " +
+         y(v1) + " Z";
 }
 
 g::Outline square_outline(double u0, double v0, double u1, double v1) {
@@ -67,7 +67,8 @@ TEST_CASE("documents: 水 parses to 4 strokes with medians; malformed documents 
 
   const nlohmann::json stroke = square_path(10, 10, 20, 20);
   const nlohmann::json median = {{40, 800}, {80, 800}};
-  CHECK_THROWS_WITH(g::parse_glyph({{"medians", {median}}}, "doc"), Contains("doc") && Contains("\"strokes\" is missing"));
+  CHECK_THROWS_WITH(g::parse_glyph({{"medians", {median}}}, "doc"),
+                    Contains("doc") && Contains("\"strokes\" is missing"));
   CHECK_THROWS_WITH(g::parse_glyph({{"strokes", {stroke}}}), Contains("\"medians\" is missing"));
   CHECK_THROWS_WITH(g::parse_glyph({{"strokes", {stroke, stroke}}, {"medians", {median}}}),
                     Contains("2 strokes but 1 medians"));
@@ -108,8 +109,8 @@ TEST_CASE("flattening keeps quadratic and cubic Béziers within the tolerance") 
   double worst = 0;
   for (int i = 0; i <= 1000; ++i) {
     const double s = i / 1000.0, r = 1 - s;
-    const Eigen::Vector2d q = r * r * Eigen::Vector2d(0, 900) + 2 * r * s * Eigen::Vector2d(400, 100) +
-                              s * s * Eigen::Vector2d(800, 900);
+    const Eigen::Vector2d q =
+        r * r * Eigen::Vector2d(0, 900) + 2 * r * s * Eigen::Vector2d(400, 100) + s * s * Eigen::Vector2d(800, 900);
     const Eigen::Vector2d c = r * r * r * Eigen::Vector2d(800, 900) + 3 * r * r * s * Eigen::Vector2d(700, 1400) +
                               3 * r * s * s * Eigen::Vector2d(100, 1400) + s * s * s * Eigen::Vector2d(0, 900);
     worst = std::max({worst, g::distance_to_polyline(closed, t(q)), g::distance_to_polyline(closed, t(c))});

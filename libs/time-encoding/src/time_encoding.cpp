@@ -76,8 +76,10 @@ double border_arc(const Eigen::VectorXd& s, const std::vector<Eigen::Index>& pre
   for (std::size_t i = 1; i <= all.size(); ++i) {
     cost += all[i - 1].second == 1 ? 1 : 0;
     cost -= all[i - 1].second == 0 ? 1 : 0;
-    if (cost < best) best = cost, first = last = i;
-    else if (cost == best) last = i;
+    if (cost < best)
+      best = cost, first = last = i;
+    else if (cost == best)
+      last = i;
   }
   auto cut = [&](std::size_t i) {
     if (i == 0) return all.front().first;
@@ -146,15 +148,22 @@ TimeEncodingOptions TimeEncodingOptions::from_json(const nlohmann::json& j) {
     const std::string where = "time encoding option '" + key + "'";
     if (key == "ordering") {
       const std::string v = value.is_string() ? value.get<std::string>() : "";
-      if (v == "median") o.ordering = ComponentOrdering::kMedian;
-      else if (v == "principal") o.ordering = ComponentOrdering::kPrincipal;
-      else throw ConfigError(where + " must be \"median\" or \"principal\", got " + value.dump());
+      if (v == "median")
+        o.ordering = ComponentOrdering::kMedian;
+      else if (v == "principal")
+        o.ordering = ComponentOrdering::kPrincipal;
+      else
+        throw ConfigError(where + " must be \"median\" or \"principal\", got " + value.dump());
     } else if (key == "time_offsets") {
       const std::string v = value.is_string() ? value.get<std::string>() : "";
-      if (v == "continuous") o.offsets = TimeOffsets::kContinuous;
-      else if (v == "cumulative") o.offsets = TimeOffsets::kCumulative;
-      else if (v == "paper") o.offsets = TimeOffsets::kPaper;
-      else throw ConfigError(where + " must be \"continuous\", \"cumulative\" or \"paper\", got " + value.dump());
+      if (v == "continuous")
+        o.offsets = TimeOffsets::kContinuous;
+      else if (v == "cumulative")
+        o.offsets = TimeOffsets::kCumulative;
+      else if (v == "paper")
+        o.offsets = TimeOffsets::kPaper;
+      else
+        throw ConfigError(where + " must be \"continuous\", \"cumulative\" or \"paper\", got " + value.dump());
     } else if (key == "duration" || key == "min_time_var") {
       if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
         throw ConfigError(where + " must be a finite number >= 0, got " + value.dump());
@@ -166,8 +175,9 @@ TimeEncodingOptions TimeEncodingOptions::from_json(const nlohmann::json& j) {
   return o;
 }
 
-TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples, const Eigen::Ref<const Eigen::MatrixXd>& median,
-                         const Mixture& mixture, const AxisCoordinates& axes, const TimeEncodingOptions& options) {
+TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                         const Eigen::Ref<const Eigen::MatrixXd>& median, const Mixture& mixture,
+                         const AxisCoordinates& axes, const TimeEncodingOptions& options) {
   check_inputs(samples, median, mixture, axes);
   const int n_k = mixture.size();
   const auto K = static_cast<std::size_t>(n_k);
@@ -222,7 +232,8 @@ TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples, const
   std::vector<double> start(K, 0.0);
   for (std::size_t i = 1; i < tl.order.size(); ++i) {
     const auto a = static_cast<std::size_t>(tl.order[i - 1]), b = static_cast<std::size_t>(tl.order[i]);
-    const Eigen::MatrixXd border = border_samples(samples, s, border_arc(s, members[a], members[b]), members[a], members[b]);
+    const Eigen::MatrixXd border =
+        border_samples(samples, s, border_arc(s, members[a], members[b]), members[a], members[b]);
     const Eigen::VectorXd la = l1_on_component(mixture.components()[a], border);
     const Eigen::VectorXd lb = l1_on_component(mixture.components()[b], border);
     std::vector<double> gap(static_cast<std::size_t>(border.rows()));
@@ -230,9 +241,15 @@ TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples, const
       gap[static_cast<std::size_t>(r)] = (start[a] + sign[a] * la[r] - lmin[a]) - (sign[b] * lb[r] - lmin[b]);
     const double continuous = median_of(gap);
     switch (options.offsets) {
-      case TimeOffsets::kContinuous: start[b] = continuous; break;
-      case TimeOffsets::kCumulative: start[b] = start[a] + lmax[a] - lmin[a]; break;
-      case TimeOffsets::kPaper: start[b] = lmax[a]; break;
+      case TimeOffsets::kContinuous:
+        start[b] = continuous;
+        break;
+      case TimeOffsets::kCumulative:
+        start[b] = start[a] + lmax[a] - lmin[a];
+        break;
+      case TimeOffsets::kPaper:
+        start[b] = lmax[a];
+        break;
     }
     out.diagnostics.border_jump.push_back(continuous - start[b]);
   }
@@ -282,8 +299,8 @@ TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples, const
 Mixture joint_time_mixture(const Mixture& spatial, const ComponentTimeline& timeline) {
   if (spatial.dim() != 2) throw DataError("joint time mixture: the spatial mixture must be 2-D");
   const auto K = static_cast<std::size_t>(spatial.size());
-  for (const auto* v : {&timeline.start, &timeline.span, &timeline.l1_origin, &timeline.direction,
-                        &timeline.time_mean, &timeline.time_var})
+  for (const auto* v : {&timeline.start, &timeline.span, &timeline.l1_origin, &timeline.direction, &timeline.time_mean,
+                        &timeline.time_var})
     if (v->size() != K)
       throw DataError("joint time mixture: the timeline describes " + std::to_string(v->size()) +
                       " components, the mixture has " + std::to_string(K));

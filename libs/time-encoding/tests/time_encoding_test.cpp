@@ -31,10 +31,10 @@ using CurveFn = std::function<Eigen::Vector2d(double)>;  // parameter in [0, 1]
 
 // A curve drawn as pixels: every integer (u, v) within `half_width` of the dense centre polyline.
 struct Drawn {
-  Eigen::MatrixXd centre;     // dense polyline
-  Eigen::VectorXd centre_s;   // its cumulative arc length
-  Eigen::MatrixXd pixels;     // N x 2
-  Eigen::VectorXd s_true;     // arc length of each pixel's foot point
+  Eigen::MatrixXd centre;    // dense polyline
+  Eigen::VectorXd centre_s;  // its cumulative arc length
+  Eigen::MatrixXd pixels;    // N x 2
+  Eigen::VectorXd s_true;    // arc length of each pixel's foot point
   double length = 0.0;
 };
 
@@ -79,7 +79,9 @@ Eigen::MatrixXd coarse_median(const CurveFn& curve, int points) {
 }
 
 CurveFn arc() {  // half circle of radius 60, counter-clockwise in (u, v)
-  return [](double p) { return Eigen::Vector2d(100.0 + 60.0 * std::cos(kPi * (1.0 + p)), 100.0 + 60.0 * std::sin(kPi * (1.0 + p))); };
+  return [](double p) {
+    return Eigen::Vector2d(100.0 + 60.0 * std::cos(kPi * (1.0 + p)), 100.0 + 60.0 * std::sin(kPi * (1.0 + p)));
+  };
 }
 CurveFn s_curve() {  // one period of a sine, amplitude 25
   return [](double p) { return Eigen::Vector2d(20.0 + 160.0 * p, 100.0 + 25.0 * std::sin(2.0 * kPi * p)); };
@@ -196,7 +198,8 @@ struct Case {
   int components;
 };
 
-TimeEncoding encode(const Drawn& d, const Eigen::MatrixXd& median, const Mixture& m, const TimeEncodingOptions& o = {}) {
+TimeEncoding encode(const Drawn& d, const Eigen::MatrixXd& median, const Mixture& m,
+                    const TimeEncodingOptions& o = {}) {
   return inklearn::encode_time(d.pixels, median, m, m.axis_coordinates(d.pixels), o);
 }
 
@@ -204,7 +207,7 @@ TimeEncoding encode(const Drawn& d, const Eigen::MatrixXd& median, const Mixture
 
 TEST_CASE("time is monotone along the curve and proportional to arc length within 2 %") {
   const double half_width = 4.0;
-  const Case cases[] = {{"arc, 6 linear", arc(), false, 6},  {"arc, 3 curved", arc(), true, 3},
+  const Case cases[] = {{"arc, 6 linear", arc(), false, 6},   {"arc, 3 curved", arc(), true, 3},
                         {"S, 8 linear", s_curve(), false, 8}, {"S, 4 curved", s_curve(), true, 4},
                         {"hook, 8 linear", hook(), false, 8}, {"hook, 6 curved", hook(), true, 6}};
   for (const Case& c : cases) {
@@ -286,7 +289,8 @@ TEST_CASE("paper offsets start component k at max L1 of component k-1") {
     const auto prev = static_cast<std::size_t>(tl.order[i - 1]);
     double max_l1 = -std::numeric_limits<double>::infinity();
     for (Eigen::Index n = 0; n < axes.l1.size(); ++n)
-      if (static_cast<std::size_t>(axes.component[n]) == prev) max_l1 = std::max(max_l1, tl.direction[prev] * axes.l1[n]);
+      if (static_cast<std::size_t>(axes.component[n]) == prev)
+        max_l1 = std::max(max_l1, tl.direction[prev] * axes.l1[n]);
     CHECK(tl.start[static_cast<std::size_t>(tl.order[i])] + shift == Approx(max_l1).margin(1e-9));
   }
 }
@@ -386,9 +390,9 @@ TEST_CASE("time encoding options from JSON") {
 // Not run by default (`core_tests "[.report]" -s`): prints the linearity figures quoted in
 // docs/time-and-deviation.md for every offset option, and checks that the default is the best.
 TEST_CASE("report: time-encoding linearity per offset option", "[.report]") {
-  const Case cases[] = {{"arc, 6 linear", arc(), false, 6},    {"arc, 3 curved", arc(), true, 3},
-                        {"S, 8 linear", s_curve(), false, 8},   {"S, 4 curved", s_curve(), true, 4},
-                        {"hook, 8 linear", hook(), false, 8},   {"hook, 6 curved", hook(), true, 6}};
+  const Case cases[] = {{"arc, 6 linear", arc(), false, 6},   {"arc, 3 curved", arc(), true, 3},
+                        {"S, 8 linear", s_curve(), false, 8}, {"S, 4 curved", s_curve(), true, 4},
+                        {"hook, 8 linear", hook(), false, 8}, {"hook, 6 curved", hook(), true, 6}};
   const std::pair<const char*, inklearn::TimeOffsets> modes[] = {{"continuous", inklearn::TimeOffsets::kContinuous},
                                                                  {"cumulative", inklearn::TimeOffsets::kCumulative},
                                                                  {"paper", inklearn::TimeOffsets::kPaper}};

@@ -1,7 +1,7 @@
 // Plugin "acagmm": active-curve-axis Gaussian mixture (method.md §2.1-2.5, 2.7) on 2-D samples.
 // A thin adapter: the parameter table and the EM engine are core's (inklearn/curved_em/curved_em.hpp).
-#include "inklearn/curved_em/curved_em.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
 
 namespace {
 

@@ -68,7 +68,8 @@ double axis_error(const Truth& t, const inklearn::Component& k) {
   const double half = 2.0 * std::sqrt(t.sigma1);
   for (int i = -20; i <= 20; ++i) {
     const Eigen::Vector2d y = k.rotation * (t.axis_point(half * i / 20.0) - k.translation);
-    const auto p = inklearn::curve::project(k.curvature, k.offset, y[0], y[1], inklearn::curve::ProjectionRule::kNearest);
+    const auto p =
+        inklearn::curve::project(k.curvature, k.offset, y[0], y[1], inklearn::curve::ProjectionRule::kNearest);
     worst = std::max(worst, p.distance[0]);
   }
   return worst;

@@ -68,7 +68,9 @@ constexpr double kMinVariance = 1e-12;
 class Coverage {
  public:
   Coverage(int width, int height, int factor)
-      : factor_(factor), cols_(width * factor), rows_(height * factor),
+      : factor_(factor),
+        cols_(width * factor),
+        rows_(height * factor),
         cells_(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0) {}
 
   /// Marks the subsamples inside { q : (q - centre)^T m^-1 (q - centre) <= 1 }.
@@ -93,8 +95,9 @@ class Coverage {
       if (c_lo > c_hi) continue;
       row_lo_ = std::min(row_lo_, r), row_hi_ = std::max(row_hi_, r);
       col_lo_ = std::min(col_lo_, c_lo), col_hi_ = std::max(col_hi_, c_hi);
-      std::memset(&cells_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c_lo)],
-                  1, static_cast<std::size_t>(c_hi - c_lo + 1));
+      std::memset(
+          &cells_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c_lo)], 1,
+          static_cast<std::size_t>(c_hi - c_lo + 1));
     }
   }
 
@@ -111,14 +114,16 @@ class Coverage {
     for (int row = row_lo_ / factor_; row <= row_hi_ / factor_; ++row) {
       std::fill(count.begin() + col_lo, count.begin() + col_hi + 1, 0);
       for (int sub = 0; sub < factor_; ++sub) {
-        const std::uint8_t* line = &cells_[static_cast<std::size_t>(row * factor_ + sub) * static_cast<std::size_t>(cols_)];
+        const std::uint8_t* line =
+            &cells_[static_cast<std::size_t>(row * factor_ + sub) * static_cast<std::size_t>(cols_)];
         for (int col = col_lo; col <= col_hi; ++col) {
           count[static_cast<std::size_t>(col)] += covered(line + col * factor_);
         }
       }
       std::uint8_t* out = &img.pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(width)];
       for (int col = col_lo; col <= col_hi; ++col)
-        out[col] = static_cast<std::uint8_t>(255 - (255 * count[static_cast<std::size_t>(col)] + per_pixel / 2) / per_pixel);
+        out[col] =
+            static_cast<std::uint8_t>(255 - (255 * count[static_cast<std::size_t>(col)] + per_pixel / 2) / per_pixel);
     }
     return img;
   }

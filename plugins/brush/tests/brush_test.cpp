@@ -12,10 +12,10 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/renderer.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/test/plugins.hpp"
 
 using inklearn::GrayImage;
@@ -107,7 +107,8 @@ TEST_CASE("an anisotropic covariance renders an ellipse with the right axes") {
   const Eigen::Matrix2d cov = r * Eigen::Vector2d(300.0, 12.0).asDiagonal() * r.transpose();
   const GrayImage im = make_brush()->render(request({segment({100.0, 60.0}, {100.0, 60.0}, 1, cov)}));
   CHECK(ink(im) == Approx(kPi * 30.0 * 6.0).epsilon(0.02));
-  const Eigen::Vector2d along = Eigen::Vector2d(100.0, 60.0) + 27.0 * r.col(0), across = Eigen::Vector2d(100.0, 60.0) + 9.0 * r.col(1);
+  const Eigen::Vector2d along = Eigen::Vector2d(100.0, 60.0) + 27.0 * r.col(0),
+                        across = Eigen::Vector2d(100.0, 60.0) + 9.0 * r.col(1);
   CHECK(im.at(static_cast<int>(std::lround(along[0])), static_cast<int>(std::lround(along[1]))) < 128);
   CHECK(im.at(static_cast<int>(std::lround(across[0])), static_cast<int>(std::lround(across[1]))) == 255);
 }
@@ -143,8 +144,8 @@ TEST_CASE("degenerate and off-canvas input renders without error") {
   }
   SECTION("strokes partly or wholly outside the canvas are clipped") {
     const Eigen::Matrix2d cov = 30.0 * Eigen::Matrix2d::Identity();
-    const GrayImage im = brush->render(request({segment({-50.0, 60.0}, {100.0, 60.0}, 10, cov),
-                                                segment({500.0, 500.0}, {600.0, 600.0}, 3, cov)}));
+    const GrayImage im = brush->render(
+        request({segment({-50.0, 60.0}, {100.0, 60.0}, 10, cov), segment({500.0, 500.0}, {600.0, 600.0}, 3, cov)}));
     CHECK(im.at(0, 60) == 0);
     CHECK(im.at(199, 60) == 255);
   }
@@ -169,13 +170,14 @@ TEST_CASE("deviation analysis + brush redraw a drawn band; the paper's width con
     }
   Eigen::MatrixXd samples(static_cast<Eigen::Index>(px.size()), 2);
   for (std::size_t i = 0; i < px.size(); ++i) samples.row(static_cast<Eigen::Index>(i)) = px[i].transpose();
-  const Trajectory tr = segment(a, b, static_cast<int>(length / 0.5) + 1,
-                                1300.0 * g * g.transpose() + 30.0 * n * n.transpose());
+  const Trajectory tr =
+      segment(a, b, static_cast<int>(length / 0.5) + 1, 1300.0 * g * g.transpose() + 30.0 * n * n.transpose());
   Trajectory timed = tr;
   timed.time *= length;
   auto iou = [&](const inklearn::DeviationOptions& o) {
-    const auto da = inklearn::deviation_analysis(timed, samples, Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size())),
-                                                 Eigen::VectorXd(), o);
+    const auto da = inklearn::deviation_analysis(
+        timed, samples, Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size())),
+        Eigen::VectorXd(), o);
     const GrayImage im = make_brush({{"antialias", 1}})->render(request({da.trajectory}));
     int both = 0, either = 0;
     for (std::size_t i = 0; i < im.pixels.size(); ++i) {
@@ -217,7 +219,8 @@ TEST_CASE("benchmark: 水-sized rendering", "[.bench]") {
     const std::clock_t c0 = std::clock();
     for (int i = 0; i < repeats; ++i) im = brush->render(req);
     const double cpu_ms = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / repeats;
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / repeats;
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / repeats;
     WARN("antialias " << aa << ": " << cpu_ms << " ms CPU (" << ms << " ms wall) per 256x256 render, ink " << ink(im)
                       << " px^2");
     CHECK(ink(im) > 5000.0);

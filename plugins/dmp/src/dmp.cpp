@@ -80,9 +80,12 @@ Amplitude parse_amplitude(const std::string& s) {
 
 const char* amplitude_name(Amplitude a) {
   switch (a) {
-    case Amplitude::kPerDimension: return "per-dimension";
-    case Amplitude::kUniform: return "uniform";
-    case Amplitude::kNone: return "none";
+    case Amplitude::kPerDimension:
+      return "per-dimension";
+    case Amplitude::kUniform:
+      return "uniform";
+    case Amplitude::kNone:
+      return "none";
   }
   return "none";
 }
@@ -102,10 +105,12 @@ void three_point_derivatives(const Eigen::VectorXd& t, const Eigen::MatrixXd& y,
   const auto ya = y.topRows(m).array(), yb = y.middleRows(1, m).array(), yc = y.bottomRows(m).array();
   vel.resize(n, y.cols());
   acc.resize(n, y.cols());
-  vel.middleRows(1, m) = (ya.colwise() * (-h2 / (h1 * h12)) + yb.colwise() * ((h2 - h1) / (h1 * h2)) +
-                          yc.colwise() * (h1 / (h2 * h12))).matrix();
-  acc.middleRows(1, m) = (ya.colwise() * (2.0 / (h1 * h12)) - yb.colwise() * (2.0 / (h1 * h2)) +
-                          yc.colwise() * (2.0 / (h2 * h12))).matrix();
+  vel.middleRows(1, m) =
+      (ya.colwise() * (-h2 / (h1 * h12)) + yb.colwise() * ((h2 - h1) / (h1 * h2)) + yc.colwise() * (h1 / (h2 * h12)))
+          .matrix();
+  acc.middleRows(1, m) =
+      (ya.colwise() * (2.0 / (h1 * h12)) - yb.colwise() * (2.0 / (h1 * h2)) + yc.colwise() * (2.0 / (h2 * h12)))
+          .matrix();
   // Ends: the quadratics of the first and last interior samples, differentiated at the end points.
   {
     const double a = h1[0], b = h2[0], ab = a + b;
@@ -234,9 +239,7 @@ class Dmp final : public inklearn::MovementPrimitive {
     const double az = alpha_z_, bz = beta_z_, inv_tau = 1.0 / tau;
     for (Eigen::Index j = 0; j < d; ++j) {
       const double g = goal[j];
-      const auto zdot = [&](double yy, double zz, double ff) {
-        return (az * (bz * (g - yy) - zz) + ff) * inv_tau;
-      };
+      const auto zdot = [&](double yy, double zz, double ff) { return (az * (bz * (g - yy) - zz) + ff) * inv_tau; };
       const double ratio = amp[j] / amplitude_value_[j];
       double yv = start[j], zv = z0_[j] * ratio;
       const double* f = &forcing(0, j);
@@ -278,9 +281,8 @@ class Dmp final : public inklearn::MovementPrimitive {
             {"t0", t0_},
             {"dt", dt_},
             {"z0", to_vector(z0_)},
-            {"amplitude", {{"mode", amplitude_name(amplitude_)},
-                           {"value", to_vector(amplitude_value_)},
-                           {"guarded", guarded_}}},
+            {"amplitude",
+             {{"mode", amplitude_name(amplitude_)}, {"value", to_vector(amplitude_value_)}, {"guarded", guarded_}}},
             {"integrator", integrator_ == Integrator::kRk4 ? "rk4" : "euler"},
             {"substeps", substeps_}};
   }
@@ -297,9 +299,12 @@ class Dmp final : public inklearn::MovementPrimitive {
   /// Raw forcing amplitude per dimension for a start and goal (before the guard).
   Eigen::VectorXd raw_amplitude(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const {
     switch (amplitude_) {
-      case Amplitude::kPerDimension: return goal - start;
-      case Amplitude::kUniform: return Eigen::VectorXd::Constant(start.size(), (goal - start).norm());
-      case Amplitude::kNone: break;
+      case Amplitude::kPerDimension:
+        return goal - start;
+      case Amplitude::kUniform:
+        return Eigen::VectorXd::Constant(start.size(), (goal - start).norm());
+      case Amplitude::kNone:
+        break;
     }
     return Eigen::VectorXd::Ones(start.size());
   }

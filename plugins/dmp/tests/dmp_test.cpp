@@ -170,7 +170,8 @@ TEST_CASE("the DMP reproduces a minimum-jerk movement within 1 % of its extent")
 }
 
 TEST_CASE("starting at the demonstration's velocity reproduces a demo that does not start at rest") {
-  const Trajectory demo = sample(1000, 1.0, [](double t) { return Eigen::Vector2d(5.0 * t, std::sin(2.0 * M_PI * t)); });
+  const Trajectory demo =
+      sample(1000, 1.0, [](double t) { return Eigen::Vector2d(5.0 * t, std::sin(2.0 * M_PI * t)); });
   const auto from_demo = make_dmp();
   from_demo->learn(demo, {});
   const double err_demo = max_error(from_demo->rollout({}), demo);
@@ -276,7 +277,8 @@ TEST_CASE("rollout and parameters before learn, and a start of the wrong size, a
   RolloutSpec spec;
   spec.start = Eigen::Vector3d(0, 0, 0);
   CHECK_THROWS_AS(dmp->rollout(spec), inklearn::ConfigError);
-  CHECK_THROWS_WITH(dmp->rollout(spec), Contains("start has 3 and goal 2 values, but the demonstration has 2 dimensions"));
+  CHECK_THROWS_WITH(dmp->rollout(spec),
+                    Contains("start has 3 and goal 2 values, but the demonstration has 2 dimensions"));
 }
 
 TEST_CASE("parameters report the gains, the demo's start, goal and duration") {

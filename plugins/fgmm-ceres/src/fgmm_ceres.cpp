@@ -5,8 +5,8 @@
 // plugin never ends worse than fgmm on either measure.
 #include <chrono>
 
-#include "inklearn/curved_em/curved_em.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
 #include "refine.hpp"
 
 namespace {

@@ -45,9 +45,9 @@ class OrthogonalDistance final : public ceres::SizedCostFunction<1, 3> {
     residuals[0] = signed_local(p[0], y, n, z);
     if (jacobians != nullptr && jacobians[0] != nullptr) {
       double* J = jacobians[0];
-      J[0] = -n[1] * z * z;                 // dP/dc = (0, z^2)
+      J[0] = -n[1] * z * z;                        // dP/dc = (0, z^2)
       J[1] = n.dot(Eigen::Vector2d(y[1], -y[0]));  // dy/dtheta = (y2, -y1)
-      J[2] = -(Q.transpose() * n).dot(n0_);  // dy/dt = -Q n0
+      J[2] = -(Q.transpose() * n).dot(n0_);        // dy/dt = -Q n0
     }
     return true;
   }

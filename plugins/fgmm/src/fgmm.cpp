@@ -1,8 +1,8 @@
 // Plugin "fgmm": fuzzy Gaussian mixture = AcaGMM plus the fuzzy C-means phase of method.md §2.6
 // (memberships from a dissimilarity, M-step weights u^m, then plain EM to the EM fixed point).
 // A thin adapter over core's engine (inklearn/curved_em/curved_em.hpp).
-#include "inklearn/curved_em/curved_em.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
 
 namespace {
 

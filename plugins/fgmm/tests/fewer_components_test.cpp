@@ -81,7 +81,9 @@ void check_fewer(const Eigen::MatrixXd& X, int k_ref) {
 
 }  // namespace
 
-TEST_CASE("an arc: fgmm reaches gmm's log-likelihood with fewer components") { check_fewer(arc(70, 0.2, 2.4, 2000, 1), 3); }
+TEST_CASE("an arc: fgmm reaches gmm's log-likelihood with fewer components") {
+  check_fewer(arc(70, 0.2, 2.4, 2000, 1), 3);
+}
 
 TEST_CASE("a quarter circle: fgmm reaches gmm's log-likelihood with fewer components") {
   check_fewer(arc(90, 0.0, kPi / 2, 2000, 3), 3);

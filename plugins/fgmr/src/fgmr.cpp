@@ -108,9 +108,9 @@ class Fgmr final : public inklearn::Regressor {
       for (std::size_t k = 0; k < n_k; ++k) {
         const Eigen::Vector2d& g = tangent[k];
         const Eigen::Vector2d n(-g[1], g[0]), d = point[k] - f;
-        const Eigen::Matrix2d own = axis_covariance_
-                                        ? Eigen::Matrix2d(axes[k].sigma1 * g * g.transpose() + axes[k].sigma2 * n * n.transpose())
-                                        : Eigen::Matrix2d(axes[k].sigma2 * Eigen::Matrix2d::Identity());
+        const Eigen::Matrix2d own =
+            axis_covariance_ ? Eigen::Matrix2d(axes[k].sigma1 * g * g.transpose() + axes[k].sigma2 * n * n.transpose())
+                             : Eigen::Matrix2d(axes[k].sigma2 * Eigen::Matrix2d::Identity());
         s += w[k] * (own + d * d.transpose());
       }
       result.mean.row(i) = f.transpose();
@@ -147,14 +147,16 @@ class Fgmr final : public inklearn::Regressor {
   /// Checks the query's conventions and reads the ordered components with weight > 0.
   static std::vector<Axis> read_axes(const inklearn::RegressionQuery& q) {
     if (q.timeline == nullptr)
-      throw ConfigError("fgmr: the query has no component timeline; fgmr regresses along the components' axes and "
-                        "needs the ComponentTimeline of time encoding (inklearn::encode_time)");
+      throw ConfigError(
+          "fgmr: the query has no component timeline; fgmr regresses along the components' axes and "
+          "needs the ComponentTimeline of time encoding (inklearn::encode_time)");
     const inklearn::Mixture& m = *q.model;
     if (m.dim() != 3 || q.input_dims != std::vector<int>{0} || q.output_dims != std::vector<int>{1, 2})
-      throw ConfigError("fgmr: expects the joint (t, u, v) mixture of inklearn::joint_time_mixture with "
-                        "input_dims {0} (t) and output_dims {1, 2} (u, v); got a " + std::to_string(m.dim()) +
-                        "-D model with " + std::to_string(q.input_dims.size()) + " input and " +
-                        std::to_string(q.output_dims.size()) + " output dimensions");
+      throw ConfigError(
+          "fgmr: expects the joint (t, u, v) mixture of inklearn::joint_time_mixture with "
+          "input_dims {0} (t) and output_dims {1, 2} (u, v); got a " +
+          std::to_string(m.dim()) + "-D model with " + std::to_string(q.input_dims.size()) + " input and " +
+          std::to_string(q.output_dims.size()) + " output dimensions");
     try {
       m.validate();
     } catch (const inklearn::AlgorithmError& e) {

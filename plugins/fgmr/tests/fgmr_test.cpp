@@ -18,16 +18,16 @@
 #include <Eigen/Eigenvalues>
 
 #include "inklearn/core/curve_axis.hpp"
-#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/regressor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/mixture.hpp"
-#include "inklearn/time_encoding/time_encoding.hpp"
+#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/test/plugins.hpp"
+#include "inklearn/time_encoding/time_encoding.hpp"
 
-using inklearn::ComponentTimeline;
 using inklearn::Component;
+using inklearn::ComponentTimeline;
 using inklearn::Mixture;
 using inklearn::RegressionQuery;
 using inklearn::RegressionResult;
@@ -208,7 +208,7 @@ TEST_CASE("two overlapping components with offset axes give a smooth, continuous
   }
   // Interval weights follow each axis exactly outside the overlap.
   const RegressionResult r = predict(*make_fgmr({{"weights", "interval"}, {"blend", 2.0}}), m, tl, t);
-  CHECK((r.mean.row(40) - Eigen::RowVector2d(40.0, 50.0)).norm() < 1e-9);   // t = 20
+  CHECK((r.mean.row(40) - Eigen::RowVector2d(40.0, 50.0)).norm() < 1e-9);    // t = 20
   CHECK((r.mean.row(180) - Eigen::RowVector2d(110.0, 51.5)).norm() < 1e-9);  // t = 90
 }
 
@@ -276,7 +276,9 @@ DrawnStroke arc_stroke(int k, double offset) {
   const Eigen::Vector2d centre(100.4, 100.7);
   const double radius = 60.0;
   DrawnStroke d;
-  draw(d, [&](double p) { return Eigen::Vector2d(centre + radius * Eigen::Vector2d(std::cos(kPi * (1 + p)), std::sin(kPi * (1 + p)))); });
+  draw(d, [&](double p) {
+    return Eigen::Vector2d(centre + radius * Eigen::Vector2d(std::cos(kPi * (1 + p)), std::sin(kPi * (1 + p))));
+  });
   std::vector<Component> comps;
   for (int j = 0; j < k; ++j) {
     const double mid = kPi * (1.0 + (j + 0.5) / k), length = kPi * radius / k;
@@ -305,15 +307,16 @@ DrawnStroke turn_stroke() {
   });
   const double w2 = kHalfWidth * kHalfWidth / 3.0;
   const Eigen::Vector2d bend_mid = turn_centre + radius * Eigen::Vector2d(std::cos(-kPi / 4.0), std::sin(-kPi / 4.0));
-  d.mixture = Mixture(2, {linear(straight / total, start + Eigen::Vector2d(straight / 2.0, 0.0), 0.0, straight * straight / 12.0, w2),
-                          curved(bend / total, bend_mid, kPi / 4.0, 0.5 / radius, 0.0, bend * bend / 12.0, w2),
-                          linear(down / total, turn_centre + Eigen::Vector2d(radius, down / 2.0), kPi / 2.0, down * down / 12.0, w2)});
+  d.mixture = Mixture(
+      2, {linear(straight / total, start + Eigen::Vector2d(straight / 2.0, 0.0), 0.0, straight * straight / 12.0, w2),
+          curved(bend / total, bend_mid, kPi / 4.0, 0.5 / radius, 0.0, bend * bend / 12.0, w2),
+          linear(down / total, turn_centre + Eigen::Vector2d(radius, down / 2.0), kPi / 2.0, down * down / 12.0, w2)});
   return d;
 }
 
 struct ChainResult {
-  double max_off_centre = 0.0;  // largest distance of F(t) from the centre line (interior steps)
-  double max_bend = 0.0;        // largest second difference of F at the query step
+  double max_off_centre = 0.0;                        // largest distance of F(t) from the centre line (interior steps)
+  double max_bend = 0.0;                              // largest second difference of F at the query step
   double min_half_width = 1e9, max_half_width = 0.0;  // DA brush half-width sqrt(3 w) across F, interior
 };
 
@@ -372,26 +375,25 @@ TEST_CASE("time encoding -> fgmr -> deviation analysis on drawn strokes") {
 // Not run by default (`fgmr_tests "[.report]" -r compact`): the figures quoted in
 // docs/time-and-deviation.md for the weight and extrapolation options and the DA L2 sources.
 TEST_CASE("report: fgmr options and DA L2 source on drawn strokes", "[.report]") {
-  const std::vector<std::pair<std::string, DrawnStroke>> strokes = {
-      {"arc, axes +-0", arc_stroke(5, 0.0)}, {"arc, axes +-1", arc_stroke(5, 1.0)},
-      {"arc, axes +-2", arc_stroke(5, 2.0)}, {"turn", turn_stroke()}};
-  const std::vector<nlohmann::json> variants = {
-      nlohmann::json::object(),
-      {{"blend", 2.0}},
-      {{"weights", "interval"}, {"blend", 2.0}},
-      {{"weights", "marginal"}},
-      {{"weights", "marginal"}, {"extrapolation", "clamp"}},
-      {{"weights", "marginal"}, {"extrapolation", "axis"}},
-      {{"extrapolation", "clamp"}}};
+  const std::vector<std::pair<std::string, DrawnStroke>> strokes = {{"arc, axes +-0", arc_stroke(5, 0.0)},
+                                                                    {"arc, axes +-1", arc_stroke(5, 1.0)},
+                                                                    {"arc, axes +-2", arc_stroke(5, 2.0)},
+                                                                    {"turn", turn_stroke()}};
+  const std::vector<nlohmann::json> variants = {nlohmann::json::object(),
+                                                {{"blend", 2.0}},
+                                                {{"weights", "interval"}, {"blend", 2.0}},
+                                                {{"weights", "marginal"}},
+                                                {{"weights", "marginal"}, {"extrapolation", "clamp"}},
+                                                {{"weights", "marginal"}, {"extrapolation", "axis"}},
+                                                {{"extrapolation", "clamp"}}};
   for (const auto& [name, stroke] : strokes)
     for (const auto& params : variants)
       for (const auto l2 : {inklearn::L2Source::kTrajectory, inklearn::L2Source::kComponent}) {
         const ChainResult c = chain(stroke, params, l2);
         WARN(name << " | " << params.dump() << " | L2 to "
                   << (l2 == inklearn::L2Source::kTrajectory ? "trajectory" : "component") << " | off centre "
-                  << c.max_off_centre << " px | max 2nd difference " << c.max_bend
-                  << " px | DA half-width [" << c.min_half_width << ", " << c.max_half_width << "] (drawn " << kHalfWidth
-                  << ")");
+                  << c.max_off_centre << " px | max 2nd difference " << c.max_bend << " px | DA half-width ["
+                  << c.min_half_width << ", " << c.max_half_width << "] (drawn " << kHalfWidth << ")");
         CHECK(c.max_half_width > 0.0);
       }
 }

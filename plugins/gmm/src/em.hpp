@@ -53,11 +53,11 @@ struct Gaussian {
 
 /// What the E-step needs of one component: its Cholesky factor and log normaliser.
 struct Factor {
-  Eigen::MatrixXd chol;         ///< lower Cholesky factor L of the covariance
-  Eigen::MatrixXd sub;          ///< sub(j, i) = L(j, i) / L(j, j) for i < j (forward substitution)
-  Eigen::VectorXd inv_diag;     ///< 1 / L(j, j)
+  Eigen::MatrixXd chol;      ///< lower Cholesky factor L of the covariance
+  Eigen::MatrixXd sub;       ///< sub(j, i) = L(j, i) / L(j, j) for i < j (forward substitution)
+  Eigen::VectorXd inv_diag;  ///< 1 / L(j, j)
   Eigen::VectorXd mean;
-  double log_norm = 0.0;        ///< log w - (D log 2 pi + log det Sigma) / 2 (-inf when w = 0)
+  double log_norm = 0.0;  ///< log w - (D log 2 pi + log det Sigma) / 2 (-inf when w = 0)
 };
 
 /// Factorises `g` into `f`. \return false when the covariance is not finite or numerically
@@ -84,20 +84,20 @@ bool factorise(const Gaussian& g, Factor& f) {
 
 /// Settings of one EM run.
 struct EmOptions {
-  int max_iter = 300;        ///< M-steps at most (0: only evaluate the start)
-  double tol = 1e-6;         ///< stop when |L_t - L_{t-1}| < tol |L_{t-1}|
-  double reg_covar = 1e-6;   ///< added to every covariance diagonal
+  int max_iter = 300;       ///< M-steps at most (0: only evaluate the start)
+  double tol = 1e-6;        ///< stop when |L_t - L_{t-1}| < tol |L_{t-1}|
+  double reg_covar = 1e-6;  ///< added to every covariance diagonal
 };
 
 /// The result of one EM run.
 struct EmOutcome {
-  std::vector<Gaussian> best;         ///< parameters with the highest log-likelihood seen
+  std::vector<Gaussian> best;  ///< parameters with the highest log-likelihood seen
   double best_log_likelihood = 0.0;
   double initial_log_likelihood = 0.0;  ///< of the start (after any re-seeding of it)
-  std::vector<double> trace;          ///< log-likelihood after each M-step
-  int iterations = 0;                 ///< M-steps whose result was evaluated
+  std::vector<double> trace;            ///< log-likelihood after each M-step
+  int iterations = 0;                   ///< M-steps whose result was evaluated
   bool converged = false;
-  int reseeded = 0;                   ///< components re-seeded (empty or singular), in all
+  int reseeded = 0;  ///< components re-seeded (empty or singular), in all
 };
 
 /// EM over one sample matrix. Buffers are allocated once, in the constructor.
@@ -202,10 +202,9 @@ class Em {
     if (base.mean.size() == 0) base.mean = Eigen::VectorXd::Zero(d_);
     Factor base_factor;
     if (!factorise(base, base_factor))
-      throw DataError(
-          "gmm: the samples span fewer than " + std::to_string(d_) +
-          " dimensions (identical or collinear points) and their covariance is singular; set reg_covar > 0 "
-          "(e.g. 1e-6) so that every covariance stays positive definite");
+      throw DataError("gmm: the samples span fewer than " + std::to_string(d_) +
+                      " dimensions (identical or collinear points) and their covariance is singular; set reg_covar > 0 "
+                      "(e.g. 1e-6) so that every covariance stays positive definite");
     const double share = 1.0 / static_cast<double>(k_);
     const double kept_scale =
         kept_weight > 0.0 ? (1.0 - share * static_cast<double>(degenerate.size())) / kept_weight : 0.0;
@@ -266,8 +265,10 @@ class Em {
         ArrayMap yj(y(k, j), len);
         yj = (ConstArrayMap(x_.data() + j * x_.outerStride() + start, len) - f.mean[j]) * f.inv_diag[j];
         for (Eigen::Index i = 0; i < j; ++i) yj -= f.sub(j, i) * ArrayMap(y(k, i), len);
-        if (j == 0) norm2 = yj.square();
-        else norm2 += yj.square();
+        if (j == 0)
+          norm2 = yj.square();
+        else
+          norm2 += yj.square();
       }
       norm2 = f.log_norm - 0.5 * norm2;
     }
@@ -282,8 +283,10 @@ class Em {
     for (int k = 0; k < k_; ++k) {
       ArrayMap r(lp(k), len);
       r = (r - top).exp();
-      if (k == 0) sum = r;
-      else sum += r;
+      if (k == 0)
+        sum = r;
+      else
+        sum += r;
     }
     ArrayMap logp(tmp_.data(), len);
     logp = top + sum.log();

@@ -125,7 +125,8 @@ Settings parse_settings(const Params& p) {
     s.auto_components = false;
     s.components = k;
   } else if (!s.init_path.empty()) {
-    throw ConfigError("init_mixture is set but init is \"" + s.init_name + "\"; use init = \"mixture\" to start from it");
+    throw ConfigError("init_mixture is set but init is \"" + s.init_name +
+                      "\"; use init = \"mixture\" to start from it");
   }
   return s;
 }

@@ -184,8 +184,8 @@ Clustering kmeans(const Samples& x, int k, Seeding seeding, int restarts, int ma
       (x.rowwise() - x.colwise().mean()).colwise().squaredNorm().sum() / static_cast<double>(x.rows() * x.cols());
   Clustering best;
   for (int r = 0; r < restarts; ++r) {
-    Eigen::MatrixXd centres = seeding == Seeding::kKMeansPlusPlus ? seed_kmeans_plus_plus(x, k, rng)
-                                                                  : seed_random(x, k, rng);
+    Eigen::MatrixXd centres =
+        seeding == Seeding::kKMeansPlusPlus ? seed_kmeans_plus_plus(x, k, rng) : seed_random(x, k, rng);
     Clustering run = lloyd(x, std::move(centres), max_iter, 1e-4 * variance);
     if (r == 0 || run.sse < best.sse) best = std::move(run);
   }

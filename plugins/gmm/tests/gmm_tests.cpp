@@ -42,7 +42,8 @@ FitResult fit(const json& params, const Eigen::MatrixXd& x, std::uint64_t run_se
 Mixture make_mixture(const std::vector<double>& weights, const std::vector<Eigen::VectorXd>& means,
                      const std::vector<Eigen::MatrixXd>& covs) {
   std::vector<inklearn::Component> comps;
-  for (std::size_t k = 0; k < weights.size(); ++k) comps.push_back(Mixture::linear_component(weights[k], means[k], covs[k]));
+  for (std::size_t k = 0; k < weights.size(); ++k)
+    comps.push_back(Mixture::linear_component(weights[k], means[k], covs[k]));
   return Mixture(static_cast<int>(means[0].size()), comps);
 }
 
@@ -133,10 +134,10 @@ TEST_CASE("the EM log-likelihood never decreases and tol = 0 runs exactly max_it
   // Overlapping clusters: EM needs many iterations and moves slowly.
   Eigen::Matrix2d c;
   c << 1.0, 0.4, 0.4, 1.0;
-  const Mixture truth = make_mixture({0.25, 0.25, 0.25, 0.25},
-                                     {Eigen::Vector2d(0, 0), Eigen::Vector2d(1.5, 0), Eigen::Vector2d(0, 1.5),
-                                      Eigen::Vector2d(1.5, 1.5)},
-                                     {c, c, c, c});
+  const Mixture truth =
+      make_mixture({0.25, 0.25, 0.25, 0.25},
+                   {Eigen::Vector2d(0, 0), Eigen::Vector2d(1.5, 0), Eigen::Vector2d(0, 1.5), Eigen::Vector2d(1.5, 1.5)},
+                   {c, c, c, c});
   const Eigen::MatrixXd x = draw(truth, 3000, 3);
   const FitResult r = fit({{"components", 4}, {"tol", 0}, {"max_iter", 150}, {"seed", 2}}, x);
   REQUIRE(r.details.at("reseeded").get<int>() == 0);
@@ -162,8 +163,8 @@ TEST_CASE("init = mixture starts from the file: max_iter 0 returns it, one itera
   c0 << 2.0, 0.1, 0.1, 1.0;
   c1 << 1.0, 0.0, 0.0, 1.0;
   c2 << 1.5, -0.3, -0.3, 2.0;
-  const Mixture start = make_mixture({0.4, 0.35, 0.25}, {Eigen::Vector2d(1, 1), Eigen::Vector2d(5, 0), Eigen::Vector2d(3, 6)},
-                                     {c0, c1, c2});
+  const Mixture start = make_mixture(
+      {0.4, 0.35, 0.25}, {Eigen::Vector2d(1, 1), Eigen::Vector2d(5, 0), Eigen::Vector2d(3, 6)}, {c0, c1, c2});
   const TempJson file(start.to_json(), "start");
   const json params = {{"init", "mixture"}, {"init_mixture", file.path.string()}, {"tol", 0}};
 
@@ -241,10 +242,9 @@ TEST_CASE("more k-means restarts never give a worse initial partition", "[gmm]")
 
 TEST_CASE("components = auto picks the true K on well-separated data by BIC", "[gmm]") {
   const Eigen::Matrix2d c = Eigen::Matrix2d::Identity() * 0.5;
-  const Mixture truth = make_mixture({0.3, 0.2, 0.25, 0.25},
-                                     {Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 0), Eigen::Vector2d(0, 10),
-                                      Eigen::Vector2d(10, 10)},
-                                     {c, c, c, c});
+  const Mixture truth = make_mixture(
+      {0.3, 0.2, 0.25, 0.25},
+      {Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 0), Eigen::Vector2d(0, 10), Eigen::Vector2d(10, 10)}, {c, c, c, c});
   const Eigen::MatrixXd x = draw(truth, 2000, 6);
   const FitResult r = fit({{"components", "auto"}, {"components_min", 1}, {"components_max", 7}, {"seed", 1}}, x);
   REQUIRE(r.details.at("k").get<int>() == 4);

@@ -62,9 +62,7 @@ struct Conditioner {
 class Gmr final : public inklearn::Regressor {
  public:
   explicit Gmr(const inklearn::Params& p)
-      : calinon_(p.string("covariance") == "calinon-h2"),
-        reg_(p.number("reg")),
-        min_weight_(p.number("min_weight")) {}
+      : calinon_(p.string("covariance") == "calinon-h2"), reg_(p.number("reg")), min_weight_(p.number("min_weight")) {}
 
  protected:
   inklearn::RegressionResult do_predict(const inklearn::RegressionQuery& q) const override {
@@ -115,15 +113,13 @@ class Gmr final : public inklearn::Regressor {
     // Responsibilities: softmax over components per query, with the optional relative floor.
     const Eigen::VectorXd top = log_p.rowwise().maxCoeff();
     Eigen::ArrayXXd h = (log_p.colwise() - top).array();
-    if (min_weight_ > 0.0)
-      h = (h < std::log(min_weight_)).select(-std::numeric_limits<double>::infinity(), h);
+    if (min_weight_ > 0.0) h = (h < std::log(min_weight_)).select(-std::numeric_limits<double>::infinity(), h);
     h = h.exp();
     h.colwise() /= h.rowwise().sum();
 
     inklearn::RegressionResult result;
     result.mean = Eigen::MatrixXd::Zero(n_q, n_out);
-    for (int k = 0; k < n_k; ++k)
-      result.mean.array() += eta.middleCols(k * n_out, n_out).array().colwise() * h.col(k);
+    for (int k = 0; k < n_k; ++k) result.mean.array() += eta.middleCols(k * n_out, n_out).array().colwise() * h.col(k);
 
     // Covariances, one row per query (column-major |O| x |O| flattened).
     Eigen::MatrixXd cov(n_q, n_out * n_out);
@@ -134,8 +130,7 @@ class Gmr final : public inklearn::Regressor {
       for (int k = 0; k < n_k; ++k) {
         const Eigen::ArrayXXd dev = eta.middleCols(k * n_out, n_out).array() - result.mean.array();
         for (Eigen::Index a = 0; a < n_out; ++a)
-          for (Eigen::Index b = 0; b <= a; ++b)
-            cov.col(a + b * n_out).array() += h.col(k) * dev.col(a) * dev.col(b);
+          for (Eigen::Index b = 0; b <= a; ++b) cov.col(a + b * n_out).array() += h.col(k) * dev.col(a) * dev.col(b);
       }
     }
     result.covariance.resize(static_cast<std::size_t>(n_q));

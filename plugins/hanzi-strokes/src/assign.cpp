@@ -4,8 +4,7 @@
 
 namespace inklearn::hanzi_strokes {
 
-Assignment assign_pixels(const glyph::PixelGlyph& glyph, const std::vector<std::uint8_t>& ink,
-                         double rim_tolerance) {
+Assignment assign_pixels(const glyph::PixelGlyph& glyph, const std::vector<std::uint8_t>& ink, double rim_tolerance) {
   const int w = glyph.width, h = glyph.height;
   const std::size_t n_strokes = glyph.outlines.size();
   std::vector<std::vector<std::uint8_t>> masks;

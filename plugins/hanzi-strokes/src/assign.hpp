@@ -26,7 +26,6 @@ struct Assignment {
 
 /// \param ink row-major mask (1 = ink) of glyph.width x glyph.height pixels.
 /// \param rim_tolerance largest distance (pixels) from a pixel centre to an outline for a rim pixel.
-Assignment assign_pixels(const glyph::PixelGlyph& glyph, const std::vector<std::uint8_t>& ink,
-                         double rim_tolerance);
+Assignment assign_pixels(const glyph::PixelGlyph& glyph, const std::vector<std::uint8_t>& ink, double rim_tolerance);
 
 }  // namespace inklearn::hanzi_strokes

@@ -11,9 +11,9 @@
 
 #include "assign.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/plugin.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "otsu.hpp"
 
 namespace inklearn::hanzi_strokes {
@@ -62,8 +62,9 @@ class HanziStrokes final : public StrokeExtractor {
     const GrayImage& image = input.image;
     const std::string& src = input.source;
     if (input.stroke_data.is_null())
-      throw DataError(src + ": hanzi-strokes needs the character's stroke data (a hanzi-writer-data document); "
-                            "for an image without stroke data use the \"skeleton\" extractor");
+      throw DataError(src +
+                      ": hanzi-strokes needs the character's stroke data (a hanzi-writer-data document); "
+                      "for an image without stroke data use the \"skeleton\" extractor");
     const glyph::PixelGlyph glyph =
         glyph::to_pixels(glyph::parse_glyph(input.stroke_data, src + " stroke data"), image.width, image.height);
 
@@ -74,10 +75,11 @@ class HanziStrokes final : public StrokeExtractor {
     check(a, input, threshold);
 
     StrokeSet out{image.width, image.height, {}};
-    for (std::size_t k = 0; k < a.strokes.size(); ++k) out.strokes.push_back(make_stroke(a.strokes[k], glyph.medians[k]));
+    for (std::size_t k = 0; k < a.strokes.size(); ++k)
+      out.strokes.push_back(make_stroke(a.strokes[k], glyph.medians[k]));
     ctx.report("hanzi-strokes", 1.0,
-               std::to_string(a.ink) + " ink pixels (threshold " + std::to_string(threshold) + "): " +
-                   std::to_string(a.inside) + " inside outlines, " + std::to_string(a.rim) + " rim, " +
+               std::to_string(a.ink) + " ink pixels (threshold " + std::to_string(threshold) +
+                   "): " + std::to_string(a.inside) + " inside outlines, " + std::to_string(a.rim) + " rim, " +
                    std::to_string(a.dropped) + " dropped");
     return out;
   }
@@ -98,8 +100,8 @@ class HanziStrokes final : public StrokeExtractor {
         a.outline_area > 0 ? static_cast<double>(a.outline_ink) / static_cast<double>(a.outline_area) : 0.0;
     if (covered < s_.min_outline_ink)
       throw DataError(src + ": the stroke data does not match the image: only " + percent(covered) +
-                      " of the area inside the stroke outlines is ink (min_outline_ink " +
-                      percent(s_.min_outline_ink) + ")");
+                      " of the area inside the stroke outlines is ink (min_outline_ink " + percent(s_.min_outline_ink) +
+                      ")");
     for (std::size_t k = 0; k < a.strokes.size(); ++k)
       if (a.strokes[k].size() < s_.min_stroke_pixels)
         throw DataError(src + ": stroke " + std::to_string(k + 1) + " of the stroke data has " +

@@ -8,11 +8,11 @@
 #include <string>
 
 #include "inklearn/core/errors.hpp"
-#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
-#include "test_data.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/test/plugins.hpp"
+#include "test_data.hpp"
 
 using Catch::Matchers::Contains;
 using inklearn::DataError;

@@ -62,16 +62,15 @@ class OnnxDistance final : public Metric {
         out = net_.forward().clone();
       } catch (const cv::Exception& e) {
         throw AlgorithmError("the ONNX model '" + path_ + "' failed on a " + std::to_string(test.width) + "x" +
-                             std::to_string(test.height) + " pair (inputs must be named 'ref' and 'test'): " +
-                             e.what());
+                             std::to_string(test.height) +
+                             " pair (inputs must be named 'ref' and 'test'): " + e.what());
       }
     }
     if (out.total() != 1 || out.depth() != CV_32F)
       throw AlgorithmError("the ONNX model '" + path_ + "' gave " + std::to_string(out.total()) +
                            " output values; a distance model must output one float");
     const double value = out.ptr<float>()[0];
-    if (!std::isfinite(value))
-      throw AlgorithmError("the ONNX model '" + path_ + "' gave a non-finite distance");
+    if (!std::isfinite(value)) throw AlgorithmError("the ONNX model '" + path_ + "' gave a non-finite distance");
     return {value, true, ""};
   }
 
@@ -103,14 +102,26 @@ const ParamSpec kParams[] = {
 Plugin* create_lpips(const Params& p) { return new OnnxDistance("LPIPS", kMinusOneToOne, p.string("model")); }
 Plugin* create_dists(const Params& p) { return new OnnxDistance("DISTS", kZeroToOne, p.string("model")); }
 
-const PluginDescriptor kLpips{kAbiVersion, PluginKind::kMetric, "lpips", kVersion,
+const PluginDescriptor kLpips{kAbiVersion,
+                              PluginKind::kMetric,
+                              "lpips",
+                              kVersion,
                               "LPIPS (Zhang et al. 2018) from a user-supplied ONNX model, inputs in [-1, 1] "
                               "(lower is better)",
-                              INKLEARN_BUILD_ID, kParams, 1, &create_lpips};
-const PluginDescriptor kDists{kAbiVersion, PluginKind::kMetric, "dists", kVersion,
+                              INKLEARN_BUILD_ID,
+                              kParams,
+                              1,
+                              &create_lpips};
+const PluginDescriptor kDists{kAbiVersion,
+                              PluginKind::kMetric,
+                              "dists",
+                              kVersion,
                               "DISTS (Ding et al. 2020) from a user-supplied ONNX model, inputs in [0, 1] "
                               "(lower is better)",
-                              INKLEARN_BUILD_ID, kParams, 1, &create_dists};
+                              INKLEARN_BUILD_ID,
+                              kParams,
+                              1,
+                              &create_dists};
 
 }  // namespace
 }  // namespace inklearn::iqa_dnn

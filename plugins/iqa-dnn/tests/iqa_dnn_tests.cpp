@@ -16,9 +16,9 @@
 
 namespace {
 
+using Catch::Matchers::Contains;
 using inklearn::GrayImage;
 using inklearn::Metric;
-using Catch::Matchers::Contains;
 
 const std::filesystem::path kSource = INKLEARN_SOURCE_DIR;
 const std::string kModel = (kSource / "plugins/iqa-dnn/tests/tiny_distance.onnx").string();

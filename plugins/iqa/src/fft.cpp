@@ -61,8 +61,7 @@ template <bool Filtered, bool Scaled, class T>
       const std::size_t in[4] = {ia * x.stride, (ia + step) * x.stride, (ia + 2 * step) * x.stride,
                                  (ia + 3 * step) * x.stride};
       const std::size_t o0 = static_cast<std::size_t>(q) + static_cast<std::size_t>(s) * 4 * p;
-      const std::size_t out[4] = {o0 * y.stride, (o0 + s) * y.stride, (o0 + 2 * s) * y.stride,
-                                  (o0 + 3 * s) * y.stride};
+      const std::size_t out[4] = {o0 * y.stride, (o0 + s) * y.stride, (o0 + 2 * s) * y.stride, (o0 + 3 * s) * y.stride};
       const T *ar = x.re + in[0], *br = x.re + in[1], *cr = x.re + in[2], *dr = x.re + in[3];
       const T *ai = x.im + in[0], *bi = x.im + in[1], *ci = x.im + in[2], *di = x.im + in[3];
       const T *fa = filter + in[0], *fb = filter + in[1], *fc = filter + in[2], *fd = filter + in[3];
@@ -84,8 +83,14 @@ template <bool Filtered, bool Scaled, class T>
         const T t1r = amcr + jr, t1i = amci + ji;
         const T t2r = apcr - bpdr, t2i = apci - bpdi;
         const T t3r = amcr - jr, t3i = amci - ji;
-        T v[8] = {apcr + bpdr, apci + bpdi, t.c1 * t1r - t.s1 * t1i, t.c1 * t1i + t.s1 * t1r,
-                       t.c2 * t2r - t.s2 * t2i, t.c2 * t2i + t.s2 * t2r, t.c3 * t3r - t.s3 * t3i, t.c3 * t3i + t.s3 * t3r};
+        T v[8] = {apcr + bpdr,
+                  apci + bpdi,
+                  t.c1 * t1r - t.s1 * t1i,
+                  t.c1 * t1i + t.s1 * t1r,
+                  t.c2 * t2r - t.s2 * t2i,
+                  t.c2 * t2i + t.s2 * t2r,
+                  t.c3 * t3r - t.s3 * t3i,
+                  t.c3 * t3i + t.s3 * t3r};
         if constexpr (Scaled)
           for (T& e : v) e *= scale;
         y0r[k] = v[0], y0i[k] = v[1], y1r[k] = v[2], y1i[k] = v[3];
@@ -164,8 +169,8 @@ Scratch<T>& scratch() {
 /// one writes them, so `out` must not be `in`.
 template <class T>
 [[gnu::always_inline]] inline void transform_columns_impl(const T* in_re, const T* in_im, const T* filter, int n,
-                                                          int width, bool inverse, T scale, bool transpose,
-                                                          T* out_re, T* out_im) {
+                                                          int width, bool inverse, T scale, bool transpose, T* out_re,
+                                                          T* out_im) {
   using detail::OutRows;
   using detail::Rows;
   using detail::Twiddle;
@@ -189,11 +194,15 @@ template <class T>
       const bool first = len == n, last = len == 4 && !transpose;
       const OutRows<T> y = last ? direct : buffers[next];
       if (first && filter != nullptr) {
-        if (last) detail::radix4_pass<true, true>(len, stride, w, tw, sign, x, filter + c0, y, scale);
-        else detail::radix4_pass<true, false>(len, stride, w, tw, sign, x, filter + c0, y, scale);
+        if (last)
+          detail::radix4_pass<true, true>(len, stride, w, tw, sign, x, filter + c0, y, scale);
+        else
+          detail::radix4_pass<true, false>(len, stride, w, tw, sign, x, filter + c0, y, scale);
       } else {
-        if (last) detail::radix4_pass<false, true>(len, stride, w, tw, sign, x, static_cast<const T*>(nullptr), y, scale);
-        else detail::radix4_pass<false, false>(len, stride, w, tw, sign, x, static_cast<const T*>(nullptr), y, scale);
+        if (last)
+          detail::radix4_pass<false, true>(len, stride, w, tw, sign, x, static_cast<const T*>(nullptr), y, scale);
+        else
+          detail::radix4_pass<false, false>(len, stride, w, tw, sign, x, static_cast<const T*>(nullptr), y, scale);
       }
       tw += len / 4;
       x = {y.re, y.im, y.stride};
@@ -201,8 +210,10 @@ template <class T>
     }
     if (len == 2) {
       const OutRows<T> y = transpose ? buffers[next] : direct;
-      if (transpose) detail::radix2_pass<false>(stride, w, x, y, scale);
-      else detail::radix2_pass<true>(stride, w, x, y, scale);
+      if (transpose)
+        detail::radix2_pass<false>(stride, w, x, y, scale);
+      else
+        detail::radix2_pass<true>(stride, w, x, y, scale);
       x = {y.re, y.im, y.stride};
     }
     if (transpose) {
@@ -228,13 +239,13 @@ template <class T>
 // plain functions, not templates); the template above is inlined into each clone.
 namespace detail {
 INKLEARN_IQA_CLONES
-void transform_columns(const double* in_re, const double* in_im, const double* filter, int n, int width,
-                       bool inverse, double scale, bool transpose, double* out_re, double* out_im) {
+void transform_columns(const double* in_re, const double* in_im, const double* filter, int n, int width, bool inverse,
+                       double scale, bool transpose, double* out_re, double* out_im) {
   transform_columns_impl(in_re, in_im, filter, n, width, inverse, scale, transpose, out_re, out_im);
 }
 INKLEARN_IQA_CLONES
-void transform_columns(const float* in_re, const float* in_im, const float* filter, int n, int width,
-                       bool inverse, float scale, bool transpose, float* out_re, float* out_im) {
+void transform_columns(const float* in_re, const float* in_im, const float* filter, int n, int width, bool inverse,
+                       float scale, bool transpose, float* out_re, float* out_im) {
   transform_columns_impl(in_re, in_im, filter, n, width, inverse, scale, transpose, out_re, out_im);
 }
 }  // namespace detail
@@ -243,8 +254,7 @@ namespace {
 
 /// cv::dft path for sides that are not powers of two from 4 up.
 template <class T>
-void dft2_opencv(const T* re, const T* im, const T* filter, int rows, int cols, bool inverse, T* out_re,
-                 T* out_im) {
+void dft2_opencv(const T* re, const T* im, const T* filter, int rows, int cols, bool inverse, T* out_re, T* out_im) {
   constexpr int kType = cv::traits::Type<T>::value;
   cv::Mat planes[] = {cv::Mat(rows, cols, kType, const_cast<T*>(re)).clone(),
                       cv::Mat(rows, cols, kType, const_cast<T*>(im)).clone()};

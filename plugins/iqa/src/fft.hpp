@@ -22,8 +22,7 @@ namespace inklearn::iqa {
 /// input (in place).
 /// T is double or float.
 template <class T>
-void dft2_transposed(const T* re, const T* im, const T* filter, int rows, int cols, bool inverse, T* out_re,
-                     T* out_im);
+void dft2_transposed(const T* re, const T* im, const T* filter, int rows, int cols, bool inverse, T* out_re, T* out_im);
 
 /// In-place transposed 2-D DFT of the rows x cols planes (re, im); afterwards they hold
 /// cols x rows values.

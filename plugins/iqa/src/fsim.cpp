@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -272,8 +272,7 @@ double fsim_pooling(const double* px, const double* py, const double* gx, const 
 namespace {
 
 /// Phase congruency of two images of one size: one packed FFT of x + i y gives both spectra.
-void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBank& bank, cv::Mat& pc_x,
-                           cv::Mat& pc_y) {
+void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBank& bank, cv::Mat& pc_x, cv::Mat& pc_y) {
   thread_local detail::Workspace ws;
   thread_local std::vector<float> zr, zi;
   const int rows = x.rows, cols = x.cols;
@@ -320,10 +319,13 @@ std::shared_ptr<const LogGaborBank> bank_for(int rows, int cols) {
   static std::mutex mutex;
   static std::vector<std::shared_ptr<const LogGaborBank>> banks;  // most recent last
   const std::lock_guard<std::mutex> lock(mutex);
-  const auto hit = std::find_if(banks.begin(), banks.end(), [&](const auto& b) { return b->rows == rows && b->cols == cols; });
+  const auto hit =
+      std::find_if(banks.begin(), banks.end(), [&](const auto& b) { return b->rows == rows && b->cols == cols; });
   std::shared_ptr<const LogGaborBank> bank = hit != banks.end() ? *hit : make_bank(rows, cols);
-  if (hit != banks.end()) banks.erase(hit);
-  else if (banks.size() == kCachedBanks) banks.erase(banks.begin());
+  if (hit != banks.end())
+    banks.erase(hit);
+  else if (banks.size() == kCachedBanks)
+    banks.erase(banks.begin());
   banks.push_back(bank);
   return bank;
 }

@@ -5,7 +5,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-
 namespace inklearn::iqa {
 
 cv::Mat view_u8(const GrayImage& im) {

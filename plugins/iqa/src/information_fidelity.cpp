@@ -17,11 +17,11 @@
 namespace inklearn::iqa {
 namespace {
 
-constexpr int kM = 3;                 // GSM block side
-constexpr int kDim = kM * kM;         // GSM vector length
-constexpr double kTol = 1e-15;        // the release code's variance tolerance
-constexpr double kSigmaN2 = 0.4;      // VIF's visual noise variance
-constexpr double kIfcFloor = 1e-10;   // IFC's guard added to sigma_v^2
+constexpr int kM = 3;                // GSM block side
+constexpr int kDim = kM * kM;        // GSM vector length
+constexpr double kTol = 1e-15;       // the release code's variance tolerance
+constexpr double kSigmaN2 = 0.4;     // VIF's visual noise variance
+constexpr double kIfcFloor = 1e-10;  // IFC's guard added to sigma_v^2
 using Matrix9 = Eigen::Matrix<double, kDim, kDim>;
 using Vector9 = Eigen::Matrix<double, kDim, 1>;
 
@@ -32,8 +32,8 @@ struct SubbandRef {
 };
 /// Subbands [4 7 10 13 16 19 22 25] of ind2wtree's ordering (coarse to fine; at each level
 /// band 4 comes before band 1).
-constexpr std::array<SubbandRef, 8> kSubbands = {{{4, true}, {4, false}, {3, true}, {3, false},
-                                                  {2, true}, {2, false}, {1, true}, {1, false}}};
+constexpr std::array<SubbandRef, 8> kSubbands = {
+    {{4, true}, {4, false}, {3, true}, {3, false}, {2, true}, {2, false}, {1, true}, {1, false}}};
 
 /// Window side 2^lev + 1 with the release code's lev = ceil((sub - 1) / 6) = 5 - level.
 int window_side(int level) { return (1 << (5 - level)) + 1; }
@@ -218,8 +218,7 @@ bool analysable(int side) {
   int s = side;
   for (int level = 1; level <= kPyramidLevels; ++level) {
     const int cropped = s / kM * kM;
-    if (s <= 4 || cropped <= (window_side(level) - 1) / 2 || cropped / kM - 2 * border_blocks(level) < 1)
-      return false;
+    if (s <= 4 || cropped <= (window_side(level) - 1) / 2 || cropped / kM - 2 * border_blocks(level) < 1) return false;
     s = (s + 1) / 2;
   }
   return true;
@@ -229,9 +228,9 @@ bool analysable(int side) {
 void analyse(const cv::Mat& ref_u8, const cv::Mat& dist_u8, std::vector<SubbandStats>& stats) {
   const int min_side = information_fidelity_min_side();
   if (ref_u8.rows < min_side || ref_u8.cols < min_side)
-    throw DataError("VIF/IFC need images of at least " + std::to_string(min_side) + "x" +
-                    std::to_string(min_side) + " pixels (4 pyramid levels), got " + std::to_string(ref_u8.cols) +
-                    "x" + std::to_string(ref_u8.rows));
+    throw DataError("VIF/IFC need images of at least " + std::to_string(min_side) + "x" + std::to_string(min_side) +
+                    " pixels (4 pyramid levels), got " + std::to_string(ref_u8.cols) + "x" +
+                    std::to_string(ref_u8.rows));
   thread_local cv::Mat ref, dist;
   thread_local std::vector<PyramidLevel> pr, pd;
   ref_u8.convertTo(ref, CV_64F);

@@ -52,8 +52,9 @@ double variation_of_information(const cv::Mat& ref, const cv::Mat& dist) {
       const std::uint32_t c = joint[static_cast<std::size_t>(r) * 256 + static_cast<std::size_t>(d)];
       if (c == 0) continue;
       const double nc = static_cast<double>(c);
-      vi -= nc / n * (std::log2(nc / count_d[static_cast<std::size_t>(d)]) +
-                      std::log2(nc / count_r[static_cast<std::size_t>(r)]));
+      vi -=
+          nc / n *
+          (std::log2(nc / count_d[static_cast<std::size_t>(d)]) + std::log2(nc / count_r[static_cast<std::size_t>(r)]));
     }
   return vi;
 }

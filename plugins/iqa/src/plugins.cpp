@@ -27,8 +27,7 @@ constexpr const char* kVersion = "1.0.0";
 class ImageMetric final : public Metric {
  public:
   using Compute = std::function<double(const GrayImage& reference, const GrayImage& test)>;
-  ImageMetric(std::string name, MetricDirection direction, double ideal, Compute compute,
-              std::string undefined_reason)
+  ImageMetric(std::string name, MetricDirection direction, double ideal, Compute compute, std::string undefined_reason)
       : name_(std::move(name)),
         direction_(direction),
         ideal_(ideal),
@@ -103,14 +102,20 @@ constexpr PluginDescriptor describe(const char* id, const char* summary, Plugin*
   return {kAbiVersion, PluginKind::kMetric, id, kVersion, summary, INKLEARN_BUILD_ID, nullptr, 0, create};
 }
 
-const PluginDescriptor kPsnr = describe("psnr", "PSNR in dB, peak 255 (higher is better; +inf if identical)", &create_psnr);
+const PluginDescriptor kPsnr =
+    describe("psnr", "PSNR in dB, peak 255 (higher is better; +inf if identical)", &create_psnr);
 const PluginDescriptor kMse = describe("mse", "mean squared error on the 0..255 scale (lower is better)", &create_mse);
-const PluginDescriptor kSsim = describe("ssim", "SSIM, Wang et al. 2004, Gaussian window (higher is better)", &create_ssim);
+const PluginDescriptor kSsim =
+    describe("ssim", "SSIM, Wang et al. 2004, Gaussian window (higher is better)", &create_ssim);
 const PluginDescriptor kFsim = describe("fsim", "FSIM (grayscale), Zhang et al. 2011 (higher is better)", &create_fsim);
-const PluginDescriptor kVsi = describe("vsi", "VSI, visual-saliency index, Zhang et al. 2014 (higher is better)", &create_vsi);
-const PluginDescriptor kVif = describe("vif", "VIF (vifvec, wavelet domain), Sheikh & Bovik 2006 (higher is better)", &create_vif);
-const PluginDescriptor kIfc = describe("ifc", "IFC (ifcvec, per pixel), Sheikh et al. 2005 (higher is better)", &create_ifc);
-const PluginDescriptor kVoi = describe("voi", "variation of information of the gray levels, bits (lower is better)", &create_voi);
+const PluginDescriptor kVsi =
+    describe("vsi", "VSI, visual-saliency index, Zhang et al. 2014 (higher is better)", &create_vsi);
+const PluginDescriptor kVif =
+    describe("vif", "VIF (vifvec, wavelet domain), Sheikh & Bovik 2006 (higher is better)", &create_vif);
+const PluginDescriptor kIfc =
+    describe("ifc", "IFC (ifcvec, per pixel), Sheikh et al. 2005 (higher is better)", &create_ifc);
+const PluginDescriptor kVoi =
+    describe("voi", "variation of information of the gray levels, bits (lower is better)", &create_voi);
 
 }  // namespace
 }  // namespace inklearn::iqa

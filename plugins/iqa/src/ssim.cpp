@@ -89,8 +89,8 @@ double ssim(const cv::Mat& ref_in, const cv::Mat& dist_in) {
   const cv::Mat y = f > 1 ? matlab_downsample(dist_in, f) : dist_in;
   if (x.rows < kSsimMinSide || x.cols < kSsimMinSide)
     throw DataError("SSIM needs images of at least " + std::to_string(kSsimMinSide) + "x" +
-                    std::to_string(kSsimMinSide) + " pixels (after downsampling), got " +
-                    std::to_string(x.cols) + "x" + std::to_string(x.rows));
+                    std::to_string(kSsimMinSide) + " pixels (after downsampling), got " + std::to_string(x.cols) + "x" +
+                    std::to_string(x.rows));
   static const std::array<double, kTaps> w = gaussian_window();
   thread_local cv::Mat ux, uy, uxx, uyy, uxy, product;
   detail::filter_valid(x, w, ux);
@@ -109,8 +109,7 @@ double ssim(const cv::Mat& ref_in, const cv::Mat& dist_in) {
     double row = 0.0;
     for (int c = 0; c < ux.cols; ++c) {
       const double vx = sxx[c] - mx[c] * mx[c], vy = syy[c] - my[c] * my[c], vxy = sxy[c] - mx[c] * my[c];
-      row += ((2.0 * mx[c] * my[c] + c1) * (2.0 * vxy + c2)) /
-             ((mx[c] * mx[c] + my[c] * my[c] + c1) * (vx + vy + c2));
+      row += ((2.0 * mx[c] * my[c] + c1) * (2.0 * vxy + c2)) / ((mx[c] * mx[c] + my[c] * my[c] + c1) * (vx + vy + c2));
     }
     sum += row;
   }

@@ -33,9 +33,8 @@ cv::Mat resize_bilinear(const cv::Mat& src, int rows, int cols, bool align_corne
       const double sx = source_index(x, src.cols, cols);
       const int x0 = static_cast<int>(sx), x1 = x0 + (x0 < src.cols - 1 ? 1 : 0);
       const double lx = sx - x0;
-      out.at<double>(y, x) =
-          (1.0 - ly) * ((1.0 - lx) * src.at<double>(y0, x0) + lx * src.at<double>(y0, x1)) +
-          ly * ((1.0 - lx) * src.at<double>(y1, x0) + lx * src.at<double>(y1, x1));
+      out.at<double>(y, x) = (1.0 - ly) * ((1.0 - lx) * src.at<double>(y0, x0) + lx * src.at<double>(y0, x1)) +
+                             ly * ((1.0 - lx) * src.at<double>(y1, x0) + lx * src.at<double>(y1, x1));
     }
   }
   return out;
@@ -94,7 +93,9 @@ cv::Mat location_prior() {
 /// SDSP's log-Gabor transfer function at 256x256 (origin at [0, 0], zero outside radius 0.5).
 cv::Mat sdsp_log_gabor() {
   cv::Mat lg(kSdspSide, kSdspSide, CV_64F);
-  auto freq = [](int i) { return (((i + kSdspSide / 2) % kSdspSide) - kSdspSide / 2) / static_cast<double>(kSdspSide); };
+  auto freq = [](int i) {
+    return (((i + kSdspSide / 2) % kSdspSide) - kSdspSide / 2) / static_cast<double>(kSdspSide);
+  };
   for (int i = 0; i < kSdspSide; ++i)
     for (int j = 0; j < kSdspSide; ++j) {
       const double r = std::sqrt(freq(i) * freq(i) + freq(j) * freq(j));

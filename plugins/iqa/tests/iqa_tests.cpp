@@ -21,10 +21,10 @@
 
 namespace {
 
+using Catch::Matchers::Contains;
 using inklearn::GrayImage;
 using inklearn::Metric;
 using inklearn::MetricDirection;
-using Catch::Matchers::Contains;
 
 const std::filesystem::path kData = std::filesystem::path(INKLEARN_SOURCE_DIR) / "tests/data/iqa";
 const std::vector<std::string> kIds = {"psnr", "mse", "ssim", "fsim", "vsi", "vif", "ifc", "voi"};

@@ -73,9 +73,9 @@ std::vector<Corner> find_corners(const std::vector<cv::Point>& c, const std::vec
 
 bool turn_allowed(const cv::Point2d& d1, const cv::Point2d& d2) {
   const double a1 = angle_deg(d1), a2 = angle_deg(d2);
-  if (within(a1, -35, 35) && within(a2, 45, 165)) return true;     // 横折, 横撇: right, then down / down-left
-  if (within(a1, 55, 125) && within(a2, -45, 30)) return true;     // 竖折, 竖弯: down, then right
-  if (within(a1, 100, 170) && within(a2, -70, 25)) return true;    // 撇折: down-left, then right / up-right
+  if (within(a1, -35, 35) && within(a2, 45, 165)) return true;   // 横折, 横撇: right, then down / down-left
+  if (within(a1, 55, 125) && within(a2, -45, 30)) return true;   // 竖折, 竖弯: down, then right
+  if (within(a1, 100, 170) && within(a2, -70, 25)) return true;  // 撇折: down-left, then right / up-right
   return false;
 }
 
@@ -107,7 +107,8 @@ std::vector<std::vector<cv::Point>> split_at_corners(const std::vector<Chain>& c
     }
     std::size_t first = 0;
     for (const Corner& k : find_corners(c, joins, options, false)) {
-      out.emplace_back(c.begin() + static_cast<std::ptrdiff_t>(first), c.begin() + static_cast<std::ptrdiff_t>(k.at) + 1);
+      out.emplace_back(c.begin() + static_cast<std::ptrdiff_t>(first),
+                       c.begin() + static_cast<std::ptrdiff_t>(k.at) + 1);
       first = k.at;
     }
     out.emplace_back(c.begin() + static_cast<std::ptrdiff_t>(first), c.end());

@@ -74,7 +74,8 @@ Graph build_graph(const cv::Mat& skeleton) {
         if (!n.junction) continue;
         for (int k = 0; k < 8; ++k) {
           const cv::Point r(q.x + kDx[k], q.y + kDy[k]);
-          if (!px.on(r) || interior[static_cast<std::size_t>(index(r))] || node_of[static_cast<std::size_t>(index(r))] >= 0)
+          if (!px.on(r) || interior[static_cast<std::size_t>(index(r))] ||
+              node_of[static_cast<std::size_t>(index(r))] >= 0)
             continue;
           if (px.neighbours(r).size() < 3) continue;
           node_of[static_cast<std::size_t>(index(r))] = static_cast<int>(g.nodes.size());
@@ -98,7 +99,8 @@ Graph build_graph(const cv::Mat& skeleton) {
       cv::Point next = cur;
       for (const cv::Point& q : px.neighbours(cur))
         if (q != prev) next = q;
-      if (next == cur || (visited[static_cast<std::size_t>(index(next))] && interior[static_cast<std::size_t>(index(next))]))
+      if (next == cur ||
+          (visited[static_cast<std::size_t>(index(next))] && interior[static_cast<std::size_t>(index(next))]))
         break;  // cannot happen on a consistent skeleton; guards against endless walks
       prev = cur;
       cur = next;
@@ -157,8 +159,9 @@ Graph prune_spurs(cv::Mat& skeleton, double min_length) {
     }
     bool changed = false;
     for (auto& [junction, list] : spurs) {
-      std::sort(list.begin(), list.end(),
-                [&](std::size_t a, std::size_t b) { return g.branches[a].pixels.size() < g.branches[b].pixels.size(); });
+      std::sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) {
+        return g.branches[a].pixels.size() < g.branches[b].pixels.size();
+      });
       const int removable = deg[static_cast<std::size_t>(junction)] - 2;
       for (int k = 0; k < removable && k < static_cast<int>(list.size()); ++k) {
         for (const cv::Point& p : g.branches[list[static_cast<std::size_t>(k)]].pixels) {

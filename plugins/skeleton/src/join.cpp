@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <tuple>
 
@@ -44,14 +44,16 @@ std::vector<Chain> join_branches(const Graph& graph, const JoinOptions& options)
   std::vector<int> root(graph.nodes.size());
   std::iota(root.begin(), root.end(), 0);
   auto find = [&](int n) {
-    while (root[static_cast<std::size_t>(n)] != n) n = root[static_cast<std::size_t>(n)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(n)])];
+    while (root[static_cast<std::size_t>(n)] != n)
+      n = root[static_cast<std::size_t>(n)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(n)])];
     return n;
   };
   std::vector<char> done(graph.branches.size(), 0);  // merged branches are never walked
   for (std::size_t i = 0; i < graph.branches.size(); ++i) {
     const Branch& b = graph.branches[i];
     if (b.from < 0 || b.from == b.to || static_cast<double>(b.pixels.size()) > options.merge_length) continue;
-    if (!graph.nodes[static_cast<std::size_t>(b.from)].junction || !graph.nodes[static_cast<std::size_t>(b.to)].junction)
+    if (!graph.nodes[static_cast<std::size_t>(b.from)].junction ||
+        !graph.nodes[static_cast<std::size_t>(b.to)].junction)
       continue;
     root[static_cast<std::size_t>(find(b.from))] = find(b.to);
     done[i] = 1;
@@ -89,14 +91,16 @@ std::vector<Chain> join_branches(const Graph& graph, const JoinOptions& options)
     for (std::size_t a = 0; a < ends.size(); ++a)
       for (std::size_t b = a + 1; b < ends.size(); ++b) {
         if (ends[a].branch == ends[b].branch) continue;  // a loop back to the same junction
-        const double straight = -dir[a].dot(dir[b]);   // 1 when b continues a straight on
+        const double straight = -dir[a].dot(dir[b]);     // 1 when b continues a straight on
         if (straight >= cos_max) {
           pairs.emplace_back(-straight, a, b);
         } else if (is_short[a] || is_short[b]) {
           // Travelling in along the long branch and out along the short one (or both ways if both short).
           const bool hook = (is_short[b] && hook_turn(-dir[a], dir[b])) || (is_short[a] && hook_turn(-dir[b], dir[a]));
-          if (straight >= cos_short) pairs.emplace_back(2.0 - straight, a, b);
-          else if (hook) pairs.emplace_back(2.0, a, b);
+          if (straight >= cos_short)
+            pairs.emplace_back(2.0 - straight, a, b);
+          else if (hook)
+            pairs.emplace_back(2.0, a, b);
         }
       }
     std::sort(pairs.begin(), pairs.end());

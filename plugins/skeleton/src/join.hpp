@@ -16,11 +16,11 @@
 namespace inklearn::skeleton {
 
 struct JoinOptions {
-  double max_turn_deg = 35.0;  ///< largest turn through a junction for two branches to be joined
-  double skip = 3.0;           ///< px of a branch next to a junction left out of its tangent
-  double span = 8.0;           ///< px of the branch over which the tangent is measured
-  double merge_length = 0.0;   ///< junction-to-junction branches of at most this many px are merged
-  double short_branch = 0.0;   ///< junction-to-end branches of at most this many px are heads or hooks
+  double max_turn_deg = 35.0;    ///< largest turn through a junction for two branches to be joined
+  double skip = 3.0;             ///< px of a branch next to a junction left out of its tangent
+  double span = 8.0;             ///< px of the branch over which the tangent is measured
+  double merge_length = 0.0;     ///< junction-to-junction branches of at most this many px are merged
+  double short_branch = 0.0;     ///< junction-to-end branches of at most this many px are heads or hooks
   double short_turn_deg = 65.0;  ///< largest turn for joining a short branch (after the straight pairs)
   double cross_turn_deg = 60.0;  ///< largest turn for the last two ends of a crossing (4+ ends)
 };

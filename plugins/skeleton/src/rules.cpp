@@ -61,7 +61,8 @@ std::vector<std::size_t> writing_order(const std::vector<std::vector<cv::Point>>
   for (std::size_t first = 0; first < order.size();) {
     std::size_t last = first + 1;
     while (last < order.size() && box[order[last]].y - box[order[first]].y <= row_tolerance) ++last;
-    std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(first), order.begin() + static_cast<std::ptrdiff_t>(last),
+    std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(first),
+                     order.begin() + static_cast<std::ptrdiff_t>(last),
                      [&](std::size_t a, std::size_t b) { return box[a].x < box[b].x; });
     first = last;
   }
@@ -85,8 +86,8 @@ std::vector<std::size_t> writing_order(const std::vector<std::vector<cv::Point>>
       if (std::all_of(pre.begin(), pre.end(), [&](std::size_t p) { return written[p] != 0; })) pick = k;
     }
     if (pick == order.size())
-      pick = static_cast<std::size_t>(std::find_if(order.begin(), order.end(), [&](std::size_t s) { return !written[s]; }) -
-                                      order.begin());
+      pick = static_cast<std::size_t>(
+          std::find_if(order.begin(), order.end(), [&](std::size_t s) { return !written[s]; }) - order.begin());
     written[order[pick]] = 1;
     result.push_back(order[pick]);
   }

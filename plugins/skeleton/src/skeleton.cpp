@@ -81,7 +81,7 @@ struct Settings {
   int threshold = 0;  // 0: Otsu
   int thinning = cv::ximgproc::THINNING_ZHANGSUEN;
   double prune_length = 1.25;  // stroke widths
-  double short_branch = 2.5;  // stroke widths
+  double short_branch = 2.5;   // stroke widths
   JoinOptions join;
   double tangent_skip = 0.5;     // stroke widths
   double merge_junctions = 1.5;  // stroke widths
@@ -175,8 +175,7 @@ class Skeleton final : public StrokeExtractor {
   StrokeSet do_extract(const StrokeInput& input, const RunContext& ctx) override {
     const GrayImage& image = input.image;
     const cv::Mat ink = binarise(image, s_.threshold);
-    if (cv::countNonZero(ink) == 0)
-      throw DataError(input.source + ": the image has no ink (a blank page?)");
+    if (cv::countNonZero(ink) == 0) throw DataError(input.source + ": the image has no ink (a blank page?)");
 
     // Thin with a one-pixel paper border so that strokes touching the image edge thin properly.
     cv::Mat padded, thin;

@@ -61,8 +61,8 @@ TEST_CASE("一 gives one horizontal stroke written left to right, holding all th
     const StrokeSet s = extract(one, {{"thinning", thinning}, {"threshold", 128}});
     REQUIRE(s.strokes.size() == 1);
     const Eigen::RowVector2d d = travel(s.strokes[0].median);
-    CHECK(d.x() > 150);                     // spans most of the 256 px width, left to right
-    CHECK(std::abs(d.y()) < 0.2 * d.x());   // horizontal
+    CHECK(d.x() > 150);                    // spans most of the 256 px width, left to right
+    CHECK(std::abs(d.y()) < 0.2 * d.x());  // horizontal
     CHECK(samples(s) == ink_pixels(one, 128));
   }
 }

@@ -19,8 +19,8 @@ struct SchemaViolation {
 /// Validates `document` against `schema` (draft 7). Empty result = valid. Only the violations
 /// themselves are listed (not the chain of enclosing schemas that failed because of them), an
 /// unknown key (additionalProperties: false) at its own pointer, the deepest pointers first.
-INKLEARN_CORE_EXPORT std::vector<SchemaViolation> validate_against_schema(
-    const nlohmann::json& schema, const nlohmann::json& document);
+INKLEARN_CORE_EXPORT std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schema,
+                                                                          const nlohmann::json& document);
 
 /// As validate_against_schema, but throws ConfigError listing every violation, each line
 /// "<what>: <prefix><pointer>: <message>".

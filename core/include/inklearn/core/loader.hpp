@@ -16,7 +16,7 @@ namespace inklearn {
 
 /// A plugin library that loaded and passed the checks.
 struct PluginInfo {
-  std::string path;                         ///< library file it came from
+  std::string path;                              ///< library file it came from
   const PluginDescriptor* descriptor = nullptr;  ///< valid while the registry lives
 };
 
@@ -56,8 +56,8 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
   /// Creates plugin `id` for a slot of `kind`, validating `params` against its table.
   /// \param where JSON pointer of the params object in the config (for error messages).
   /// \throws PluginLoadError (unknown id, wrong kind, factory threw), ConfigError (bad params).
-  std::shared_ptr<Plugin> create(const std::string& id, PluginKind kind,
-                                 const nlohmann::json& params, const std::string& where = "") const;
+  std::shared_ptr<Plugin> create(const std::string& id, PluginKind kind, const nlohmann::json& params,
+                                 const std::string& where = "") const;
 
   /// Typed convenience: `registry.create_as<MixtureModel>("gmm", params)`.
   template <class T>
@@ -86,11 +86,18 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
 
 template <class T>
 inklearn::PluginKind inklearn::PluginRegistry::kind_of() {
-  if constexpr (std::is_same_v<T, MixtureModel>) return PluginKind::kMixtureModel;
-  else if constexpr (std::is_same_v<T, Regressor>) return PluginKind::kRegressor;
-  else if constexpr (std::is_same_v<T, MovementPrimitive>) return PluginKind::kMovementPrimitive;
-  else if constexpr (std::is_same_v<T, StrokeExtractor>) return PluginKind::kStrokeExtractor;
-  else if constexpr (std::is_same_v<T, Renderer>) return PluginKind::kRenderer;
-  else if constexpr (std::is_same_v<T, Metric>) return PluginKind::kMetric;
-  else static_assert(sizeof(T) == 0, "not a plugin kind");
+  if constexpr (std::is_same_v<T, MixtureModel>)
+    return PluginKind::kMixtureModel;
+  else if constexpr (std::is_same_v<T, Regressor>)
+    return PluginKind::kRegressor;
+  else if constexpr (std::is_same_v<T, MovementPrimitive>)
+    return PluginKind::kMovementPrimitive;
+  else if constexpr (std::is_same_v<T, StrokeExtractor>)
+    return PluginKind::kStrokeExtractor;
+  else if constexpr (std::is_same_v<T, Renderer>)
+    return PluginKind::kRenderer;
+  else if constexpr (std::is_same_v<T, Metric>)
+    return PluginKind::kMetric;
+  else
+    static_assert(sizeof(T) == 0, "not a plugin kind");
 }

@@ -83,8 +83,7 @@ class INKLEARN_CORE_EXPORT Mixture {
   void validate() const;
 
   /// Builds a LINEAR component from weight, mean and covariance, filling the axis fields.
-  static Component linear_component(double weight, const Eigen::VectorXd& mean,
-                                    const Eigen::MatrixXd& covariance);
+  static Component linear_component(double weight, const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance);
 
   nlohmann::json to_json() const;
   /// \throws DataError on a malformed document.

@@ -55,8 +55,7 @@ class INKLEARN_CORE_EXPORT Params {
   /// Validates `values` (a JSON object or null) against `table`, fills defaults.
   /// \param where JSON pointer of `values` in its document, used in error messages.
   /// \throws ConfigError naming the pointer and the violated rule.
-  static Params resolve(const ParamTable& table, const nlohmann::json& values,
-                        const std::string& where = "");
+  static Params resolve(const ParamTable& table, const nlohmann::json& values, const std::string& where = "");
 
   std::int64_t integer(const std::string& name) const;
   double number(const std::string& name) const;

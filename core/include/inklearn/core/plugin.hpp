@@ -38,10 +38,10 @@ INKLEARN_CORE_EXPORT const char* kind_name(PluginKind kind);
 /// because Eigen objects cross the boundary.
 #define INKLEARN_STRINGIFY_IMPL(x) #x
 #define INKLEARN_STRINGIFY(x) INKLEARN_STRINGIFY_IMPL(x)
-#define INKLEARN_BUILD_ID                                                                 \
-  ("gcc " __VERSION__ "; c++ " INKLEARN_STRINGIFY(__cplusplus) "; eigen " INKLEARN_STRINGIFY( \
-      EIGEN_WORLD_VERSION) "." INKLEARN_STRINGIFY(EIGEN_MAJOR_VERSION) "." INKLEARN_STRINGIFY( \
-      EIGEN_MINOR_VERSION) "; align " INKLEARN_STRINGIFY(EIGEN_MAX_ALIGN_BYTES))
+#define INKLEARN_BUILD_ID                                                                                              \
+  ("gcc " __VERSION__                                                                                                  \
+   "; c++ " INKLEARN_STRINGIFY(__cplusplus) "; eigen " INKLEARN_STRINGIFY(EIGEN_WORLD_VERSION) "." INKLEARN_STRINGIFY( \
+       EIGEN_MAJOR_VERSION) "." INKLEARN_STRINGIFY(EIGEN_MINOR_VERSION) "; align " INKLEARN_STRINGIFY(EIGEN_MAX_ALIGN_BYTES))
 
 /// The build id of libinklearn_core itself.
 INKLEARN_CORE_EXPORT const char* core_build_id();
@@ -65,9 +65,9 @@ struct PluginDescriptor {
 /// What a plugin library exports: one or more descriptors (a library may hold several related
 /// plugins, e.g. a family of image metrics sharing code). Read before any C++ call.
 struct PluginManifest {
-  std::uint32_t abi_version;                 ///< must equal kAbiVersion; checked first
-  std::uint32_t count;                       ///< number of descriptors
-  const PluginDescriptor* const* plugins;    ///< `count` descriptors
+  std::uint32_t abi_version;               ///< must equal kAbiVersion; checked first
+  std::uint32_t count;                     ///< number of descriptors
+  const PluginDescriptor* const* plugins;  ///< `count` descriptors
 };
 
 using ManifestFunction = const PluginManifest*();
@@ -112,14 +112,13 @@ decltype(auto) plugin_firewall(const Plugin& plugin, const char* entry, F&& body
 
 /// Exports the plugins of a library: `INKLEARN_PLUGINS(&descriptor_a, &descriptor_b)`, each a
 /// `const inklearn::PluginDescriptor` with static storage. Use exactly once per plugin library.
-#define INKLEARN_PLUGINS(...)                                                                 \
-  extern "C" __attribute__((visibility("default"))) const ::inklearn::PluginManifest*         \
-  inklearn_plugin_manifest_v1() {                                                             \
-    static const ::inklearn::PluginDescriptor* const inklearn_list[] = {__VA_ARGS__};         \
-    static const ::inklearn::PluginManifest inklearn_manifest{                                \
-        ::inklearn::kAbiVersion, static_cast<std::uint32_t>(sizeof(inklearn_list) / sizeof(inklearn_list[0])), \
-        inklearn_list};                                                                       \
-    return &inklearn_manifest;                                                                \
+#define INKLEARN_PLUGINS(...)                                                                                         \
+  extern "C" __attribute__((visibility("default"))) const ::inklearn::PluginManifest* inklearn_plugin_manifest_v1() { \
+    static const ::inklearn::PluginDescriptor* const inklearn_list[] = {__VA_ARGS__};                                 \
+    static const ::inklearn::PluginManifest inklearn_manifest{                                                        \
+        ::inklearn::kAbiVersion, static_cast<std::uint32_t>(sizeof(inklearn_list) / sizeof(inklearn_list[0])),        \
+        inklearn_list};                                                                                               \
+    return &inklearn_manifest;                                                                                        \
   }
 /// Exports a library holding a single plugin.
 #define INKLEARN_PLUGIN(descriptor_object) INKLEARN_PLUGINS(&(descriptor_object))

@@ -3,8 +3,8 @@
 /// Deterministic random numbers. std::mt19937_64 is specified bit-exactly by the standard, but
 /// the std distributions are not; these helpers are, so a seed gives the same numbers with any
 /// standard library.
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace inklearn {
@@ -19,7 +19,8 @@ class Rng {
   std::uint64_t below(std::uint64_t n) {
     const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
     std::uint64_t r;
-    do r = engine_(); while (r >= limit);
+    do r = engine_();
+    while (r >= limit);
     return r % n;
   }
   /// Standard normal draw (Box-Muller, deterministic).

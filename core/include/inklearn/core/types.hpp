@@ -28,8 +28,7 @@ struct GrayImage {
   std::vector<std::uint8_t> pixels;
 
   std::uint8_t at(int col, int row) const {
-    return pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) +
-                  static_cast<std::size_t>(col)];
+    return pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)];
   }
 };
 

@@ -27,9 +27,9 @@ nlohmann::json metric_value_json(double value, bool available);
 double metric_value_from_json(const nlohmann::json& value);
 
 struct CompareOptions {
-  std::filesystem::path reference;  ///< the demonstration (order matters for VIF, IFC, VOI)
-  std::filesystem::path test;       ///< the rendering
-  std::vector<std::string> metrics; ///< metric plugin ids; empty = every metric plugin found
+  std::filesystem::path reference;   ///< the demonstration (order matters for VIF, IFC, VOI)
+  std::filesystem::path test;        ///< the rendering
+  std::vector<std::string> metrics;  ///< metric plugin ids; empty = every metric plugin found
   bool json = false;
 };
 

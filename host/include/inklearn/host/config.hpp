@@ -23,7 +23,6 @@ struct LoadedConfig {
 /// fills the defaults. Plugin slots are not checked here (see resolve_slots in pipeline.hpp).
 LoadedConfig load_config(const std::filesystem::path& file);
 
-
 /// `document` completed with the `default` of every absent property, recursively, following
 /// `$ref` ("#/definitions/..."), `allOf` and the `then` branch of an `if` the document meets.
 /// The document must already be valid against `schema`.

@@ -22,7 +22,6 @@ std::string format_number(double value);
 
 /// Writes `rows` as CSV with a header line (`header.size()` must equal the column count).
 /// \throws DataError when the file cannot be written.
-void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header,
-               const Eigen::MatrixXd& rows);
+void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header, const Eigen::MatrixXd& rows);
 
 }  // namespace inklearn::host

@@ -23,8 +23,8 @@ nlohmann::json fit_result_document(const FitResult& fit, const MixtureModel& plu
 
 struct FitOptions {
   std::string plugin_id;
-  std::filesystem::path data;                          ///< the point CSV
-  nlohmann::json params = nlohmann::json::object();    ///< from --param key=value
+  std::filesystem::path data;                        ///< the point CSV
+  nlohmann::json params = nlohmann::json::object();  ///< from --param key=value
   std::filesystem::path out;
   bool force = false;
   std::uint64_t seed = 1;
@@ -33,9 +33,9 @@ struct FitOptions {
 
 /// What run_fit wrote.
 struct FitRun {
-  nlohmann::json document;             ///< mixture.json
-  std::vector<std::string> figures;    ///< the figure files written into `out`, in order
-  std::vector<std::string> notes;      ///< figures left out, and why
+  nlohmann::json document;           ///< mixture.json
+  std::vector<std::string> figures;  ///< the figure files written into `out`, in order
+  std::vector<std::string> notes;    ///< figures left out, and why
 };
 
 /// Reads the points, creates the plugin (params checked with where = "--param"), fits, and

@@ -20,7 +20,7 @@ struct LasaDemo {
 
 /// One shape (one .mat file).
 struct LasaShape {
-  std::string name;             ///< file stem, e.g. "CShape"
+  std::string name;  ///< file stem, e.g. "CShape"
   std::filesystem::path file;
   double dt = 0.0;              ///< the file's `dt` (mean time step), or the demos' mean step if absent
   std::vector<LasaDemo> demos;  ///< at least 2, all with the same sample count

@@ -35,12 +35,12 @@ struct ResolvedSlot {
 
 /// Everything a pipeline run gets.
 struct RunRequest {
-  const LoadedConfig& config;             ///< config.resolved has every default and slot param filled
-  const std::vector<ResolvedSlot>& slots; ///< in the pipeline's slot order
+  const LoadedConfig& config;              ///< config.resolved has every default and slot param filled
+  const std::vector<ResolvedSlot>& slots;  ///< in the pipeline's slot order
   const PluginRegistry& registry;
-  ResultsDir& out;                        ///< write into out.staging(); the caller commits
+  ResultsDir& out;  ///< write into out.staging(); the caller commits
   ProgressSink& progress;
-  FitCache* fits = nullptr;               ///< fits shared with other runs of a study, or none
+  FitCache* fits = nullptr;  ///< fits shared with other runs of a study, or none
 };
 
 class Pipeline {
@@ -69,8 +69,7 @@ std::vector<std::filesystem::path> plugin_dirs(const LoadedConfig& config,
 /// "/<slot>/plugin: unknown plugin 'x'; loaded plugins: ..."), its kind fits the slot, and its
 /// params resolve against the plugin's table (pointer "/<slot>/params/..."). Writes the resolved
 /// params back into config.resolved.
-std::vector<ResolvedSlot> resolve_slots(const Pipeline& pipeline, LoadedConfig& config,
-                                        const PluginRegistry& registry);
+std::vector<ResolvedSlot> resolve_slots(const Pipeline& pipeline, LoadedConfig& config, const PluginRegistry& registry);
 
 /// The `config.resolved.json` document: resolved config, plugins (id, kind, version, file,
 /// build id) per slot, seed, host version and git revision, creation time (docs/formats.md).

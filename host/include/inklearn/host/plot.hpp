@@ -55,8 +55,8 @@ class Figure {
                  std::string label);
   /// The union of the n_sigma covariance ellipses centred on the rows of `centres` (N x 2),
   /// drawn with opacity `alpha` (0..1). `covariances` has one 2 x 2 matrix per row.
-  void add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<Eigen::MatrixXd>& covariances,
-                        double n_sigma, Color color, double alpha, std::string label);
+  void add_ellipse_band(const Eigen::MatrixXd& centres, const std::vector<Eigen::MatrixXd>& covariances, double n_sigma,
+                        Color color, double alpha, std::string label);
   /// The area between two curves (each N x 2 rows (x, y)): the polygon along `lower` and back
   /// along `upper` (1-D plots: lower(x) and upper(x); 2-D: the two sides of a band along a curve).
   void add_band(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& upper, Color color, double alpha,
@@ -70,13 +70,13 @@ class Figure {
   struct Element {
     Kind kind;
     Color color;
-    double size = 1.0;     ///< line thickness or marker radius, pixels
+    double size = 1.0;  ///< line thickness or marker radius, pixels
     double alpha = 1.0;
     double n_sigma = 1.0;
     LineStyle style = LineStyle::kSolid;
     std::string label;
-    Eigen::MatrixXd xy;    ///< line / centres / points / lower / arrow (from, to)
-    Eigen::MatrixXd upper; ///< band upper curve
+    Eigen::MatrixXd xy;     ///< line / centres / points / lower / arrow (from, to)
+    Eigen::MatrixXd upper;  ///< band upper curve
     std::vector<Eigen::MatrixXd> covariances;
     std::vector<Color> colors;  ///< kPoint: one per row of xy, or empty (all in `color`)
   };

@@ -23,13 +23,13 @@ nlohmann::json merge_patch(nlohmann::json target, const nlohmann::json& patch);
 
 struct StudyOptions {
   std::filesystem::path study_file;
-  std::filesystem::path out;                ///< results folder
+  std::filesystem::path out;                  ///< results folder
   std::optional<std::filesystem::path> data;  ///< --data: another folder of items
-  int jobs = 1;                             ///< runs in parallel
-  bool resume = false;                      ///< continue a study already in `out`
-  bool quiet = false;                       ///< no progress output
-  bool terminal = false;                    ///< progress as a bar redrawn in place (stderr is a terminal)
-  std::size_t stop_after = 0;               ///< stop after this many new runs, before the summary (0 = all)
+  int jobs = 1;                               ///< runs in parallel
+  bool resume = false;                        ///< continue a study already in `out`
+  bool quiet = false;                         ///< no progress output
+  bool terminal = false;                      ///< progress as a bar redrawn in place (stderr is a terminal)
+  std::size_t stop_after = 0;                 ///< stop after this many new runs, before the summary (0 = all)
   std::vector<std::filesystem::path> plugin_dirs;
 };
 

@@ -30,9 +30,10 @@ RunKey run_key(const nlohmann::json& row);
 
 /// What a runs.jsonl holds.
 struct RunLogContents {
-  std::vector<nlohmann::json> rows;  ///< complete rows, in file order; a later row for the same key replaces nothing (the first wins)
-  std::uintmax_t valid_bytes = 0;    ///< length of the file up to the end of the last complete line
-  bool partial_tail = false;         ///< the file ended in a line that was cut off (a killed study)
+  std::vector<nlohmann::json>
+      rows;  ///< complete rows, in file order; a later row for the same key replaces nothing (the first wins)
+  std::uintmax_t valid_bytes = 0;  ///< length of the file up to the end of the last complete line
+  bool partial_tail = false;       ///< the file ended in a line that was cut off (a killed study)
 };
 
 /// Reads `file` (absent = empty). A last line without its newline, or that is not valid JSON, is

@@ -27,14 +27,14 @@ double quantile_sorted(const std::vector<double>& sorted, double p);
 
 /// Result of the two-sided Wilcoxon signed-rank test on paired differences.
 struct Wilcoxon {
-  std::size_t n = 0;        ///< pairs left after dropping zero differences
-  std::size_t zeros = 0;    ///< zero differences dropped
-  double w_plus = 0;        ///< sum of the ranks of the positive differences
-  double w_minus = 0;       ///< sum of the ranks of the negative differences
-  double statistic = 0;     ///< min(w_plus, w_minus), as scipy.stats.wilcoxon reports it
-  double p_value = 1;       ///< two-sided; 1 when n = 0
-  bool exact = false;       ///< exact null distribution (else normal approximation)
-  double z = 0;             ///< the normal approximation's z (0 when exact)
+  std::size_t n = 0;      ///< pairs left after dropping zero differences
+  std::size_t zeros = 0;  ///< zero differences dropped
+  double w_plus = 0;      ///< sum of the ranks of the positive differences
+  double w_minus = 0;     ///< sum of the ranks of the negative differences
+  double statistic = 0;   ///< min(w_plus, w_minus), as scipy.stats.wilcoxon reports it
+  double p_value = 1;     ///< two-sided; 1 when n = 0
+  bool exact = false;     ///< exact null distribution (else normal approximation)
+  double z = 0;           ///< the normal approximation's z (0 when exact)
 };
 
 /// Two-sided Wilcoxon signed-rank test of `differences` (a_i - b_i), as
@@ -56,7 +56,7 @@ struct PairShares {
   double a_better = 0;  ///< share of pairs where a is strictly better than b
   double b_better = 0;
   double tied = 0;
-  Wilcoxon test;        ///< on the differences a - b (equal values, infinities included, give 0)
+  Wilcoxon test;  ///< on the differences a - b (equal values, infinities included, give 0)
 };
 PairShares compare_pairs(const std::vector<double>& a, const std::vector<double>& b, MetricDirection direction);
 

@@ -13,8 +13,8 @@ namespace inklearn::host {
 namespace character {
 namespace {
 
-constexpr const char* kLearningStages[] = {"input", "extraction", "fit", "time_encoding", "regression", "deviation", "dmp",
-                                           "rendering"};
+constexpr const char* kLearningStages[] = {"input",      "extraction", "fit", "time_encoding",
+                                           "regression", "deviation",  "dmp", "rendering"};
 
 double wall_now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
@@ -25,7 +25,8 @@ double cpu_now() {
 }
 
 GrayImage render(const Plugins& plugins, const std::vector<Trajectory>& strokes, int width, int height) {
-  auto renderer = plugins.registry->create_as<Renderer>(plugins.renderer.id, plugins.renderer.params, "/renderer/params");
+  auto renderer =
+      plugins.registry->create_as<Renderer>(plugins.renderer.id, plugins.renderer.params, "/renderer/params");
   GrayImage img = renderer->render(RenderRequest{strokes, width, height});
   if (img.width != width || img.height != height ||
       img.pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
@@ -38,7 +39,7 @@ GrayImage render(const Plugins& plugins, const std::vector<Trajectory>& strokes,
 StrokeSet extract(const Options& o, const Plugins& plugins, const GrayImage& image, const nlohmann::json& stroke_data,
                   const RunContext& ctx) {
   auto extractor = plugins.registry->create_as<StrokeExtractor>(plugins.extractor.id, plugins.extractor.params,
-                                                               "/stroke_extractor/params");
+                                                                "/stroke_extractor/params");
   const std::string source = o.image.empty() ? o.stroke_data.string() + " (rendered)" : o.image.string();
   StrokeSet set = extractor->extract(StrokeInput{image, stroke_data, source}, ctx);
   if (set.strokes.empty()) throw DataError(source + ": " + extractor->label() + " found no strokes");
@@ -88,8 +89,9 @@ CharacterResult learn_character(const Options& o, const Plugins& plugins, const 
   for (int i = 0; i < n; ++i) {
     const Stroke& s = set.strokes[static_cast<std::size_t>(i)];
     if (s.samples.rows() < o.min_stroke_samples) {
-      r.skipped.push_back({i, s.samples.rows(), "fewer than character.min_stroke_samples = " +
-                                                    std::to_string(o.min_stroke_samples) + " ink samples"});
+      r.skipped.push_back(
+          {i, s.samples.rows(),
+           "fewer than character.min_stroke_samples = " + std::to_string(o.min_stroke_samples) + " ink samples"});
       ctx.report("character", -1.0, "stroke " + std::to_string(i + 1) + " left out: " + r.skipped.back().reason);
       continue;
     }

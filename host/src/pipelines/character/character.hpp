@@ -18,11 +18,11 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/core/loader.hpp"
-#include "inklearn/time_encoding/time_encoding.hpp"
+#include "inklearn/deviation/deviation.hpp"
 #include "inklearn/host/config.hpp"
 #include "inklearn/host/pipeline.hpp"
+#include "inklearn/time_encoding/time_encoding.hpp"
 
 namespace inklearn::host::character {
 
@@ -61,10 +61,10 @@ struct Options {
   double step = 0.5;         ///< time between regression queries (px of arc length)
   JointModel model = JointModel::kPosterior;
   int em_iterations = 0;
-  double joint_reg = 1e-3;   ///< px^2 added to the diagonal of the joint (t, u, v) covariances
+  double joint_reg = 1e-3;  ///< px^2 added to the diagonal of the joint (t, u, v) covariances
 
-  double scale = 0.5;                       ///< generalisation: size factor k
-  std::optional<Eigen::Vector2d> centre;    ///< empty: the image centre
+  double scale = 0.5;                     ///< generalisation: size factor k
+  std::optional<Eigen::Vector2d> centre;  ///< empty: the image centre
   double time_scale = 1.0;
 
   bool figures = true;
@@ -138,22 +138,22 @@ class StageClock {
 
 /// Everything learnt for one stroke.
 struct StrokeResult {
-  int index = 0;               ///< 0-based index in the extractor's writing order
+  int index = 0;  ///< 0-based index in the extractor's writing order
   Stroke stroke;
   FitResult fit;
-  nlohmann::json fit_params;   ///< the mixture params used (components set by the rule)
+  nlohmann::json fit_params;                     ///< the mixture params used (components set by the rule)
   std::vector<nlohmann::json> component_trials;  ///< kResidual: K tried and its residual
   TimeEncoding time;
-  Mixture joint;               ///< the model the regressor conditioned on t
-  Trajectory regression;       ///< regression output (mean, covariance per step)
-  Trajectory learnt;           ///< after deviation analysis (= regression without DA)
+  Mixture joint;          ///< the model the regressor conditioned on t
+  Trajectory regression;  ///< regression output (mean, covariance per step)
+  Trajectory learnt;      ///< after deviation analysis (= regression without DA)
   std::optional<DeviationResult> deviation;
-  Trajectory reproduction;     ///< DMP rollout, learnt start and goal
-  Trajectory generalised;      ///< DMP rollout at the new size and speed, covariances k^2 scaled
+  Trajectory reproduction;  ///< DMP rollout, learnt start and goal
+  Trajectory generalised;   ///< DMP rollout at the new size and speed, covariances k^2 scaled
   nlohmann::json dmp_parameters;
-  double length = 0.0;             ///< arc length of the learnt trajectory, px
-  double dmp_max_error = 0.0;      ///< max distance of the reproduction from the learnt trajectory at equal times, px
-  double dmp_end_error = 0.0;      ///< distance of the reproduction's last point from the learnt end point, px
+  double length = 0.0;         ///< arc length of the learnt trajectory, px
+  double dmp_max_error = 0.0;  ///< max distance of the reproduction from the learnt trajectory at equal times, px
+  double dmp_end_error = 0.0;  ///< distance of the reproduction's last point from the learnt end point, px
   double generalised_start_error = 0.0;  ///< to the one-point-perspective start, px
   double generalised_end_error = 0.0;    ///< to the one-point-perspective end, px
   Eigen::Vector2d new_start = Eigen::Vector2d::Zero(), new_end = Eigen::Vector2d::Zero();
@@ -173,12 +173,12 @@ struct CharacterResult {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::vector<StrokeResult> strokes;
   std::vector<SkippedStroke> skipped;
-  GrayImage simulated;            ///< the learnt trajectories rendered on the demonstration's canvas
-  GrayImage generalised;          ///< the generalised character rendered on the same canvas
-  GrayImage generalised_reference;  ///< the demonstration scaled by k about the centre
-  double ink_iou = 0.0;             ///< simulated vs demonstration (gray < 128)
-  double generalised_ink_iou = 0.0; ///< generalised vs generalised_reference
-  std::size_t reused_fits = 0;      ///< stroke fits taken from an earlier run of the study (Plugins::fits)
+  GrayImage simulated;               ///< the learnt trajectories rendered on the demonstration's canvas
+  GrayImage generalised;             ///< the generalised character rendered on the same canvas
+  GrayImage generalised_reference;   ///< the demonstration scaled by k about the centre
+  double ink_iou = 0.0;              ///< simulated vs demonstration (gray < 128)
+  double generalised_ink_iou = 0.0;  ///< generalised vs generalised_reference
+  std::size_t reused_fits = 0;       ///< stroke fits taken from an earlier run of the study (Plugins::fits)
   StageTimes seconds;
 };
 

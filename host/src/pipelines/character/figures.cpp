@@ -19,7 +19,8 @@ const Color kGray{150, 150, 150}, kLight{205, 205, 205}, kBlack{0, 0, 0}, kBlue{
 
 // The label in ASCII for the figure titles (the figure font has no CJK glyphs): "U+6C34".
 std::string ascii_label(const std::string& label) {
-  if (std::all_of(label.begin(), label.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; })) return label;
+  if (std::all_of(label.begin(), label.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; }))
+    return label;
   const auto* b = reinterpret_cast<const unsigned char*>(label.data());
   const int extra = b[0] >= 0xF0 ? 3 : b[0] >= 0xE0 ? 2 : 1;  // continuation bytes
   long cp = b[0] & (0x3F >> extra);
@@ -55,13 +56,15 @@ void time_encoding_figure(const CharacterResult& r, const Options& o, const std:
                          first ? "regression covariance (sqrt(3) sigma)" : "");
     std::vector<Color> colours;
     const double duration = std::max(s.time.diagnostics.duration, 1e-12);
-    for (Eigen::Index n = 0; n < s.time.time.size(); ++n) colours.push_back(plot::sequential(s.time.time[n] / duration));
+    for (Eigen::Index n = 0; n < s.time.time.size(); ++n)
+      colours.push_back(plot::sequential(s.time.time[n] / duration));
     fig.add_points(s.stroke.samples, colours, 1.2, first ? "samples (time)" : "");
     fig.add_line(s.regression.position, kBlack, 1.5, first ? "regression mean" : "");
     const Trajectory& g = s.regression;
     const double every = std::max(12.0, s.time.diagnostics.duration / 6.0);
     for (double t = 0.5 * every; t < g.time[g.steps() - 1]; t += every) {
-      const auto k = std::min<Eigen::Index>(g.steps() - 2, std::lower_bound(g.time.data(), g.time.data() + g.steps(), t) - g.time.data());
+      const auto k = std::min<Eigen::Index>(
+          g.steps() - 2, std::lower_bound(g.time.data(), g.time.data() + g.steps(), t) - g.time.data());
       const Eigen::Vector2d d = at(g.position, k + 1) - at(g.position, k);
       if (d.norm() > 1e-9)
         fig.add_arrow(at(g.position, k), at(g.position, k) + 9.0 * d.normalized(), kBlack, 1.5,
@@ -130,8 +133,9 @@ void components_figure(const CharacterResult& r, const Options& o, const std::fi
       ++total;
       curved += c.type == AxisType::kCurved;
     }
-  plot::Figure fig = image_figure(o, r, std::to_string(total) + " components (" + std::to_string(curved) +
-                                            " curved), 1 and 3 sigma across each axis");
+  plot::Figure fig = image_figure(
+      o, r,
+      std::to_string(total) + " components (" + std::to_string(curved) + " curved), 1 and 3 sigma across each axis");
   int colour = 0;
   for (const auto& s : r.strokes) {
     plot::add_mixture(fig, s.fit.mixture, s.stroke.samples, s.fit.axes, colour, 1.0);
@@ -147,8 +151,8 @@ void em_trace_figure(const CharacterResult& r, const Options& o, const std::file
   std::vector<plot::Trace> traces;
   for (const auto& s : r.strokes)
     traces.push_back(plot::fit_trace(s.fit, s.stroke.samples.rows(),
-                                     "stroke " + std::to_string(s.index + 1) + " (K = " +
-                                         std::to_string(s.fit.mixture.size()) + ", " +
+                                     "stroke " + std::to_string(s.index + 1) +
+                                         " (K = " + std::to_string(s.fit.mixture.size()) + ", " +
                                          std::to_string(s.fit.log_likelihood_trace.size()) + " iterations)"));
   plot::Figure fig = plot::trace_figure(traces, o.figure_width, std::max(300, o.figure_height * 3 / 4));
   fig.set_title(ascii_label(o.label) + ": log-likelihood per iteration of each stroke's mixture fit");

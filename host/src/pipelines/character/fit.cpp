@@ -26,7 +26,9 @@ double grid_step(const Eigen::MatrixXd& samples) {
   return step > 0.0 ? step : 1.0;
 }
 
-double rms(const Eigen::VectorXd& v) { return v.size() > 0 ? std::sqrt(v.squaredNorm() / static_cast<double>(v.size())) : 0.0; }
+double rms(const Eigen::VectorXd& v) {
+  return v.size() > 0 ? std::sqrt(v.squaredNorm() / static_cast<double>(v.size())) : 0.0;
+}
 
 FitResult fit_with(const Plugins& plugins, const nlohmann::json& params, const Eigen::MatrixXd& samples,
                    const RunContext& ctx) {

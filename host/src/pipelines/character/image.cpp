@@ -17,7 +17,8 @@ GrayImage from_mat(const cv::Mat& m) {
   g.width = m.cols;
   g.height = m.rows;
   g.pixels.resize(static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(m.rows));
-  for (int r = 0; r < m.rows; ++r) std::memcpy(&g.pixels[static_cast<std::size_t>(r) * m.cols], m.ptr<std::uint8_t>(r), m.cols);
+  for (int r = 0; r < m.rows; ++r)
+    std::memcpy(&g.pixels[static_cast<std::size_t>(r) * m.cols], m.ptr<std::uint8_t>(r), m.cols);
   return g;
 }
 
@@ -34,8 +35,7 @@ InputImage read_image(const std::filesystem::path& file) {
   } catch (const cv::Exception& e) {
     throw DataError(file.string() + ": cannot read the image: " + e.what());
   }
-  if (m.empty())
-    throw DataError(file.string() + ": cannot read the image (missing, not an image, or corrupt)");
+  if (m.empty()) throw DataError(file.string() + ": cannot read the image (missing, not an image, or corrupt)");
   InputImage in;
   const auto size_text = std::to_string(m.cols) + "x" + std::to_string(m.rows);
   if (m.depth() == CV_16U) {

@@ -29,11 +29,20 @@ long single_code_point(const std::string& s) {
   if (n == 0) return -1;
   std::size_t len = 0;
   long cp = 0;
-  if (b[0] < 0x80) { len = 1; cp = b[0]; }
-  else if ((b[0] & 0xE0) == 0xC0) { len = 2; cp = b[0] & 0x1F; }
-  else if ((b[0] & 0xF0) == 0xE0) { len = 3; cp = b[0] & 0x0F; }
-  else if ((b[0] & 0xF8) == 0xF0) { len = 4; cp = b[0] & 0x07; }
-  else return -1;
+  if (b[0] < 0x80) {
+    len = 1;
+    cp = b[0];
+  } else if ((b[0] & 0xE0) == 0xC0) {
+    len = 2;
+    cp = b[0] & 0x1F;
+  } else if ((b[0] & 0xF0) == 0xE0) {
+    len = 3;
+    cp = b[0] & 0x0F;
+  } else if ((b[0] & 0xF8) == 0xF0) {
+    len = 4;
+    cp = b[0] & 0x07;
+  } else
+    return -1;
   if (len != n) return -1;
   for (std::size_t i = 1; i < len; ++i) {
     if ((b[i] & 0xC0) != 0x80) return -1;
@@ -46,11 +55,14 @@ long single_code_point(const std::string& s) {
 std::pair<std::string, std::string> character_names(const std::string& spec) {
   if (is_hex_code(spec)) {
     std::string hex = spec;
-    std::transform(hex.begin(), hex.end(), hex.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(hex.begin(), hex.end(), hex.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     const long cp = std::stol(hex, nullptr, 16);
     std::string utf8;
-    if (cp < 0x80) utf8 = std::string(1, static_cast<char>(cp));
-    else if (cp < 0x800) utf8 = {static_cast<char>(0xC0 | (cp >> 6)), static_cast<char>(0x80 | (cp & 0x3F))};
+    if (cp < 0x80)
+      utf8 = std::string(1, static_cast<char>(cp));
+    else if (cp < 0x800)
+      utf8 = {static_cast<char>(0xC0 | (cp >> 6)), static_cast<char>(0x80 | (cp & 0x3F))};
     else if (cp < 0x10000)
       utf8 = {static_cast<char>(0xE0 | (cp >> 12)), static_cast<char>(0x80 | ((cp >> 6) & 0x3F)),
               static_cast<char>(0x80 | (cp & 0x3F))};
@@ -61,8 +73,9 @@ std::pair<std::string, std::string> character_names(const std::string& spec) {
   }
   const long cp = single_code_point(spec);
   if (cp < 0)
-    throw ConfigError("/data/character: '" + spec +
-                      "' is neither a hexadecimal code point (4 to 6 hex digits, e.g. \"6c34\") nor a single character");
+    throw ConfigError(
+        "/data/character: '" + spec +
+        "' is neither a hexadecimal code point (4 to 6 hex digits, e.g. \"6c34\") nor a single character");
   char hex[16];
   std::snprintf(hex, sizeof(hex), "%04lx", cp);
   return {hex, spec};
@@ -96,7 +109,7 @@ void resolve_data(const LoadedConfig& config, Options& o) {
 ComponentRule parse_components(const nlohmann::json& c) {
   ComponentRule r;
   const std::string rule = c.at("rule").get<std::string>();
-  r.mode = rule == "plugin" ? ComponentRule::Mode::kPlugin
+  r.mode = rule == "plugin"     ? ComponentRule::Mode::kPlugin
            : rule == "residual" ? ComponentRule::Mode::kResidual
            : rule == "width"    ? ComponentRule::Mode::kWidth
                                 : ComponentRule::Mode::kLength;
@@ -139,16 +152,21 @@ Options parse_options(const LoadedConfig& config, const std::string& regressor_i
   if (reg.at("steps").is_number_integer()) o.steps = reg["steps"].get<int>();
   o.step = reg.at("step").get<double>();
   const std::string model = reg.at("model").get<std::string>();
-  if (model == "auto") o.model = regressor_id == "fgmr" ? JointModel::kTimeline : JointModel::kPosterior;
-  else if (model == "timeline") o.model = JointModel::kTimeline;
-  else if (model == "time_slices") o.model = JointModel::kTimeSlices;
-  else o.model = JointModel::kPosterior;
+  if (model == "auto")
+    o.model = regressor_id == "fgmr" ? JointModel::kTimeline : JointModel::kPosterior;
+  else if (model == "timeline")
+    o.model = JointModel::kTimeline;
+  else if (model == "time_slices")
+    o.model = JointModel::kTimeSlices;
+  else
+    o.model = JointModel::kPosterior;
   o.em_iterations = reg.at("em_iterations").get<int>();
   o.joint_reg = reg.at("joint_reg").get<double>();
 
   const nlohmann::json& gen = ch.at("generalise");
   o.scale = gen.at("scale").get<double>();
-  if (gen.at("centre").is_array()) o.centre = Eigen::Vector2d(gen["centre"][0].get<double>(), gen["centre"][1].get<double>());
+  if (gen.at("centre").is_array())
+    o.centre = Eigen::Vector2d(gen["centre"][0].get<double>(), gen["centre"][1].get<double>());
   o.time_scale = gen.at("time_scale").get<double>();
 
   const nlohmann::json& out = c.at("outputs");
@@ -164,16 +182,22 @@ Plugins resolve_plugins(const LoadedConfig& config, const std::vector<ResolvedSl
   p.registry = &registry;
   for (const auto& s : slots) {
     const SlotPlugin sp{s.plugin_id, s.params};
-    if (s.key == "stroke_extractor") p.extractor = sp;
-    else if (s.key == "mixture") p.mixture = sp;
-    else if (s.key == "regressor") p.regressor = sp;
-    else if (s.key == "primitive") p.primitive = sp;
-    else if (s.key == "renderer") p.renderer = sp;
+    if (s.key == "stroke_extractor")
+      p.extractor = sp;
+    else if (s.key == "mixture")
+      p.mixture = sp;
+    else if (s.key == "regressor")
+      p.regressor = sp;
+    else if (s.key == "primitive")
+      p.primitive = sp;
+    else if (s.key == "renderer")
+      p.renderer = sp;
   }
   const nlohmann::json& list = config.resolved.at("metrics");
   if (list.is_string()) {  // "all"
     for (const auto& info : registry.plugins())
-      if (info.descriptor->kind == PluginKind::kMetric) p.metrics.push_back({info.descriptor->id, nlohmann::json::object()});
+      if (info.descriptor->kind == PluginKind::kMetric)
+        p.metrics.push_back({info.descriptor->id, nlohmann::json::object()});
     std::sort(p.metrics.begin(), p.metrics.end(), [](const SlotPlugin& a, const SlotPlugin& b) { return a.id < b.id; });
     return p;
   }
@@ -182,10 +206,12 @@ Plugins resolve_plugins(const LoadedConfig& config, const std::vector<ResolvedSl
     const std::string where = "/metrics/" + std::to_string(i);
     SlotPlugin sp{m.is_string() ? m.get<std::string>() : m.at("plugin").get<std::string>(),
                   m.is_object() ? m.value("params", nlohmann::json::object()) : nlohmann::json::object()};
-    if (!registry.contains(sp.id)) throw ConfigError(where + ": unknown metric plugin '" + sp.id + "' (see `inklearn plugins`)");
+    if (!registry.contains(sp.id))
+      throw ConfigError(where + ": unknown metric plugin '" + sp.id + "' (see `inklearn plugins`)");
     const PluginInfo& info = registry.get(sp.id);
     if (info.descriptor->kind != PluginKind::kMetric)
-      throw ConfigError(where + ": plugin '" + sp.id + "' is a " + kind_name(info.descriptor->kind) + " plugin, not a metric");
+      throw ConfigError(where + ": plugin '" + sp.id + "' is a " + kind_name(info.descriptor->kind) +
+                        " plugin, not a metric");
     // Creating it once checks the params (the error names the pointer).
     registry.create_as<Metric>(sp.id, sp.params, where + "/params");
     p.metrics.push_back(std::move(sp));

@@ -67,8 +67,9 @@ nlohmann::json stroke_document(const StrokeResult& s) {
     const Eigen::VectorXd& hw = s.deviation->half_width;
     std::vector<double> sorted(hw.data(), hw.data() + hw.size());
     std::sort(sorted.begin(), sorted.end());
-    deviation = {{"filled_steps", s.deviation->filled_steps},
-                 {"half_width", {{"min", sorted.front()}, {"median", sorted[sorted.size() / 2]}, {"max", sorted.back()}}}};
+    deviation = {
+        {"filled_steps", s.deviation->filled_steps},
+        {"half_width", {{"min", sorted.front()}, {"median", sorted[sorted.size() / 2]}, {"max", sorted.back()}}}};
   }
   const double length = std::max(s.length, 1e-12);
   return {{"format", "inklearn.character-stroke"},
@@ -128,8 +129,8 @@ void write_stroke(const StrokeResult& s, const Plugins& plugins, std::uint64_t s
   write_csv(out.file(dir + "reproduction.csv"), {"t", "u", "v"}, reproduction);
   write_csv(out.file(dir + "generalised.csv"), kCovHeader, generalised);
   auto mixture = plugins.registry->create_as<MixtureModel>(plugins.mixture.id, s.fit_params, "/mixture/params");
-  out.write_json(dir + "mixture.json",
-                 fit_result_document(s.fit, *mixture, s.fit_params, seed, s.stroke.samples, name + " ink samples (u, v)"));
+  out.write_json(dir + "mixture.json", fit_result_document(s.fit, *mixture, s.fit_params, seed, s.stroke.samples,
+                                                           name + " ink samples (u, v)"));
   out.write_json(dir + "stroke.json", stroke_document(s));
 }
 
@@ -169,42 +170,45 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
     total += s.fit.mixture.size();
     curved += curved_count(s.fit.mixture);
   }
-  for (const auto& s : r.skipped) skipped.push_back({{"stroke", s.index + 1}, {"samples", s.samples}, {"reason", s.reason}});
-  out.write_json("summary.json",
-                 {{"format", "inklearn.character-summary"},
-                  {"format_version", 1},
-                  {"name", config.resolved.at("name")},
-                  {"pipeline", "character"},
-                  {"input",
-                   {{"label", o.label},
-                    {"image", o.image.string()},
-                    {"stroke_data", o.stroke_data.string()},
-                    {"width", r.demonstration.width},
-                    {"height", r.demonstration.height},
-                    {"notes", r.notes}}},
-                  {"variant",
-                   {{"stroke_extractor", plugins.extractor.id},
-                    {"mixture", plugins.mixture.id},
-                    {"regressor", plugins.regressor.id},
-                    {"joint_model", o.model == JointModel::kTimeline    ? "timeline"
-                                    : o.model == JointModel::kTimeSlices ? "time_slices"
-                                                                         : "posterior"},
-                    {"deviation", o.deviation},
-                    {"primitive", plugins.primitive.id},
-                    {"renderer", plugins.renderer.id}}},
-                  {"strokes", {{"extracted", r.strokes.size() + r.skipped.size()}, {"learnt", r.strokes.size()}, {"skipped", skipped}}},
-                  {"components", {{"per_stroke", components}, {"total", total}, {"curved", curved}}},
-                  {"metrics", headline},
-                  {"unavailable", unavailable},
-                  {"images",
-                   {{"demonstration", "demonstration.png"},
-                    {"simulated", "simulated.png"},
-                    {"generalised", "generalised.png"},
-                    {"generalised_reference", "generalised_reference.png"}}},
-                  {"reused_fits", r.reused_fits},
-                  {"stage_seconds", r.seconds.wall},
-                  {"stage_cpu_seconds", r.seconds.cpu},
-                  {"seconds", r.seconds.wall.at("total")}});
+  for (const auto& s : r.skipped)
+    skipped.push_back({{"stroke", s.index + 1}, {"samples", s.samples}, {"reason", s.reason}});
+  out.write_json(
+      "summary.json",
+      {{"format", "inklearn.character-summary"},
+       {"format_version", 1},
+       {"name", config.resolved.at("name")},
+       {"pipeline", "character"},
+       {"input",
+        {{"label", o.label},
+         {"image", o.image.string()},
+         {"stroke_data", o.stroke_data.string()},
+         {"width", r.demonstration.width},
+         {"height", r.demonstration.height},
+         {"notes", r.notes}}},
+       {"variant",
+        {{"stroke_extractor", plugins.extractor.id},
+         {"mixture", plugins.mixture.id},
+         {"regressor", plugins.regressor.id},
+         {"joint_model", o.model == JointModel::kTimeline     ? "timeline"
+                         : o.model == JointModel::kTimeSlices ? "time_slices"
+                                                              : "posterior"},
+         {"deviation", o.deviation},
+         {"primitive", plugins.primitive.id},
+         {"renderer", plugins.renderer.id}}},
+       {"strokes",
+        {{"extracted", r.strokes.size() + r.skipped.size()}, {"learnt", r.strokes.size()}, {"skipped", skipped}}},
+       {"components", {{"per_stroke", components}, {"total", total}, {"curved", curved}}},
+       {"metrics", headline},
+       {"unavailable", unavailable},
+       {"images",
+        {{"demonstration", "demonstration.png"},
+         {"simulated", "simulated.png"},
+         {"generalised", "generalised.png"},
+         {"generalised_reference", "generalised_reference.png"}}},
+       {"reused_fits", r.reused_fits},
+       {"stage_seconds", r.seconds.wall},
+       {"stage_cpu_seconds", r.seconds.cpu},
+       {"seconds", r.seconds.wall.at("total")}});
 }
 
 }  // namespace inklearn::host::character

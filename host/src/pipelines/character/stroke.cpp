@@ -20,7 +20,8 @@ std::string stroke_name(int index) { return "stroke " + std::to_string(index + 1
 Trajectory regress(const StrokeResult& r, const Options& o, const Plugins& plugins) {
   const double duration = r.time.diagnostics.duration;
   const int steps = o.steps ? *o.steps : std::max(3, static_cast<int>(std::ceil(duration / o.step - 1e-9)) + 1);
-  auto regressor = plugins.registry->create_as<Regressor>(plugins.regressor.id, plugins.regressor.params, "/regressor/params");
+  auto regressor =
+      plugins.registry->create_as<Regressor>(plugins.regressor.id, plugins.regressor.params, "/regressor/params");
   RegressionQuery q;
   q.model = &r.joint;
   q.input_dims = {0};
@@ -115,7 +116,8 @@ StrokeResult learn_stroke(int index, const Stroke& stroke, const Options& option
   clock.lap("regression");
 
   if (options.deviation) {
-    r.deviation = deviation_analysis(r.regression, stroke.samples, r.time.time, r.fit.axes.l2, options.deviation_options);
+    r.deviation =
+        deviation_analysis(r.regression, stroke.samples, r.time.time, r.fit.axes.l2, options.deviation_options);
     r.learnt = r.deviation->trajectory;
   } else {
     r.learnt = r.regression;

@@ -74,9 +74,10 @@ class LasaPipeline final : public Pipeline {
       const auto start = std::chrono::steady_clock::now();
       req.progress.report("lasa", static_cast<double>(i) / static_cast<double>(shapes.size()),
                           shape.name + " (" + std::to_string(i + 1) + "/" + std::to_string(shapes.size()) + ")");
-      lasa::Plugins plugins{req.registry.create_as<MixtureModel>(mix.plugin_id, mix.params, "/mixture/params"),
-                            req.registry.create_as<Regressor>(reg.plugin_id, reg.params, "/regressor/params"),
-                            req.registry.create_as<MovementPrimitive>(prim.plugin_id, prim.params, "/primitive/params")};
+      lasa::Plugins plugins{
+          req.registry.create_as<MixtureModel>(mix.plugin_id, mix.params, "/mixture/params"),
+          req.registry.create_as<Regressor>(reg.plugin_id, reg.params, "/regressor/params"),
+          req.registry.create_as<MovementPrimitive>(prim.plugin_id, prim.params, "/primitive/params")};
       const lasa::ShapeResult r = lasa::learn_shape(shape, options, plugins, ctx);
       nlohmann::json metrics = lasa::shape_metrics(shape, r, *plugins.regressor);
 
@@ -92,8 +93,8 @@ class LasaPipeline final : public Pipeline {
       summary_shapes.push_back(headline(metrics, seconds));
       req.progress.report("lasa", static_cast<double>(i + 1) / static_cast<double>(shapes.size()),
                           shape.name + ": GMR RMSE to demo mean " +
-                              format_number(metrics["gmr"]["to_demo_mean"]["rmse"].get<double>()) +
-                              ", 3-sigma tube " + format_number(metrics["gmr"]["tube_3sigma_fraction"].get<double>()));
+                              format_number(metrics["gmr"]["to_demo_mean"]["rmse"].get<double>()) + ", 3-sigma tube " +
+                              format_number(metrics["gmr"]["tube_3sigma_fraction"].get<double>()));
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
     req.out.write_json("summary.json", {{"format", "inklearn.lasa-summary"},

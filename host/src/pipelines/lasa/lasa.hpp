@@ -21,8 +21,8 @@ namespace inklearn::host::lasa {
 
 struct Options {
   std::filesystem::path data_dir;
-  std::vector<std::string> shapes;             ///< resolved names, in run order
-  bool normalise_time = true;                   ///< lasa.time: "normalised" (true) or "recorded"
+  std::vector<std::string> shapes;  ///< resolved names, in run order
+  bool normalise_time = true;       ///< lasa.time: "normalised" (true) or "recorded"
   int steps = 1000;
   std::optional<Eigen::Vector2d> start_offset;  ///< empty = "auto" (10% of the bounding box)
   double time_scale = 1.0;
@@ -48,18 +48,17 @@ struct Plugins {
 };
 
 struct ShapeResult {
-  Eigen::MatrixXd samples;         ///< the (t, x, y) rows the mixture was fitted on
+  Eigen::MatrixXd samples;  ///< the (t, x, y) rows the mixture was fitted on
   FitResult fit;
-  Trajectory gmr;                  ///< regression mean and covariance at the query times
-  Trajectory reproduction;         ///< primitive rollout from the learnt start to the learnt goal
-  Trajectory generalised;          ///< rollout from start + offset
+  Trajectory gmr;           ///< regression mean and covariance at the query times
+  Trajectory reproduction;  ///< primitive rollout from the learnt start to the learnt goal
+  Trajectory generalised;   ///< rollout from start + offset
   Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();
   Eigen::VectorXd demo_mean_time;  ///< mean of the demos at equal sample index
   Eigen::MatrixXd demo_mean;
 };
 
-ShapeResult learn_shape(const LasaShape& shape, const Options& options, const Plugins& plugins,
-                        const RunContext& ctx);
+ShapeResult learn_shape(const LasaShape& shape, const Options& options, const Plugins& plugins, const RunContext& ctx);
 
 /// metrics.json of one shape (docs/formats.md, "lasa metrics").
 nlohmann::json shape_metrics(const LasaShape& shape, const ShapeResult& result, const Regressor& regressor);

@@ -10,9 +10,9 @@ Options parse_options(const LoadedConfig& config) {
   Options o;
   o.seed = c.at("seed").get<std::uint64_t>();
   const nlohmann::json& data = c.at("data");
-  o.data_dir = resolve_lasa_dir(data.contains("lasa_dir") ? std::optional<std::string>(data["lasa_dir"].get<std::string>())
-                                                          : std::nullopt,
-                                config.dir);
+  o.data_dir = resolve_lasa_dir(
+      data.contains("lasa_dir") ? std::optional<std::string>(data["lasa_dir"].get<std::string>()) : std::nullopt,
+      config.dir);
   const std::vector<std::string> available = list_lasa_shapes(o.data_dir);
   if (available.empty()) throw DataError(o.data_dir.string() + ": the LASA data folder holds no .mat files");
   if (data.at("shapes").is_string()) {  // "all"
@@ -33,7 +33,8 @@ Options parse_options(const LoadedConfig& config) {
   o.normalise_time = lasa.at("time").get<std::string>() == "normalised";
   o.steps = lasa.at("steps").get<int>();
   const nlohmann::json& gen = lasa.at("generalise");
-  if (gen.at("start_offset").is_array()) o.start_offset = Eigen::Vector2d(gen["start_offset"][0].get<double>(), gen["start_offset"][1].get<double>());
+  if (gen.at("start_offset").is_array())
+    o.start_offset = Eigen::Vector2d(gen["start_offset"][0].get<double>(), gen["start_offset"][1].get<double>());
   o.time_scale = gen.at("time_scale").get<double>();
   const nlohmann::json& outputs = c.at("outputs");
   o.figure = outputs.at("figure").get<bool>();

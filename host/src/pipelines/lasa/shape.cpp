@@ -28,7 +28,8 @@ RegressionResult regress(const Regressor& regressor, const Mixture& mixture, con
   q.output_dims = {1, 2};
   q.inputs = times;
   RegressionResult r = regressor.predict(q);
-  if (r.mean.rows() != times.size() || r.mean.cols() != 2 || static_cast<Eigen::Index>(r.covariance.size()) != times.size())
+  if (r.mean.rows() != times.size() || r.mean.cols() != 2 ||
+      static_cast<Eigen::Index>(r.covariance.size()) != times.size())
     throw AlgorithmError("regressor returned " + std::to_string(r.mean.rows()) + " x " + std::to_string(r.mean.cols()) +
                          " means and " + std::to_string(r.covariance.size()) + " covariances for " +
                          std::to_string(times.size()) + " queries; expected " + std::to_string(times.size()) + " x 2");
@@ -38,7 +39,9 @@ RegressionResult regress(const Regressor& regressor, const Mixture& mixture, con
 nlohmann::json distances(const Eigen::MatrixXd& timed_estimate, const Eigen::MatrixXd& path,
                          const Eigen::MatrixXd& reference) {
   const DtwResult d = dtw(path, reference);
-  return {{"rmse", rmse(timed_estimate, reference)}, {"dtw", d.distance}, {"dtw_mean", d.mean_cost},
+  return {{"rmse", rmse(timed_estimate, reference)},
+          {"dtw", d.distance},
+          {"dtw_mean", d.mean_cost},
           {"dtw_path_length", d.path_length}};
 }
 
@@ -69,7 +72,8 @@ nlohmann::json point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 LasaShape with_normalised_time(const LasaShape& shape) {
   double mean_duration = 0.0;
-  for (const auto& d : shape.demos) mean_duration += (d.time[d.time.size() - 1] - d.time[0]) / static_cast<double>(shape.demos.size());
+  for (const auto& d : shape.demos)
+    mean_duration += (d.time[d.time.size() - 1] - d.time[0]) / static_cast<double>(shape.demos.size());
   LasaShape out = shape;
   for (auto& d : out.demos) {
     const double t0 = d.time[0];
@@ -122,7 +126,9 @@ ShapeResult learn_shape(const LasaShape& shape, const Options& options, const Pl
 nlohmann::json shape_metrics(const LasaShape& shape, const ShapeResult& r, const Regressor& regressor) {
   const Mixture& mixture = r.fit.mixture;
   const auto gmr_at = [&](const Eigen::VectorXd& t) { return regress(regressor, mixture, t).mean; };
-  const auto repro_at = [&](const Eigen::VectorXd& t) { return interpolate(r.reproduction.time, r.reproduction.position, t); };
+  const auto repro_at = [&](const Eigen::VectorXd& t) {
+    return interpolate(r.reproduction.time, r.reproduction.position, t);
+  };
 
   // The 3-sigma tube: each demo point against the regression at that point's own time.
   nlohmann::json tube_per_demo = nlohmann::json::array();
@@ -154,16 +160,22 @@ nlohmann::json shape_metrics(const LasaShape& shape, const ShapeResult& r, const
           {"samples_per_demo", shape.demos.front().time.size()},
           {"steps", r.gmr.steps()},
           {"duration", r.gmr.time[r.gmr.steps() - 1]},
-          {"mixture", {{"components", mixture.size()}, {"iterations", r.fit.iterations}, {"converged", r.fit.converged},
-                       {"log_likelihood", mixture.log_likelihood(r.samples)}, {"seconds", r.fit.seconds}}},
+          {"mixture",
+           {{"components", mixture.size()},
+            {"iterations", r.fit.iterations},
+            {"converged", r.fit.converged},
+            {"log_likelihood", mixture.log_likelihood(r.samples)},
+            {"seconds", r.fit.seconds}}},
           {"gmr", gmr},
           {"dmp_reproduction", repro},
-          {"dmp_generalised", {{"start", point(gen_start)}, {"start_offset", point(r.start_offset)},
-                               {"goal", point(gmr_goal)},
-                               {"start_error", (r.generalised.position.row(0).transpose() - gen_start).norm()},
-                               {"goal_error", (gen_end - gmr_goal).norm()},
-                               {"dtw_mean_to_reproduction", gen_vs_repro.mean_cost},
-                               {"duration", r.generalised.time[r.generalised.steps() - 1] - r.generalised.time[0]}}}};
+          {"dmp_generalised",
+           {{"start", point(gen_start)},
+            {"start_offset", point(r.start_offset)},
+            {"goal", point(gmr_goal)},
+            {"start_error", (r.generalised.position.row(0).transpose() - gen_start).norm()},
+            {"goal_error", (gen_end - gmr_goal).norm()},
+            {"dtw_mean_to_reproduction", gen_vs_repro.mean_cost},
+            {"duration", r.generalised.time[r.generalised.steps() - 1] - r.generalised.time[0]}}}};
 }
 
 }  // namespace inklearn::host::lasa

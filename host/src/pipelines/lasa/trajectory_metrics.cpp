@@ -12,23 +12,21 @@
 namespace inklearn::host {
 namespace {
 
-std::string shape_of(const Eigen::MatrixXd& m) {
-  return std::to_string(m.rows()) + " x " + std::to_string(m.cols());
-}
+std::string shape_of(const Eigen::MatrixXd& m) { return std::to_string(m.rows()) + " x " + std::to_string(m.cols()); }
 
 }  // namespace
 
 double rmse(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   if (a.size() == 0 || a.rows() != b.rows() || a.cols() != b.cols())
-    throw DataError("rmse: trajectories must be non-empty and of equal shape (" + shape_of(a) + " vs " +
-                    shape_of(b) + ")");
+    throw DataError("rmse: trajectories must be non-empty and of equal shape (" + shape_of(a) + " vs " + shape_of(b) +
+                    ")");
   return std::sqrt((a - b).rowwise().squaredNorm().mean());
 }
 
 DtwResult dtw(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   if (a.rows() == 0 || b.rows() == 0 || a.cols() != b.cols())
-    throw DataError("dtw: trajectories must be non-empty with equal dimensions (" + shape_of(a) + " vs " +
-                    shape_of(b) + ")");
+    throw DataError("dtw: trajectories must be non-empty with equal dimensions (" + shape_of(a) + " vs " + shape_of(b) +
+                    ")");
   const Eigen::Index n = a.rows();
   const Eigen::Index m = b.rows();
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -69,14 +67,21 @@ Eigen::MatrixXd interpolate(const Eigen::VectorXd& time, const Eigen::MatrixXd& 
     throw DataError("interpolate: " + std::to_string(time.size()) + " time stamps for " +
                     std::to_string(values.rows()) + " rows");
   for (Eigen::Index i = 1; i < time.size(); ++i)
-    if (!(time[i] > time[i - 1])) throw DataError("interpolate: time must be strictly increasing (index " + std::to_string(i) + ")");
+    if (!(time[i] > time[i - 1]))
+      throw DataError("interpolate: time must be strictly increasing (index " + std::to_string(i) + ")");
   Eigen::MatrixXd out(at.size(), values.cols());
   const double* begin = time.data();
   const double* end = time.data() + time.size();
   for (Eigen::Index q = 0; q < at.size(); ++q) {
     const double t = at[q];
-    if (t <= time[0]) { out.row(q) = values.row(0); continue; }
-    if (t >= time[time.size() - 1]) { out.row(q) = values.row(values.rows() - 1); continue; }
+    if (t <= time[0]) {
+      out.row(q) = values.row(0);
+      continue;
+    }
+    if (t >= time[time.size() - 1]) {
+      out.row(q) = values.row(values.rows() - 1);
+      continue;
+    }
     const Eigen::Index hi = std::upper_bound(begin, end, t) - begin;  // time[hi-1] <= t < time[hi]
     const double w = (t - time[hi - 1]) / (time[hi] - time[hi - 1]);
     out.row(q) = (1.0 - w) * values.row(hi - 1) + w * values.row(hi);

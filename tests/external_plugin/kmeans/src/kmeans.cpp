@@ -20,10 +20,12 @@ class KMeans final : public inklearn::MixtureModel {
  protected:
   inklearn::FitResult do_fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const inklearn::RunContext& ctx) override {
     const Eigen::Index n = X.rows(), d = X.cols();
-    if (n < k_) throw inklearn::DataError("kmeans: " + std::to_string(n) + " samples for " + std::to_string(k_) + " components");
+    if (n < k_)
+      throw inklearn::DataError("kmeans: " + std::to_string(n) + " samples for " + std::to_string(k_) + " components");
     inklearn::Rng rng(seed_ != 0 ? seed_ : ctx.seed);
     Eigen::MatrixXd centres(k_, d);
-    for (int k = 0; k < k_; ++k) centres.row(k) = X.row(static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n))));
+    for (int k = 0; k < k_; ++k)
+      centres.row(k) = X.row(static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n))));
     Eigen::VectorXi label = Eigen::VectorXi::Constant(n, -1);
     inklearn::FitResult r;
     for (r.iterations = 1; r.iterations <= max_iter_; ++r.iterations) {
@@ -38,10 +40,16 @@ class KMeans final : public inklearn::MixtureModel {
         Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(d);
         int count = 0;
         for (Eigen::Index i = 0; i < n; ++i)
-          if (label[i] == k) { sum += X.row(i); ++count; }
+          if (label[i] == k) {
+            sum += X.row(i);
+            ++count;
+          }
         if (count > 0) centres.row(k) = sum / count;
       }
-      if (!changed) { r.converged = true; break; }
+      if (!changed) {
+        r.converged = true;
+        break;
+      }
     }
     r.iterations = std::min(r.iterations, max_iter_);
     std::vector<inklearn::Component> comps;
@@ -74,16 +82,23 @@ class KMeans final : public inklearn::MixtureModel {
 const inklearn::ParamSpec kParams[] = {
     {"components", inklearn::ParamType::kInteger, "2", 1, 1000, nullptr, false, "number of clusters"},
     {"max_iter", inklearn::ParamType::kInteger, "100", 1, 100000, nullptr, false, "Lloyd iterations at most"},
-    {"tol", inklearn::ParamType::kNumber, "0", 0, 1, nullptr, false, "unused by k-means: it stops when no label changes"},
+    {"tol", inklearn::ParamType::kNumber, "0", 0, 1, nullptr, false,
+     "unused by k-means: it stops when no label changes"},
     {"seed", inklearn::ParamType::kInteger, "0", 0, 9007199254740991.0, nullptr, false, "0 = the run's seed"},
     {"reg_covar", inklearn::ParamType::kNumber, "1e-6", 0, 1e6, nullptr, false, "added to each covariance diagonal"},
 };
 
 inklearn::Plugin* create(const inklearn::Params& p) { return new KMeans(p); }
 
-const inklearn::PluginDescriptor kDescriptor{inklearn::kAbiVersion, inklearn::PluginKind::kMixtureModel,
-                                             "kmeans", "1.0.0", "hard k-means (Lloyd) as a Gaussian mixture",
-                                             INKLEARN_BUILD_ID, kParams, 5, &create};
+const inklearn::PluginDescriptor kDescriptor{inklearn::kAbiVersion,
+                                             inklearn::PluginKind::kMixtureModel,
+                                             "kmeans",
+                                             "1.0.0",
+                                             "hard k-means (Lloyd) as a Gaussian mixture",
+                                             INKLEARN_BUILD_ID,
+                                             kParams,
+                                             5,
+                                             &create};
 
 }  // namespace
 

@@ -14,12 +14,12 @@ namespace inklearn {
 
 /// The outcome of one fit.
 struct FitResult {
-  Mixture mixture;                   ///< the returned (best-likelihood) parameters
-  std::vector<double> log_likelihood_trace;  ///< total log-likelihood after each iteration
-  int iterations = 0;                ///< EM iterations run (all restarts/K candidates: the chosen one)
-  bool converged = false;            ///< relative logL change fell below tol before max_iter
-  double seconds = 0.0;              ///< wall time of the whole fit (set by core)
-  AxisCoordinates axes;              ///< per-sample component, L1, L2 (filled by core if empty)
+  Mixture mixture;                                    ///< the returned (best-likelihood) parameters
+  std::vector<double> log_likelihood_trace;           ///< total log-likelihood after each iteration
+  int iterations = 0;                                 ///< EM iterations run (all restarts/K candidates: the chosen one)
+  bool converged = false;                             ///< relative logL change fell below tol before max_iter
+  double seconds = 0.0;                               ///< wall time of the whole fit (set by core)
+  AxisCoordinates axes;                               ///< per-sample component, L1, L2 (filled by core if empty)
   nlohmann::json details = nlohmann::json::object();  ///< plugin-specific extras (e.g. BIC per K)
 };
 
@@ -37,8 +37,7 @@ class INKLEARN_CORE_EXPORT MixtureModel : public Plugin {
   FitResult fit(const Eigen::Ref<const Eigen::MatrixXd>& samples, const RunContext& ctx);
 
  protected:
-  virtual FitResult do_fit(const Eigen::Ref<const Eigen::MatrixXd>& samples,
-                           const RunContext& ctx) = 0;
+  virtual FitResult do_fit(const Eigen::Ref<const Eigen::MatrixXd>& samples, const RunContext& ctx) = 0;
 };
 
 }  // namespace inklearn

@@ -14,10 +14,10 @@ namespace inklearn {
 
 /// What to regress. `inputs` is Q x |input_dims|; the mixture is over all its dimensions.
 struct RegressionQuery {
-  const Mixture* model = nullptr;        ///< joint mixture (required)
-  std::vector<int> input_dims;           ///< conditioned dimensions, e.g. {0} for t
-  std::vector<int> output_dims;          ///< predicted dimensions, e.g. {1, 2}
-  Eigen::MatrixXd inputs;                ///< Q x |input_dims|
+  const Mixture* model = nullptr;               ///< joint mixture (required)
+  std::vector<int> input_dims;                  ///< conditioned dimensions, e.g. {0} for t
+  std::vector<int> output_dims;                 ///< predicted dimensions, e.g. {1, 2}
+  Eigen::MatrixXd inputs;                       ///< Q x |input_dims|
   const ComponentTimeline* timeline = nullptr;  ///< for regressors along component axes
 };
 

@@ -106,8 +106,8 @@ struct Options {
   bool curved = true;        ///< false: every component stays LINEAR (plain GMM EM)
   double sigma_min2 = 0.25;  ///< floor of sigma1, sigma2 and of LINEAR eigenvalues (px^2, §10)
   EmptyPolicy empty_policy = EmptyPolicy::kReseed;
-  int patience = 5;          ///< stop after this many consecutive logL decreases (§2.7)
-  double prune_log = 20.0;   ///< skip terms whose bound is this far below the best (nats)
+  int patience = 5;         ///< stop after this many consecutive logL decreases (§2.7)
+  double prune_log = 20.0;  ///< skip terms whose bound is this far below the best (nats)
   /// Generalised-EM safeguard: in every M-step after the first, a CURVED component that stays
   /// CURVED keeps its previous frame and parabola (sigma1, sigma2 re-estimated on the current
   /// weights about them) when they give a higher weighted log-density sum_n w_n log p_i(x_n) than
@@ -118,17 +118,17 @@ struct Options {
 
 /// The outcome of one EM run.
 struct Result {
-  Mixture mixture;                     ///< best-likelihood parameters
-  double log_likelihood = 0.0;         ///< of `mixture` under the engine's projection rule
-  std::vector<double> trace;           ///< logL of the parameters evaluated at each iteration
+  Mixture mixture;                        ///< best-likelihood parameters
+  double log_likelihood = 0.0;            ///< of `mixture` under the engine's projection rule
+  std::vector<double> trace;              ///< logL of the parameters evaluated at each iteration
   std::vector<double> iteration_seconds;  ///< wall time of each iteration
-  int iterations = 0;                  ///< iterations run
-  int fuzzy_iterations = 0;            ///< of which in the fuzzy phase
-  bool converged = false;              ///< the tol test was met (not max_iter / patience)
-  int reseeds = 0;                     ///< empty components re-seeded
-  double init_seconds = 0.0;           ///< time of the initial partition and first M-step
-  std::optional<int> guard_kept;       ///< m_step_guard on: component M-steps that kept the previous curve
-  AxisCoordinates axes;                ///< per-sample component, L1, L2 at `mixture`
+  int iterations = 0;                     ///< iterations run
+  int fuzzy_iterations = 0;               ///< of which in the fuzzy phase
+  bool converged = false;                 ///< the tol test was met (not max_iter / patience)
+  int reseeds = 0;                        ///< empty components re-seeded
+  double init_seconds = 0.0;              ///< time of the initial partition and first M-step
+  std::optional<int> guard_kept;          ///< m_step_guard on: component M-steps that kept the previous curve
+  AxisCoordinates axes;                   ///< per-sample component, L1, L2 at `mixture`
   int curved_components() const;
   /// Timing, phase lengths and counts as JSON (FitResult::details).
   nlohmann::json details() const;
@@ -154,8 +154,7 @@ struct Selection {
   std::vector<Candidate> candidates;
   nlohmann::json details() const;  ///< best.details() plus "bic_per_k"
 };
-Selection select_components(const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                                 Options options, int k_min, int k_max);
+Selection select_components(const Eigen::Ref<const Eigen::MatrixXd>& X, Options options, int k_min, int k_max);
 
 // ---- Building blocks (exposed for fgmm-ceres and the unit tests) ------------------------------
 
@@ -166,7 +165,7 @@ struct WeightedMoments {
   double total = 0.0;
 };
 WeightedMoments weighted_moments(const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                                      const Eigen::Ref<const Eigen::VectorXd>& w);
+                                 const Eigen::Ref<const Eigen::VectorXd>& w);
 
 /// The PCA frame of a covariance: rows of `rotation` are the eigenvectors, major first, with
 /// det = +1 (row 2 = row 1 turned +90 deg). Sign of row 1: along `previous` when given (dot >= 0,
@@ -177,8 +176,7 @@ struct Frame {
   double lambda_major = 0.0;
   double lambda_minor = 0.0;
 };
-Frame principal_frame(const Eigen::Matrix2d& covariance,
-                                           const Eigen::Vector2d* previous = nullptr);
+Frame principal_frame(const Eigen::Matrix2d& covariance, const Eigen::Vector2d* previous = nullptr);
 
 /// Weighted least squares of y2 = c y1^2 + b (method.md §2.4.4, Eq. 4 with y2 on the left); the
 /// 2x2 normal equations are solved by pseudo-inverse (all y1 = 0 gives c = 0).
@@ -186,9 +184,8 @@ struct Parabola {
   double c = 0.0;
   double b = 0.0;
 };
-Parabola fit_parabola(const Eigen::Ref<const Eigen::VectorXd>& y1,
-                                           const Eigen::Ref<const Eigen::VectorXd>& y2,
-                                           const Eigen::Ref<const Eigen::VectorXd>& w);
+Parabola fit_parabola(const Eigen::Ref<const Eigen::VectorXd>& y1, const Eigen::Ref<const Eigen::VectorXd>& y2,
+                      const Eigen::Ref<const Eigen::VectorXd>& w);
 
 /// Projection of one local point (y1, y2): per-root foot abscissa z, signed arc length l1 and
 /// distance l2 (curve::project + curve::arc_length).
@@ -198,8 +195,7 @@ struct RootSet {
   std::array<double, 3> l1{};
   std::array<double, 3> l2{};
 };
-RootSet project_roots(double c, double b, double y1, double y2,
-                                           curve::ProjectionRule rule);
+RootSet project_roots(double c, double b, double y1, double y2, curve::ProjectionRule rule);
 
 /// Second moments (sigma1, sigma2) of weighted samples about the axis (T, Q, c, b) with root
 /// weights from the previous variances (method.md §2.4.6), floored at sigma_min2.
@@ -207,10 +203,10 @@ struct AxisVariances {
   double sigma1 = 0.0;
   double sigma2 = 0.0;
 };
-AxisVariances axis_second_moments(
-    const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::VectorXd>& w,
-    const Component& axis, double previous_sigma1, double previous_sigma2,
-    curve::ProjectionRule rule, RootWeights root_weights, double sigma_min2);
+AxisVariances axis_second_moments(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                  const Eigen::Ref<const Eigen::VectorXd>& w, const Component& axis,
+                                  double previous_sigma1, double previous_sigma2, curve::ProjectionRule rule,
+                                  RootWeights root_weights, double sigma_min2);
 
 /// Fills the derived fields of a CURVED component from T, Q, c, b, sigma1, sigma2:
 /// mean = vertex T + Q^T [0, b], covariance = Q^T diag(sigma1, sigma2) Q.
@@ -218,11 +214,9 @@ void complete_curved(Component& k);
 
 /// Log-likelihood and axis coordinates of a mixture under a projection rule (the rule-aware
 /// counterpart of Mixture::log_likelihood / axis_coordinates; identical for kMinima).
-double log_likelihood(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                           curve::ProjectionRule rule);
-AxisCoordinates axis_coordinates(const Mixture& m,
-                                                      const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                                      curve::ProjectionRule rule);
+double log_likelihood(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X, curve::ProjectionRule rule);
+AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                 curve::ProjectionRule rule);
 
 // ---- Plugin parameters -------------------------------------------------------------------------
 
@@ -257,8 +251,8 @@ struct PluginFit {
   Result result;
   nlohmann::json details;
 };
-PluginFit fit_with_params(const Eigen::Ref<const Eigen::MatrixXd>& X, const Params& params,
-                                               bool fuzzy, std::uint64_t run_seed);
+PluginFit fit_with_params(const Eigen::Ref<const Eigen::MatrixXd>& X, const Params& params, bool fuzzy,
+                          std::uint64_t run_seed);
 
 /// The FitResult of a plugin fit (mixture, trace, iterations, convergence, axes, details).
 inline FitResult to_fit_result(PluginFit fit) {

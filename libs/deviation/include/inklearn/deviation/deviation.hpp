@@ -65,12 +65,12 @@ struct DeviationOptions {
 
 /// The result of deviation_analysis().
 struct DeviationResult {
-  Trajectory trajectory;          ///< the input with its covariances replaced (Eq. 29)
-  Eigen::VectorXd half_width;     ///< L2(t) per step, after smoothing, px
-  Eigen::VectorXd width_variance; ///< the new width eigenvalue per step, px^2
-  Eigen::VectorXd sample_l2;      ///< the L2 used for each sample
-  Eigen::VectorXd sample_time;    ///< the time each sample was binned at (t_n, or its nearest point's)
-  int filled_steps = 0;           ///< steps whose window held no sample (nearest window used)
+  Trajectory trajectory;           ///< the input with its covariances replaced (Eq. 29)
+  Eigen::VectorXd half_width;      ///< L2(t) per step, after smoothing, px
+  Eigen::VectorXd width_variance;  ///< the new width eigenvalue per step, px^2
+  Eigen::VectorXd sample_l2;       ///< the L2 used for each sample
+  Eigen::VectorXd sample_time;     ///< the time each sample was binned at (t_n, or its nearest point's)
+  int filled_steps = 0;            ///< steps whose window held no sample (nearest window used)
 };
 
 /// Deviation analysis of one stroke. Per step t: Sigma_t = R D R^T; the eigenvector most
@@ -83,10 +83,8 @@ struct DeviationResult {
 /// \param l2 their L2_n from the mixture (used for L2Source::kComponent; may be empty otherwise).
 /// \throws DataError on inconsistent sizes, non-finite values, no samples or decreasing time;
 ///   ConfigError on bad options.
-DeviationResult deviation_analysis(const Trajectory& trajectory,
-                                                        const Eigen::Ref<const Eigen::MatrixXd>& samples,
-                                                        const Eigen::Ref<const Eigen::VectorXd>& time,
-                                                        const Eigen::Ref<const Eigen::VectorXd>& l2,
-                                                        const DeviationOptions& options = {});
+DeviationResult deviation_analysis(const Trajectory& trajectory, const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                                   const Eigen::Ref<const Eigen::VectorXd>& time,
+                                   const Eigen::Ref<const Eigen::VectorXd>& l2, const DeviationOptions& options = {});
 
 }  // namespace inklearn

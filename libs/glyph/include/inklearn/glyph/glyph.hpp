@@ -33,8 +33,7 @@ inline constexpr double kEmTop = 900.0;    ///< y of the em box's top edge (y po
 struct PathCommand {
   enum class Op { kMove, kLine, kQuad, kCubic, kClose };
   Op op = Op::kMove;
-  std::array<Eigen::Vector2d, 3> points{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
-                                        Eigen::Vector2d::Zero()};
+  std::array<Eigen::Vector2d, 3> points{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
 };
 using Path = std::vector<PathCommand>;
 
@@ -66,9 +65,7 @@ struct EmTransform {
   double scale_u = 1.0;
   double scale_v = 1.0;
 
-  static EmTransform for_image(int width, int height) {
-    return {width / kEmSize, height / kEmSize};
-  }
+  static EmTransform for_image(int width, int height) { return {width / kEmSize, height / kEmSize}; }
   Eigen::Vector2d operator()(const Eigen::Vector2d& em) const {
     return {em.x() * scale_u, (kEmTop - em.y()) * scale_v};
   }
@@ -90,8 +87,7 @@ enum class FillRule { kNonZero, kEvenOdd };
 /// cubic Béziers are subdivided adaptively until every piece deviates from its chord by at most
 /// `tolerance` pixels. Consecutive duplicate vertices are dropped; contours with fewer than
 /// 3 vertices are dropped.
-Outline flatten(const Path& path, const EmTransform& transform,
-                                     double tolerance = 0.02);
+Outline flatten(const Path& path, const EmTransform& transform, double tolerance = 0.02);
 
 /// A glyph mapped to an image: flattened outlines and medians (M x 2) in the image frame.
 struct PixelGlyph {
@@ -103,8 +99,7 @@ struct PixelGlyph {
 
 /// Maps `glyph` to a width x height image (EmTransform::for_image) and flattens its outlines.
 /// \throws DataError for a non-positive size.
-PixelGlyph to_pixels(const Glyph& glyph, int width, int height,
-                                          double tolerance = 0.02);
+PixelGlyph to_pixels(const Glyph& glyph, int width, int height, double tolerance = 0.02);
 
 /// Shifts image-frame points (rows of an M x 2 matrix) into the sample frame (-0.5 on both axes).
 Eigen::MatrixXd to_sample_frame(const Eigen::MatrixXd& image_points);
@@ -115,21 +110,19 @@ Eigen::MatrixXd to_sample_frame(const Eigen::MatrixXd& image_points);
 int winding_number(const Outline& outline, const Eigen::Vector2d& p);
 
 /// True when `p` (image frame) lies inside `outline` under `rule`.
-bool contains(const Outline& outline, const Eigen::Vector2d& p,
-                                   FillRule rule = FillRule::kNonZero);
+bool contains(const Outline& outline, const Eigen::Vector2d& p, FillRule rule = FillRule::kNonZero);
 
 /// Euclidean distance from `p` to the nearest edge of `outline` (0 on the boundary; not signed).
 double distance_to_outline(const Outline& outline, const Eigen::Vector2d& p);
 
 /// Euclidean distance from `p` to the polyline whose vertices are the rows of `polyline`
 /// (M x 2, M >= 1).
-double distance_to_polyline(const Eigen::MatrixXd& polyline,
-                                                 const Eigen::Vector2d& p);
+double distance_to_polyline(const Eigen::MatrixXd& polyline, const Eigen::Vector2d& p);
 
 /// Pixel-centre mask of `outline` on a width x height grid: element row * width + col is 1 when
 /// (col + 0.5, row + 0.5) is inside under `rule` (the same test as contains(), done by scanlines).
 std::vector<std::uint8_t> inside_mask(const Outline& outline, int width, int height,
-                                                           FillRule rule = FillRule::kNonZero);
+                                      FillRule rule = FillRule::kNonZero);
 
 /// Anti-aliasing of the rasteriser: each pixel row is sampled on `subsamples` evenly spaced
 /// scanlines, and each scanline's spans are integrated exactly along the row, so the coverage is
@@ -140,8 +133,7 @@ struct RasterOptions {
 };
 
 /// Coverage in [0, 1] of `outline` per pixel of a width x height grid (row-major).
-std::vector<float> coverage(const Outline& outline, int width, int height,
-                                                 const RasterOptions& options = {});
+std::vector<float> coverage(const Outline& outline, int width, int height, const RasterOptions& options = {});
 
 /// Renders every stroke as opaque ink composited over the previous ones (alpha
 /// a = c + a (1 - c) per stroke, as an A8 surface filled stroke by stroke) and returns

@@ -71,8 +71,8 @@ struct TimeEncodingDiagnostics {
 
 /// The result of encode_time().
 struct TimeEncoding {
-  Eigen::VectorXd time;         ///< t_n per sample, min 0
-  Eigen::VectorXd median_arc;   ///< arc length of each sample's foot point on the median, px
+  Eigen::VectorXd time;        ///< t_n per sample, min 0
+  Eigen::VectorXd median_arc;  ///< arc length of each sample's foot point on the median, px
   /// Per component: order, interval [start, start + span], L1 at its start, direction and the
   /// time marginal (mean, variance of t over its samples). Components without samples are not in
   /// `order` and have start = span = 0, time_mean = 0, time_var = min_time_var. `direction` is
@@ -90,9 +90,8 @@ struct TimeEncoding {
 /// \param axes its axis coordinates of `samples` (Mixture::axis_coordinates or FitResult::axes).
 /// \throws DataError on inconsistent sizes, non-finite input or a mixture that is not 2-D.
 TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples,
-                                              const Eigen::Ref<const Eigen::MatrixXd>& median,
-                                              const Mixture& mixture, const AxisCoordinates& axes,
-                                              const TimeEncodingOptions& options = {});
+                         const Eigen::Ref<const Eigen::MatrixXd>& median, const Mixture& mixture,
+                         const AxisCoordinates& axes, const TimeEncodingOptions& options = {});
 
 /// The joint (t, u, v) mixture that the `fgmr` regressor takes as its model: component k is a
 /// LINEAR 3-D Gaussian with weight alpha_k, mean (time_mean_k, mean_k) and block-diagonal
