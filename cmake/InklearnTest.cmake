@@ -8,7 +8,7 @@ function(inklearn_add_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/include)
   target_compile_definitions(${name} PRIVATE
     INKLEARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    INKLEARN_LASA_DEFAULT_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lasa/mat"
     INKLEARN_TEST_PLUGIN_DIR="${INKLEARN_PLUGIN_DIR}")
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)

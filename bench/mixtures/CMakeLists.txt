@@ -6,7 +6,7 @@ target_link_libraries(mixture_bench PRIVATE inklearn_core opencv_imgcodecs openc
 target_include_directories(mixture_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench/common)
 target_compile_definitions(mixture_bench PRIVATE
   INKLEARN_PLUGIN_DIR="${INKLEARN_PLUGIN_DIR}"
-  INKLEARN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  INKLEARN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Build the mixture plugins that exist in this configuration (known once every folder is read).
 function(mixture_bench_depend_on_plugins)
   foreach(plugin gmm acagmm fgmm fgmm-ceres)

@@ -4,7 +4,8 @@
 //   mixture_bench fuzzy                fgmm formulations vs acagmm on the 60 characters
 //   mixture_bench auto                 components "auto" (BIC) on 水 for gmm, acagmm, fgmm
 //   mixture_bench chars                acagmm and fgmm (or --impls a,b) on each of the 60 characters, K = 7
-// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR, --param NAME=VALUE
+// Options: --plugins DIR (default: this build's plugin folder), --hanzi DIR (the <hex>.png images;
+// default tests/data/hanzi, for the 60: render_check --out DIR over the installed package), --param NAME=VALUE
 // (repeatable; VALUE is JSON or else a string; given to every plugin that declares NAME); for
 // fuzzy also --variants a,b (names below); for fuzzy and chars --cpu-runs R (CPU time = least of
 // R runs, default 2).
@@ -285,7 +286,7 @@ int main(int argc, char** argv) {
   }
   Bench b;
   fs::path plugins = INKLEARN_PLUGIN_DIR;
-  b.hanzi = fs::path(INKLEARN_SHARED_DIR) / "data" / "hanzi";
+  b.hanzi = fs::path(INKLEARN_SOURCE_DIR) / "tests" / "data" / "hanzi";
   for (std::size_t i = 1; i + 1 < args.size(); i += 2) {
     if (args[i] == "--reps")
       b.reps = std::stoi(args[i + 1]);

@@ -23,7 +23,7 @@ foreach(plugin hanzi-strokes skeleton gmm acagmm fgmm fgmm-ceres gmr fgmr dmp br
 endforeach()
 
 # The 60-character check: every stroke's DMP reproduction within 0.5 % of its length (about 20 s;
-# skipped without ../shared/data/hanzi).
+# skipped without the installed hanzi-writer-data package, scripts/setup-hanzi.sh).
 if(INKLEARN_BUILD_TESTS)
   add_test(NAME e2e.character_dmp_60
     COMMAND character_sweep ${PROJECT_SOURCE_DIR}/configs/default.json --set "/metrics=[]" --set /outputs/figures=false

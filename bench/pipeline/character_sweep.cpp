@@ -1,6 +1,6 @@
-// The character pipeline on every character of a data folder (default: the 60 of
-// ../shared/data/hanzi): one JSON line per character (image metrics, ink IoU, half-size IoU, DMP
-// errors, CPU time of the learning), then a summary line with the medians. Exits 1 when a DMP
+// The character pipeline on characters of a data folder (default: the 60 of configs/table2-60.json
+// in the installed hanzi-writer-data package): one JSON line per character (image metrics, ink IoU,
+// half-size IoU, DMP errors, CPU time of the learning), then a summary line with the medians. Exits 1 when a DMP
 // reproduction misses --max-dmp-error (relative to its stroke's length) or a character fails,
 // 77 when the data folder is missing.
 //   character_sweep configs/water.json [--data DIR] [--chars 6c34,4e00] [--set /pointer=value]...
@@ -21,18 +21,6 @@ namespace fs = std::filesystem;
 constexpr int kSkip = 77;  // no data: CTest reports the test as skipped
 using inklearn::bench::PreparedRun;
 
-std::vector<std::string> hex_characters(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string stem = e.path().stem().string();
-    if (e.path().extension() == ".json" && stem.size() >= 4 && stem.size() <= 6 &&
-        std::all_of(stem.begin(), stem.end(), [](unsigned char c) { return std::isxdigit(c) != 0; }))
-      out.push_back(stem);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -48,20 +36,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   double max_dmp_error = 0.005;
   app.add_option("config", config, "character config (its data is replaced per character)")->required();
-  app.add_option("--data", data, "folder of <hex>.json (+ <hex>.png); default ../shared/data/hanzi");
-  app.add_option("--chars", chars, "comma-separated hex code points (default: every one of the folder)");
+  app.add_option("--data", data,
+                 "folder of <hex>.json or <char>.json (+ .png); default: the installed hanzi-writer-data package");
+  app.add_option("--chars", chars, "comma-separated hex code points (default: the 60 of configs/table2-60.json)");
   app.add_option("--set", sets, "patch the config: /json/pointer=value (repeatable)");
   app.add_option("--max-dmp-error", max_dmp_error, "bound on every stroke's DMP reproduction error / stroke length");
   CLI11_PARSE(app, argc, argv);
 
-  const fs::path dir = data.empty() ? inklearn::bench::shared_hanzi_dir() : fs::path(data);
+  const fs::path dir = data.empty() ? inklearn::bench::installed_hanzi_dir() : fs::path(data);
   if (dir.empty() || !fs::is_directory(dir)) {
-    std::cerr << "character_sweep: SKIP: no data folder (give --data; ../shared/data/hanzi is absent)\n";
+    std::cerr << "character_sweep: SKIP: no data folder (give --data, or install hanzi-writer-data with "
+                 "scripts/setup-hanzi.sh)\n";
     return kSkip;
   }
   std::vector<std::string> list;
   if (chars.empty()) {
-    list = hex_characters(dir);
+    list = inklearn::bench::benchmark_characters();
   } else {
     std::stringstream ss(chars);
     for (std::string c; std::getline(ss, c, ',');) list.push_back(c);

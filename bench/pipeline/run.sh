@@ -2,7 +2,7 @@
 # Character-pipeline benchmarks against a build tree: bench/pipeline/run.sh BUILD_DIR [REPS]
 #  1. per-stage times on 水 (character_bench, pinned to core $CORE, default 0) for the paper's three variants:
 #     configs/default.json (FGMM+DA), configs/water-gmm-da.json (GMM+DA), configs/water-gmm.json (GMM);
-#  2. the 60 characters of ../shared/data/hanzi (character_sweep) with every metric for the same
+#  2. the 60 characters of configs/table2-60.json (character_sweep) with every metric for the same
 #     three variants, the medians, and the share of characters where FGMM+DA >= GMM+DA.
 # JSON lines on stdout (bench/pipeline/README.md has the figures); the sweeps' per-character lines
 # go to $OUT (default: a temporary folder).
@@ -23,7 +23,7 @@ done
 status=0
 for config in default water-gmm-da water-gmm; do
   "$build/bin/character_sweep" "$root/configs/$config.json" --set /outputs/figures=false > "$out/$config.jsonl" || status=$?
-  if [[ $status == 77 ]]; then echo "bench/pipeline/run.sh: no ../shared/data/hanzi; the 60-character sweeps are skipped" >&2; exit 0; fi
+  if [[ $status == 77 ]]; then echo "bench/pipeline/run.sh: hanzi-writer-data is not installed (scripts/setup-hanzi.sh); the 60-character sweeps are skipped" >&2; exit 0; fi
   tail -n 1 "$out/$config.jsonl"
 done
 python3 - "$out" <<'PY'

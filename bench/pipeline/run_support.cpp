@@ -5,6 +5,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "inklearn/glyph/package.hpp"
 
 namespace inklearn::bench {
 namespace fs = std::filesystem;
@@ -58,9 +59,16 @@ PreparedRun prepare(const nlohmann::json& document) {
   return run;
 }
 
-fs::path shared_hanzi_dir() {
-  const fs::path dir = fs::path(INKLEARN_SOURCE_DIR) / ".." / "shared" / "data" / "hanzi";
+fs::path installed_hanzi_dir() {
+  const fs::path dir = glyph::package_dir();
   return fs::is_directory(dir) ? fs::canonical(dir) : fs::path();
+}
+
+std::vector<std::string> benchmark_characters() {
+  const nlohmann::json study = read_json_file((fs::path(INKLEARN_SOURCE_DIR) / "configs/table2-60.json").string());
+  std::vector<std::string> out;
+  for (const auto& c : study.at("items")) out.push_back(glyph::hex_of(c.get<std::string>()));
+  return out;
 }
 
 }  // namespace inklearn::bench

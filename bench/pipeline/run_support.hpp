@@ -34,7 +34,11 @@ nlohmann::json on_character(nlohmann::json document, const std::filesystem::path
 /// the build tree and parses the options.
 PreparedRun prepare(const nlohmann::json& document);
 
-/// The folder of the 60 benchmark characters (../shared/data/hanzi beside the checkout), or empty.
-std::filesystem::path shared_hanzi_dir();
+/// The installed hanzi-writer-data package (scripts/setup-hanzi.sh; glyph::package_dir()), or empty
+/// when it is not installed.
+std::filesystem::path installed_hanzi_dir();
+
+/// The 60 benchmark characters, as hex code points: the items of configs/table2-60.json.
+std::vector<std::string> benchmark_characters();
 
 }  // namespace inklearn::bench

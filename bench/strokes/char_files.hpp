@@ -1,7 +1,7 @@
 #pragma once
 /// \file char_files.hpp
-/// The character documents of a data folder: both the hex-named copies of shared/data/hanzi
-/// (6c34.json) and the character-named files of the npm package (水.json).
+/// The character documents of a data folder: both hex-named copies (6c34.json, as in
+/// tests/data/hanzi) and the character-named files of the npm package (水.json).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -4,8 +4,8 @@
 ///   render_check [--data DIR] [--ref DIR] [--size S] [--subsamples N] [--out DIR]
 ///                [--summary FILE.md] [--min-iou X]
 ///
-/// DIR holds the documents (default: shared/data/hanzi; the npm package folder of
-/// scripts/setup-hanzi.sh works too). Where --ref (default: DIR) has <hex>.png, the render is
+/// DIR holds the documents (default: the hanzi-writer-data package installed by
+/// scripts/setup-hanzi.sh; any folder of <hex>.json or <char>.json works). Where --ref (default: DIR) has <hex>.png, the render is
 /// compared with it: ink IoU (gray < 128) and mean/max absolute gray difference. One JSON line per
 /// character, then one summary line; exit status 1 when a compared character is below --min-iou or
 /// a document fails to parse.
@@ -25,6 +25,7 @@
 #include "char_files.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/glyph/glyph.hpp"
+#include "inklearn/glyph/package.hpp"
 
 namespace fs = std::filesystem;
 namespace g = inklearn::glyph;
@@ -42,7 +43,7 @@ double median_of(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Render hanzi-writer-data documents and compare them with reference PNGs"};
-  std::string data = std::string(INKLEARN_SHARED_DIR) + "/data/hanzi", ref, out, summary;
+  std::string data = inklearn::glyph::package_dir().string(), ref, out, summary;
   int size = 256, subsamples = 16;
   double min_iou = 0.99;
   app.add_option("--data", data, "folder of character documents (<hex>.json or <char>.json)");

@@ -5,8 +5,9 @@
 ///   skeleton_bench [--data DIR] [--images DIR] [--every N] [--params JSON] [--match PX]
 ///                  [--summary FILE.md] [--overlay DIR]
 ///
-/// DIR (default shared/data/hanzi) holds the documents (<hex>.json or <char>.json), --images
-/// (default: DIR) the <hex>.png images, e.g. renders of render_check --out; only the image is given
+/// DIR (default: the installed hanzi-writer-data package) holds the documents (<hex>.json or
+/// <char>.json), --images (default: DIR) the <hex>.png images, e.g. renders of render_check --out
+/// (a character without one is rendered from its outlines at 256 x 256); only the image is given
 /// to the extractor; --every N takes every N-th character (by code point) for a sample of a large
 /// set. One JSON line per character, then a summary line; --summary also writes the
 /// figures as a Markdown table; --overlay draws each character's extracted medians (numbered in
@@ -28,6 +29,7 @@
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/glyph/glyph.hpp"
+#include "inklearn/glyph/package.hpp"
 #include "stroke_metrics.hpp"
 
 namespace fs = std::filesystem;
@@ -56,11 +58,11 @@ void write_overlay(const fs::path& file, const cv::Mat& gray, const inklearn::St
 
 int main(int argc, char** argv) {
   CLI::App app{"Measure the skeleton stroke extractor against the true medians"};
-  std::string data = std::string(INKLEARN_SHARED_DIR) + "/data/hanzi", images, params = "{}", summary, overlay;
+  std::string data = inklearn::glyph::package_dir().string(), images, params = "{}", summary, overlay;
   double match = 10.0;
   int every = 1;
-  app.add_option("--data", data, "folder of <hex>.png + <hex>.json");
-  app.add_option("--images", images, "folder of <hex>.png (default: --data)");
+  app.add_option("--data", data, "folder of <hex>.json or <char>.json (default: the installed hanzi-writer-data)");
+  app.add_option("--images", images, "folder of <hex>.png (default: --data; absent: rendered from the outlines)");
   app.add_option("--every", every, "take every N-th character")->check(CLI::Range(1, 1000000));
   app.add_option("--params", params, "skeleton parameters as a JSON object");
   app.add_option("--match", match, "Chamfer distance (px) below which a pair of strokes is a match");
@@ -85,10 +87,14 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < files.size(); k += static_cast<std::size_t>(every)) {
     const auto& file = files[k];
     const fs::path png = fs::path(images) / (file.hex + ".png");
-    if (!fs::exists(png)) continue;
     nlohmann::json line{{"task", "skeleton"}, {"char", file.hex}};
     try {
-      const cv::Mat m = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+      // The image: <hex>.png where there is one, else the outlines rendered at 256 x 256.
+      cv::Mat m = fs::exists(png) ? cv::imread(png.string(), cv::IMREAD_GRAYSCALE) : cv::Mat();
+      if (m.empty()) {
+        const inklearn::GrayImage r = g::rasterise(g::to_pixels(g::load_glyph(file.json), 256, 256));
+        m = cv::Mat(r.height, r.width, CV_8U, const_cast<std::uint8_t*>(r.pixels.data())).clone();
+      }
       const inklearn::GrayImage image{m.cols, m.rows, std::vector<std::uint8_t>(m.datastart, m.dataend)};
       const g::PixelGlyph truth_px = g::to_pixels(g::load_glyph(file.json), m.cols, m.rows);
       std::vector<Eigen::MatrixXd> truth;

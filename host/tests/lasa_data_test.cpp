@@ -85,7 +85,7 @@ TEST_CASE("lasa: the data folder is the config's, then $INKLEARN_LASA_DIR, then 
 
 TEST_CASE("lasa: the original CShape file has 7 demos of 1000 samples ending at the origin") {
   const char* env = std::getenv("INKLEARN_LASA_DIR");
-  const fs::path dir = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(INKLEARN_SHARED_DIR) / "data/lasa/mat";
+  const fs::path dir = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(INKLEARN_LASA_DEFAULT_DIR);
   if (!fs::exists(dir / "CShape.mat")) {
     WARN("SKIPPED: no LASA data in " << dir << " (set INKLEARN_LASA_DIR)");
     return;

@@ -178,6 +178,12 @@ elseif(CASE STREQUAL "validate_configs")
   file(GLOB configs ${SOURCE_DIR}/configs/*.json)
   foreach(c ${configs})
     inklearn(r validate ${c})
+    # Configs over data that is not in the repository are checked when the data is there: LASA
+    # (never redistributed) and the installed hanzi-writer-data package (scripts/setup-hanzi.sh).
+    if(NOT r_rc STREQUAL "0" AND r_err MATCHES "cannot find the LASA data|hanzi-writer-data package is not installed")
+      message(STATUS "not validated without its data: ${c}")
+      continue()
+    endif()
     expect_ok(r)
   endforeach()
   file(READ ${SOURCE_DIR}/configs/lasa-cshape.json base)

@@ -8,6 +8,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "inklearn/glyph/package.hpp"
 #include "inklearn/host/compare.hpp"
 #include "study/adapter.hpp"
 
@@ -26,55 +27,9 @@ const std::vector<ReportedMetric>& character_metrics() {
   return m;
 }
 
-bool is_hex(const std::string& s) {
-  return s.size() >= 4 && s.size() <= 6 &&
-         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
-}
-
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
-}
-
-// UTF-8 of a code point.
-std::string utf8(long cp) {
-  if (cp < 0x80) return std::string(1, static_cast<char>(cp));
-  if (cp < 0x800) return {static_cast<char>(0xC0 | (cp >> 6)), static_cast<char>(0x80 | (cp & 0x3F))};
-  if (cp < 0x10000)
-    return {static_cast<char>(0xE0 | (cp >> 12)), static_cast<char>(0x80 | ((cp >> 6) & 0x3F)),
-            static_cast<char>(0x80 | (cp & 0x3F))};
-  return {static_cast<char>(0xF0 | (cp >> 18)), static_cast<char>(0x80 | ((cp >> 12) & 0x3F)),
-          static_cast<char>(0x80 | ((cp >> 6) & 0x3F)), static_cast<char>(0x80 | (cp & 0x3F))};
-}
-
-// The code point of a string holding exactly one UTF-8 character, or -1.
-long single_code_point(const std::string& s) {
-  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
-  if (s.empty()) return -1;
-  std::size_t len = b[0] < 0x80             ? 1
-                    : (b[0] & 0xE0) == 0xC0 ? 2
-                    : (b[0] & 0xF0) == 0xE0 ? 3
-                    : (b[0] & 0xF8) == 0xF0 ? 4
-                                            : 0;
-  if (len == 0 || len != s.size()) return -1;
-  long cp = len == 1 ? b[0] : b[0] & (0x7F >> len);
-  for (std::size_t i = 1; i < len; ++i) {
-    if ((b[i] & 0xC0) != 0x80) return -1;
-    cp = (cp << 6) | (b[i] & 0x3F);
-  }
-  return cp;
-}
-
-// "6c34", "U+6C34" or "水" -> "6c34"; "" when the spec names no code point.
-std::string hex_of(const std::string& spec) {
-  std::string s = spec;
-  if (s.size() > 2 && (s[0] == 'U' || s[0] == 'u') && s[1] == '+') s = s.substr(2);
-  if (is_hex(s)) return lower(s);
-  const long cp = single_code_point(spec);
-  if (cp < 0) return "";
-  char hex[16];
-  std::snprintf(hex, sizeof hex, "%04lx", cp);
-  return hex;
 }
 
 bool is_image_name(const std::string& s) {
@@ -82,9 +37,19 @@ bool is_image_name(const std::string& s) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff";
 }
 
+// The document of a character: <hex>.json (the hex-named copies) or <char>.json (the npm package's
+// naming); empty when there is neither.
+fs::path document_of(const fs::path& dir, const std::string& hex) {
+  for (const std::string& stem : {hex, glyph::utf8_of(std::stol(hex, nullptr, 16))})
+    if (fs::is_regular_file(dir / (stem + ".json"))) return dir / (stem + ".json");
+  return {};
+}
+
 Item character_item(const fs::path& dir, const std::string& hex) {
-  const fs::path png = dir / (hex + ".png");
-  return {hex, utf8(std::stol(hex, nullptr, 16)), fs::exists(png) ? png : dir / (hex + ".json")};
+  const std::string label = glyph::utf8_of(std::stol(hex, nullptr, 16));
+  for (const std::string& stem : {hex, label})
+    if (fs::exists(dir / (stem + ".png"))) return {hex, label, dir / (stem + ".png")};
+  return {hex, label, document_of(dir, hex)};
 }
 
 class CharacterAdapter final : public PipelineAdapter {
@@ -95,8 +60,7 @@ class CharacterAdapter final : public PipelineAdapter {
     const nlohmann::json data = config.value("data", nlohmann::json::object());
     if (!data.contains("hanzi_dir"))
       throw DataError("the base config names no data.hanzi_dir; give the study a \"data\" folder or --data");
-    const fs::path dir(data["hanzi_dir"].get<std::string>());
-    return (dir.is_absolute() ? dir : config_dir / dir).lexically_normal();
+    return glyph::resolve_data_dir(data["hanzi_dir"].get<std::string>(), config_dir);
   }
 
   bool gives_images() const override { return true; }
@@ -106,14 +70,20 @@ class CharacterAdapter final : public PipelineAdapter {
     if (!fs::is_directory(dir, ec)) throw DataError(dir.string() + ": no such folder");
     std::vector<Item> items;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().extension() != ".json") continue;
       const std::string stem = e.path().stem().string();
-      if (e.path().extension() == ".json" && is_hex(stem) && stem == lower(stem))
+      if (glyph::is_hex_code(stem) && stem == lower(stem)) {
         items.push_back(character_item(dir, stem));
+      } else if (const long cp = glyph::single_code_point(stem); cp >= 0x80) {  // <char>.json, not package.json
+        char hex[16];
+        std::snprintf(hex, sizeof hex, "%04lx", cp);
+        if (!fs::is_regular_file(dir / (std::string(hex) + ".json"))) items.push_back(character_item(dir, hex));
+      }
     }
     if (items.empty())
       throw DataError(dir.string() +
-                      ": the data folder holds no characters (hanzi-writer-data <hex>.json files named by code point, "
-                      "e.g. 6c34.json)");
+                      ": the data folder holds no characters (hanzi-writer-data documents named by code point, e.g. "
+                      "6c34.json, or by the character, e.g. 水.json)");
     std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
     return items;
   }
@@ -128,14 +98,17 @@ class CharacterAdapter final : public PipelineAdapter {
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
       return {key, file.filename().string(), file};
     }
-    const std::string hex = hex_of(spec);
+    const std::string hex = glyph::hex_of(spec);
     if (hex.empty())
       throw DataError("unknown item '" + spec +
                       "': name a character (\"水\"), its code point (\"6c34\", \"U+6C34\") or an image file");
-    if (!fs::is_regular_file(dir / (hex + ".json"))) {
+    if (document_of(dir, hex).empty()) {
+      const std::vector<Item> all = list_items(dir);
       std::string known;
-      for (const auto& item : list_items(dir)) known += " " + item.label;
-      throw DataError("unknown item '" + spec + "': no " + hex + ".json in " + dir.string() + "; available:" + known);
+      for (std::size_t i = 0; i < all.size() && i < 20; ++i) known += " " + all[i].label;
+      if (all.size() > 20) known += " ... (" + std::to_string(all.size()) + " in all)";
+      throw DataError("unknown item '" + spec + "': no " + hex + ".json or " + glyph::utf8_of(std::stol(hex, nullptr, 16)) +
+                      ".json in " + dir.string() + "; available:" + known);
     }
     return character_item(dir, hex);
   }

@@ -7,6 +7,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "inklearn/glyph/package.hpp"
 #include "inklearn/host/compare.hpp"
 #include "inklearn/host/schemas.hpp"
 #include "inklearn/host/study.hpp"
@@ -297,7 +298,7 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
       data_pointer = "--data";
       plan.data_dir = fs::absolute(*data_override).lexically_normal();
     } else if (plan.study.contains("data")) {
-      plan.data_dir = (study_dir / plan.study["data"].get<std::string>()).lexically_normal();
+      plan.data_dir = glyph::resolve_data_dir(plan.study["data"].get<std::string>(), study_dir);
     } else {
       data_pointer = "/base/data";
       plan.data_dir = plan.adapter->default_data_dir(first, base.dir);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/glyph/package.hpp"
 #include "pipelines/character/character.hpp"
 
 namespace inklearn::host::character {
@@ -17,75 +18,21 @@ fs::path relative_to(const fs::path& dir, const std::string& p) {
   return (path.is_absolute() ? path : dir / path).lexically_normal();
 }
 
-bool is_hex_code(const std::string& s) {
-  return s.size() >= 4 && s.size() <= 6 &&
-         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
-}
-
-// The code point of a string holding exactly one UTF-8 encoded character, or -1.
-long single_code_point(const std::string& s) {
-  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
-  const std::size_t n = s.size();
-  if (n == 0) return -1;
-  std::size_t len = 0;
-  long cp = 0;
-  if (b[0] < 0x80) {
-    len = 1;
-    cp = b[0];
-  } else if ((b[0] & 0xE0) == 0xC0) {
-    len = 2;
-    cp = b[0] & 0x1F;
-  } else if ((b[0] & 0xF0) == 0xE0) {
-    len = 3;
-    cp = b[0] & 0x0F;
-  } else if ((b[0] & 0xF8) == 0xF0) {
-    len = 4;
-    cp = b[0] & 0x07;
-  } else
-    return -1;
-  if (len != n) return -1;
-  for (std::size_t i = 1; i < len; ++i) {
-    if ((b[i] & 0xC0) != 0x80) return -1;
-    cp = (cp << 6) | (b[i] & 0x3F);
-  }
-  return cp;
-}
-
 // The character's file stems in a hanzi folder: its hex code point and the character itself.
 std::pair<std::string, std::string> character_names(const std::string& spec) {
-  if (is_hex_code(spec)) {
-    std::string hex = spec;
-    std::transform(hex.begin(), hex.end(), hex.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const long cp = std::stol(hex, nullptr, 16);
-    std::string utf8;
-    if (cp < 0x80)
-      utf8 = std::string(1, static_cast<char>(cp));
-    else if (cp < 0x800)
-      utf8 = {static_cast<char>(0xC0 | (cp >> 6)), static_cast<char>(0x80 | (cp & 0x3F))};
-    else if (cp < 0x10000)
-      utf8 = {static_cast<char>(0xE0 | (cp >> 12)), static_cast<char>(0x80 | ((cp >> 6) & 0x3F)),
-              static_cast<char>(0x80 | (cp & 0x3F))};
-    else
-      utf8 = {static_cast<char>(0xF0 | (cp >> 18)), static_cast<char>(0x80 | ((cp >> 12) & 0x3F)),
-              static_cast<char>(0x80 | ((cp >> 6) & 0x3F)), static_cast<char>(0x80 | (cp & 0x3F))};
-    return {hex, utf8};
-  }
-  const long cp = single_code_point(spec);
-  if (cp < 0)
+  const std::string hex = glyph::hex_of(spec);
+  if (hex.empty())
     throw ConfigError(
         "/data/character: '" + spec +
         "' is neither a hexadecimal code point (4 to 6 hex digits, e.g. \"6c34\") nor a single character");
-  char hex[16];
-  std::snprintf(hex, sizeof(hex), "%04lx", cp);
-  return {hex, spec};
+  return {hex, glyph::utf8_of(std::stol(hex, nullptr, 16))};
 }
 
 void resolve_data(const LoadedConfig& config, Options& o) {
   const nlohmann::json& data = config.resolved.at("data");
   o.render_size = data.at("render_size").get<int>();
   if (data.contains("hanzi_dir")) {
-    const fs::path dir = relative_to(config.dir, data["hanzi_dir"].get<std::string>());
+    const fs::path dir = glyph::resolve_data_dir(data["hanzi_dir"].get<std::string>(), config.dir);
     if (!fs::is_directory(dir)) throw DataError("/data/hanzi_dir: " + dir.string() + " is not a folder");
     const auto [hex, utf8] = character_names(data.at("character").get<std::string>());
     for (const std::string& stem : {hex, utf8})

@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+# The plugin ABI is core's public headers. core/abi.lock records kAbiVersion and a SHA-256 of those
+# headers (comment-only lines, blank lines and indentation left out, so documentation may change
+# freely). The test fails when the headers change but kAbiVersion does not, and when the lock is
+# stale after a version bump.
+#   cmake -DSOURCE_DIR=<checkout> -P abi_lock.cmake              check
+#   cmake -DSOURCE_DIR=<checkout> -DUPDATE=ON -P abi_lock.cmake  rewrite core/abi.lock (after a bump)
+set(lock ${SOURCE_DIR}/core/abi.lock)
+file(GLOB_RECURSE headers RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/core/include/*.hpp)
+list(SORT headers)
+set(text "")
+foreach(h ${headers})
+  string(APPEND text "== ${h}\n")
+  file(STRINGS ${SOURCE_DIR}/${h} lines)
+  foreach(line IN LISTS lines)
+    string(STRIP "${line}" s)
+    if(s STREQUAL "" OR s MATCHES "^//")
+      continue()
+    endif()
+    string(REGEX REPLACE "[ \t]+" " " s "${s}")
+    string(APPEND text "${s}\n")
+  endforeach()
+endforeach()
+string(SHA256 hash "${text}")
+
+file(STRINGS ${SOURCE_DIR}/core/include/inklearn/core/plugin.hpp vline REGEX "kAbiVersion = [0-9]+")
+string(REGEX MATCH "kAbiVersion = ([0-9]+)" _ "${vline}")
+set(version "${CMAKE_MATCH_1}")
+if(NOT version MATCHES "^[0-9]+$")
+  message(FATAL_ERROR "abi lock: no 'kAbiVersion = N;' in core/include/inklearn/core/plugin.hpp")
+endif()
+
+if(UPDATE)
+  file(WRITE ${lock} "# kAbiVersion and the SHA-256 of core's public headers (tests/house/abi_lock.cmake).\nabi_version ${version}\nheaders_sha256 ${hash}\n")
+  message(STATUS "abi lock: wrote ${lock} (version ${version})")
+  return()
+endif()
+if(NOT EXISTS ${lock})
+  message(FATAL_ERROR "abi lock: ${lock} is missing; create it with -DUPDATE=ON")
+endif()
+file(STRINGS ${lock} lv REGEX "^abi_version ")
+file(STRINGS ${lock} lh REGEX "^headers_sha256 ")
+string(REPLACE "abi_version " "" locked_version "${lv}")
+string(REPLACE "headers_sha256 " "" locked_hash "${lh}")
+set(update_hint "cmake -DSOURCE_DIR=. -DUPDATE=ON -P tests/house/abi_lock.cmake")
+if(hash STREQUAL locked_hash AND version STREQUAL locked_version)
+  message(STATUS "abi lock: core's headers match ABI version ${version}")
+elseif(version STREQUAL locked_version)
+  message(FATAL_ERROR "abi lock: core's public headers changed but kAbiVersion is still ${version}: "
+                      "bump kAbiVersion (and the manifest symbol's generation) in core/include/inklearn/core/plugin.hpp, "
+                      "then run `${update_hint}`")
+else()
+  message(FATAL_ERROR "abi lock: kAbiVersion is ${version} but core/abi.lock records ${locked_version}: "
+                      "run `${update_hint}` and commit core/abi.lock")
+endif()
