@@ -244,15 +244,7 @@ elseif(CASE STREQUAL "bench_bad_configs")  # rejected with the JSON pointer, bef
   expect_fail(r "--jobs")
 
 elseif(CASE STREQUAL "bench_table2")  # the paper's Table II on 水: ten metrics, the claim, Fig. 5
-  set(up ${SOURCE_DIR})
-  while(NOT EXISTS ${up}/shared/data/hanzi/6c34.json AND NOT up STREQUAL "/")
-    get_filename_component(up ${up} DIRECTORY)
-  endwhile()
-  if(NOT EXISTS ${up}/shared/data/hanzi/6c34.json)
-    message("E2E-SKIP: no ../shared/data/hanzi beside the checkout")
-    return()
-  endif()
-  inklearn(r bench ${SOURCE_DIR}/configs/table2.json --out ${WORK}/table2 --data ${up}/shared/data/hanzi --jobs 2)
+  inklearn(r bench ${SOURCE_DIR}/configs/table2.json --out ${WORK}/table2 --jobs 2)
   expect_ok(r)
   expect_files(${WORK}/table2 summary.md summary.csv figures/panel.png figures/grid.png)
   file(READ ${WORK}/table2/summary.md md)
