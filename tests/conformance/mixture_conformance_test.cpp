@@ -14,6 +14,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/loader.hpp"
 #include "inklearn/core/rng.hpp"
+#include "conformance.hpp"
 
 namespace {
 
@@ -21,22 +22,9 @@ using inklearn::FitResult;
 using inklearn::MixtureModel;
 using nlohmann::json;
 
-const inklearn::PluginRegistry& registry() {
-  static inklearn::PluginRegistry reg;
-  static const bool loaded = [] {
-    reg.add_directory(INKLEARN_TEST_PLUGIN_DIR);
-    return true;
-  }();
-  REQUIRE(loaded);
-  return reg;
-}
+using inklearn::conformance::registry;
 
-std::vector<std::string> mixture_plugins() {
-  std::vector<std::string> ids;
-  for (const auto& p : registry().plugins())
-    if (p.descriptor->kind == inklearn::PluginKind::kMixtureModel) ids.emplace_back(p.descriptor->id);
-  return ids;
-}
+std::vector<std::string> mixture_plugins() { return inklearn::conformance::plugins_of(inklearn::PluginKind::kMixtureModel); }
 
 FitResult fit(const std::string& id, int k, const Eigen::MatrixXd& X, std::uint64_t seed = 7) {
   inklearn::RunContext ctx;

@@ -15,7 +15,11 @@ namespace fs = std::filesystem;
 long single_code_point(const std::string& s) {
   const auto* b = reinterpret_cast<const unsigned char*>(s.data());
   if (s.empty()) return -1;
-  const std::size_t len = b[0] < 0x80 ? 1 : (b[0] & 0xE0) == 0xC0 ? 2 : (b[0] & 0xF0) == 0xE0 ? 3 : (b[0] & 0xF8) == 0xF0 ? 4 : 0;
+  const std::size_t len = b[0] < 0x80             ? 1
+                          : (b[0] & 0xE0) == 0xC0 ? 2
+                          : (b[0] & 0xF0) == 0xE0 ? 3
+                          : (b[0] & 0xF8) == 0xF0 ? 4
+                                                  : 0;
   if (len == 0 || len != s.size()) return -1;
   long cp = len == 1 ? b[0] : b[0] & (0x7F >> len);
   for (std::size_t i = 1; i < len; ++i) {

@@ -1,0 +1,160 @@
+#pragma once
+// Internals of the curved-axis EM engine (method.md §2), split along the sections of the algorithm:
+//   geometry.cpp   projections onto a parabola, parabola least squares, second moments
+//   state.cpp      the working component state (Work) and its conversion to and from Component
+//   estep.hpp      the pruned E-step
+//   mstep.hpp      the M-step (frame, parabola, degenerate rule, variances, m_step_guard)
+//   init.cpp       initial partitions (k-means++ with Lloyd/Hamerly, chunks, fuzzy C-means)
+//   fuzzy.cpp      the fuzzy C-means phase of FGMM (§2.6)
+//   em.cpp         the EM loop, empty components, BIC selection, evaluation of a given mixture
+//   params.cpp     the plugin parameter tables and their translation to Options
+// The E- and M-steps are headers included by em.cpp alone, so the EM loop inlines them as before
+// the split. Hot loops are allocation-free and single-threaded.
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include "inklearn/core/rng.hpp"
+#include "inklearn/curved_em/curved_em.hpp"
+
+namespace inklearn::curved::detail {
+
+constexpr double kLog2Pi = 1.8378770664093454836;
+constexpr double kLogFloor = -700.0;  // method.md §2.3.6, as in Mixture
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+using Clock = std::chrono::steady_clock;
+
+inline double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+inline int max_roots(curve::ProjectionRule rule) {
+  switch (rule) {
+    case curve::ProjectionRule::kNearest:
+      return 1;
+    case curve::ProjectionRule::kMinima:
+      return 2;
+    case curve::ProjectionRule::kAllRoots:
+      return 3;
+  }
+  return 3;
+}
+
+// log(sum_j exp(a_j)) of up to three values.
+inline double log_sum_exp(const double* a, int n) {
+  double top = a[0];
+  for (int j = 1; j < n; ++j) top = std::max(top, a[j]);
+  double s = 0.0;
+  for (int j = 0; j < n; ++j) s += std::exp(a[j] - top);
+  return top + std::log(s);
+}
+
+// Sums of the weighted normal equations of y2 = c y1^2 + b (method.md §2.4.4).
+struct ParabolaSums {
+  double s40 = 0, s20 = 0, s00 = 0, s21 = 0, s01 = 0;
+  void add(double y1, double y2, double w) {
+    const double q = y1 * y1;
+    s40 += w * q * q;
+    s20 += w * q;
+    s00 += w;
+    s21 += w * q * y2;
+    s01 += w * y2;
+  }
+  Parabola solve() const {  // pseudo-inverse: all y1 = 0 gives c = 0
+    Eigen::Matrix2d A;
+    A << s40, s20, s20, s00;
+    const Eigen::Vector2d cb = A.completeOrthogonalDecomposition().solve(Eigen::Vector2d(s21, s01));
+    return {cb[0], cb[1]};
+  }
+};
+
+/// Signed arc length as curve::arc_length, with one log instead of log1p (relative difference
+/// below 1e-12).
+double fast_arc_length(double c, double z);
+
+/// project_roots with a warm start: when the cubic is monotone (one root, whatever the rule) the
+/// root is found by Newton from `hint` (the foot on the previous curve), else curve::project.
+RootSet project_roots_from(double c, double b, double y1, double y2, curve::ProjectionRule rule, double hint);
+
+/// Accumulates one sample's contribution to the second moments (method.md §2.4.6).
+void add_second_moments(const RootSet& g, double w, double prev_s1, double prev_s2, RootWeights rw, double& a1,
+                        double& a2);
+
+/// log of Eq. 11's sum over the roots without the normaliser, clamped at kLogFloor (the E-step's
+/// value of log p minus log alpha and the normaliser).
+double log_kernel(const RootSet& g, double inv_s1, double inv_s2);
+
+/// One component as the engine iterates it.
+struct Work {
+  AxisType type = AxisType::kLinear;
+  double alpha = 0.0;
+  Eigen::Vector2d T = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d Q = Eigen::Matrix2d::Identity();
+  double c = 0.0, b = 0.0, s1 = 1.0, s2 = 1.0;
+  Eigen::Matrix2d S = Eigen::Matrix2d::Identity();  // LINEAR covariance
+  double lambda_major = 1.0;
+  int disagree = 0;           // hysteresis counter of the degenerate rule
+  std::uint32_t version = 0;  // curve version: keys the projection cache
+  // Derived by prepare():
+  double log_norm = 0.0;  // log alpha + log of the density's normaliser
+  double inv_s1 = 1.0, inv_s2 = 1.0;
+  double p00 = 1.0, p01 = 0.0, p11 = 1.0;  // LINEAR precision
+};
+
+/// Derives log_norm, the inverse variances and the LINEAR precision from the parameters.
+void prepare(Work& k);
+Component to_component(const Work& k);
+Work from_component(const Component& c);
+
+// Projection results of (component, sample) pairs for the current curve version of each component:
+// computed once per curve, used by the variance pass of the M-step and by the next E-step.
+class ProjectionCache {
+ public:
+  void reset(int k, Eigen::Index n) {
+    n_ = n;
+    roots_.assign(static_cast<std::size_t>(k) * static_cast<std::size_t>(n), RootSet{});
+    stamp_.assign(roots_.size(), 0u);
+  }
+  const RootSet& get(int i, Eigen::Index n, const Work& k, double y1, double y2, curve::ProjectionRule rule) {
+    const std::size_t at = index(i, n);
+    if (stamp_[at] != k.version) {
+      roots_[at] = project_roots_from(k.c, k.b, y1, y2, rule, hint(i, n));
+      stamp_[at] = k.version;
+    }
+    return roots_[at];
+  }
+  /// The foot abscissa of the entry's curve, the warm start of the next projection (NaN: none).
+  double hint(int i, Eigen::Index n) const {
+    const std::size_t at = index(i, n);
+    return stamp_[at] != 0 ? roots_[at].z[0] : std::numeric_limits<double>::quiet_NaN();
+  }
+  void put(int i, Eigen::Index n, std::uint32_t version, const RootSet& roots) {
+    const std::size_t at = index(i, n);
+    roots_[at] = roots;
+    stamp_[at] = version;
+  }
+
+ private:
+  std::size_t index(int i, Eigen::Index n) const {
+    return static_cast<std::size_t>(i) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(n);
+  }
+
+  Eigen::Index n_ = 0;
+  std::vector<RootSet> roots_;
+  std::vector<std::uint32_t> stamp_;
+};
+
+/// Samples with a non-zero posterior, per component (the M-step's sparse loops).
+using ActiveSets = std::vector<std::vector<Eigen::Index>>;
+
+/// Initial M-step weights (K x N) of the chosen init.
+Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng);
+
+/// Fuzzy memberships (§2.6) from lw; writes u^m into omega and the mixing masses.
+void fuzzy_weights(const FuzzyOptions& f, const Eigen::MatrixXd& lw, const std::vector<Work>& comps,
+                   Eigen::MatrixXd& omega, Eigen::VectorXd& mixing);
+
+}  // namespace inklearn::curved::detail
