@@ -1,4 +1,4 @@
-// The glyph renderer against the reference renders (cairo, see shared/data/hanzi/README.md) of the
+// The glyph renderer against the reference renders (cairo, see tests/data/hanzi/README.md) of the
 // committed test characters: ink IoU >= 0.99 and a small mean gray difference.
 #include <catch2/catch.hpp>
 

@@ -6,7 +6,8 @@
 ///
 /// Coordinate frames:
 /// - em: the data's 1024 x 1024 box, y up; its upper-left corner is (0, 900), its lower-right
-///   corner (1024, -124) (see shared/data/hanzi/README.md).
+///   corner (1024, -124), as Make Me a Hanzi's SVG transform scale(1, -1) translate(0, -900)
+///   (docs/stroke-extraction.md, "Coordinates").
 /// - image: continuous pixel coordinates (u right, v down); pixel (col, row) covers
 ///   [col, col+1) x [row, row+1), so its centre is (col + 0.5, row + 0.5). Outlines and medians of
 ///   a PixelGlyph are in this frame.
