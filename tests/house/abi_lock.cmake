@@ -5,8 +5,13 @@ cmake_minimum_required(VERSION 3.25)
 # stale after a version bump.
 #   cmake -DSOURCE_DIR=<checkout> -P abi_lock.cmake              check
 #   cmake -DSOURCE_DIR=<checkout> -DUPDATE=ON -P abi_lock.cmake  rewrite core/abi.lock (after a bump)
+# SOURCE_DIR may be given relative to the working folder (-DSOURCE_DIR=.): globbing needs it absolute.
+get_filename_component(SOURCE_DIR "${SOURCE_DIR}" ABSOLUTE)
 set(lock ${SOURCE_DIR}/core/abi.lock)
 file(GLOB_RECURSE headers RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/core/include/*.hpp)
+if(NOT headers)
+  message(FATAL_ERROR "abi lock: no headers under ${SOURCE_DIR}/core/include: wrong SOURCE_DIR?")
+endif()
 list(SORT headers)
 set(text "")
 foreach(h ${headers})

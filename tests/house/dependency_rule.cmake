@@ -8,6 +8,7 @@ cmake_minimum_required(VERSION 3.25)
 # A plugin's own headers are included by a path relative to the including file; a path that climbs
 # out of the plugin's folder ("../") or names plugins/ is another plugin's file.
 #   cmake -DSOURCE_DIR=<checkout> -P dependency_rule.cmake
+get_filename_component(SOURCE_DIR "${SOURCE_DIR}" ABSOLUTE)  # -DSOURCE_DIR=. works too
 set(violations "")
 set(checked 0)
 
