@@ -4,7 +4,6 @@
 // simulated.png, the pair the metric plugins compare.
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
@@ -74,10 +73,9 @@ class CharacterAdapter final : public PipelineAdapter {
       const std::string stem = e.path().stem().string();
       if (glyph::is_hex_code(stem) && stem == lower(stem)) {
         items.push_back(character_item(dir, stem));
-      } else if (const long cp = glyph::single_code_point(stem); cp >= 0x80) {  // <char>.json, not package.json
-        char hex[16];
-        std::snprintf(hex, sizeof hex, "%04lx", cp);
-        if (!fs::is_regular_file(dir / (std::string(hex) + ".json"))) items.push_back(character_item(dir, hex));
+      } else if (glyph::single_code_point(stem) >= 0x80) {  // <char>.json, not package.json
+        const std::string hex = glyph::hex_of(stem);
+        if (!fs::is_regular_file(dir / (hex + ".json"))) items.push_back(character_item(dir, hex));
       }
     }
     if (items.empty())

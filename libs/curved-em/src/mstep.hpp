@@ -101,6 +101,14 @@ class MStep {
     return out;
   }
 
+  // The projections of component i's samples onto the curve of `axis`, from the cache.
+  auto cached(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, const Work& axis, ProjectionCache& cache) const {
+    return [&X, i, a = &axis, &cache, this](Eigen::Index n, std::size_t) -> const RootSet& {
+      const Eigen::Vector2d y = local(X, n, *a);
+      return cache.get(i, n, *a, y[0], y[1], o_.projection);
+    };
+  }
+
   void update(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, Work& k, ProjectionCache& cache,
               const MStepInput& in) {
     const Work before = k;
@@ -183,14 +191,6 @@ class MStep {
     } else {
       k.disagree = 0;
     }
-  }
-
-  // The projections of component i's samples onto the curve of `axis`, from the cache.
-  auto cached(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, const Work& axis, ProjectionCache& cache) const {
-    return [&X, i, a = &axis, &cache, this](Eigen::Index n, std::size_t) -> const RootSet& {
-      const Eigen::Vector2d y = local(X, n, *a);
-      return cache.get(i, n, *a, y[0], y[1], o_.projection);
-    };
   }
 
   // m_step_guard (generalised EM): a CURVED component that stays CURVED keeps its previous curve,

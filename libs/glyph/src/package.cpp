@@ -53,7 +53,7 @@ std::string hex_of(const std::string& spec) {
   }
   const long cp = single_code_point(spec);
   if (cp < 0) return "";
-  char hex[16];
+  char hex[24];
   std::snprintf(hex, sizeof hex, "%04lx", cp);
   return hex;
 }
