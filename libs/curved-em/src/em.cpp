@@ -311,4 +311,19 @@ AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen:
   return a;
 }
 
+PluginFit fit_with_params(const Eigen::Ref<const Eigen::MatrixXd>& X, const Params& params, bool fuzzy,
+                          std::uint64_t run_seed) {
+  const Options o = options_from_params(params, fuzzy, run_seed);
+  if (!params.is_auto("components")) {
+    Result r = fit(X, o);
+    nlohmann::json d = r.details();
+    return {std::move(r), std::move(d)};
+  }
+  check_input(X, o);
+  Selection s = select_components(X, o, static_cast<int>(params.integer("components_min")),
+                                  static_cast<int>(params.integer("components_max")));
+  nlohmann::json d = s.details();
+  return {std::move(s.best), std::move(d)};
+}
+
 }  // namespace inklearn::curved

@@ -2,6 +2,8 @@
 // the Mixture value type (method.md §2.1).
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "detail.hpp"
 
 namespace inklearn::curved::detail {
