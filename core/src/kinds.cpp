@@ -5,6 +5,7 @@
 #include <set>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/core/kinds/executor.hpp"
 #include "inklearn/core/kinds/metric.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
 #include "inklearn/core/kinds/movement_primitive.hpp"
@@ -33,6 +34,7 @@ MovementPrimitive::~MovementPrimitive() = default;
 StrokeExtractor::~StrokeExtractor() = default;
 Renderer::~Renderer() = default;
 Metric::~Metric() = default;
+Executor::~Executor() = default;
 
 FitResult MixtureModel::fit(const Eigen::Ref<const Eigen::MatrixXd>& samples, const RunContext& ctx) {
   if (samples.rows() == 0 || samples.cols() == 0)
@@ -178,6 +180,79 @@ MetricValue Metric::evaluate(const GrayImage& reference, const GrayImage& test) 
                     std::to_string(reference.height) + " vs " + std::to_string(test.width) + "x" +
                     std::to_string(test.height) + ")");
   return plugin_firewall(*this, "evaluate", [&] { return do_evaluate(reference, test); });
+}
+
+namespace {
+
+void check_execution_request(const ExecutionRequest& q) {
+  if (q.width <= 0 || q.height <= 0)
+    throw ConfigError("execute: canvas size " + std::to_string(q.width) + "x" + std::to_string(q.height) +
+                      " must be positive");
+  if (!(q.paper.width > 0) || !std::isfinite(q.paper.width) || !q.paper.centre.allFinite() ||
+      !std::isfinite(q.paper.yaw))
+    throw ConfigError("execute: the paper placement needs a finite centre and yaw and a width > 0 m");
+  if (!(q.seconds_per_unit > 0) || !std::isfinite(q.seconds_per_unit))
+    throw ConfigError("execute: seconds_per_unit must be a finite number > 0");
+  if (!(q.brush_scale > 0) || !std::isfinite(q.brush_scale))
+    throw ConfigError("execute: brush_scale must be a finite number > 0");
+  if (q.strokes.empty()) throw DataError("execute: no strokes to write");
+  for (std::size_t i = 0; i < q.strokes.size(); ++i) {
+    const Trajectory& t = q.strokes[i];
+    const std::string name = "execute: stroke " + std::to_string(i + 1);
+    if (t.position.cols() != 2 || t.steps() < 2) throw DataError(name + " needs at least 2 steps of (u, v) positions");
+    if (t.time.size() != t.steps() || t.covariance.size() != static_cast<std::size_t>(t.steps()))
+      throw DataError(name + " needs one time stamp and one covariance per step");
+    require_finite(t.position, name + " positions");
+    require_finite(t.time, name + " time");
+    for (Eigen::Index j = 1; j < t.time.size(); ++j)
+      if (!(t.time[j] > t.time[j - 1]))
+        throw DataError(name + ": time is not strictly increasing at step " + std::to_string(j));
+    for (const auto& c : t.covariance) {
+      if (c.rows() != 2 || c.cols() != 2) throw DataError(name + " covariances must be 2 x 2");
+      require_finite(c, name + " covariance");
+    }
+    for (Eigen::Index j = 0; j < t.steps(); ++j) {
+      const double u = t.position(j, 0), v = t.position(j, 1);
+      if (u < -0.5 || u > q.width - 0.5 || v < -0.5 || v > q.height - 0.5)
+        throw DataError(name + " leaves the paper at step " + std::to_string(j) + ": (u, v) = (" + std::to_string(u) +
+                        ", " + std::to_string(v) + ") px is outside the " + std::to_string(q.width) + "x" +
+                        std::to_string(q.height) + " px canvas");
+    }
+  }
+}
+
+void check_execution_result(const Executor& e, const ExecutionRequest& q, const ExecutionResult& r) {
+  const auto fail = [&](const std::string& what) {
+    throw AlgorithmError("plugin '" + e.label() + "' execute: invalid result: " + what);
+  };
+  const Eigen::Index n = r.steps(), j = r.joint_position.cols();
+  if (n == 0 || !(r.dt > 0)) fail("no steps or a non-positive time step");
+  if (r.tip.rows() != n || r.tip.cols() != 7 || r.tip_canvas.rows() != n || r.tip_canvas.cols() != 2 ||
+      r.target_canvas.rows() != n || r.target_canvas.cols() != 2 || r.pressure.size() != n || r.width.size() != n ||
+      r.contact.size() != n || r.stroke.size() != n || r.joint_position.rows() != n || r.joint_velocity.rows() != n ||
+      r.joint_velocity.cols() != j)
+    fail("per-step arrays of different lengths");
+  if (static_cast<Eigen::Index>(r.joint_names.size()) != j || r.joint_limits.rows() != j ||
+      r.joint_limits.cols() != 2 || r.velocity_limits.size() != j)
+    fail("joint names or limits do not match the joint count");
+  if (r.strokes.size() != q.strokes.size()) fail("not one executed stroke per requested stroke");
+  for (const auto& s : r.strokes)
+    if (s.first < 0 || s.last < s.first || s.last >= n) fail("a stroke's step range is outside the timeline");
+  if (!r.tip.allFinite() || !r.pressure.allFinite() || !r.joint_position.allFinite() || !r.joint_velocity.allFinite() ||
+      !r.width.allFinite())
+    fail("non-finite values");
+  if (r.written.width != q.width || r.written.height != q.height ||
+      r.written.pixels.size() != static_cast<std::size_t>(q.width) * static_cast<std::size_t>(q.height))
+    fail("the written image does not have the canvas size");
+}
+
+}  // namespace
+
+ExecutionResult Executor::execute(const ExecutionRequest& request, const RunContext& ctx) const {
+  check_execution_request(request);
+  ExecutionResult r = plugin_firewall(*this, "execute", [&] { return do_execute(request, ctx); });
+  check_execution_result(*this, request, r);
+  return r;
 }
 
 }  // namespace inklearn

@@ -23,6 +23,8 @@ const char* kind_name(PluginKind kind) {
       return "renderer";
     case PluginKind::kMetric:
       return "metric";
+    case PluginKind::kExecutor:
+      return "executor";
   }
   return "unknown";
 }

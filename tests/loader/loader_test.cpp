@@ -116,7 +116,9 @@ TEST_CASE("an ABI mismatch is refused before any plugin code runs") {
   PluginRegistry reg;
   reg.add_directory(kFixtures / "abi");
   REQUIRE(reg.rejected().size() == 1);
-  CHECK_THAT(reg.rejected()[0].reason, Contains("ABI version 999") && Contains("expects 1") && Contains("rebuild"));
+  CHECK_THAT(reg.rejected()[0].reason, Contains("ABI version 999") &&
+                                           Contains("expects " + std::to_string(inklearn::kAbiVersion)) &&
+                                           Contains("rebuild"));
   CHECK(reg.plugins().empty());
 }
 

@@ -77,6 +77,7 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
 
 }  // namespace inklearn
 
+#include "inklearn/core/kinds/executor.hpp"
 #include "inklearn/core/kinds/metric.hpp"
 #include "inklearn/core/kinds/mixture_model.hpp"
 #include "inklearn/core/kinds/movement_primitive.hpp"
@@ -98,6 +99,8 @@ inklearn::PluginKind inklearn::PluginRegistry::kind_of() {
     return PluginKind::kRenderer;
   else if constexpr (std::is_same_v<T, Metric>)
     return PluginKind::kMetric;
+  else if constexpr (std::is_same_v<T, Executor>)
+    return PluginKind::kExecutor;
   else
     static_assert(sizeof(T) == 0, "not a plugin kind");
 }

@@ -16,7 +16,8 @@
 
 namespace inklearn {
 
-inline constexpr std::uint32_t kAbiVersion = 1;
+/// 2: the executor kind (kinds/executor.hpp) was added.
+inline constexpr std::uint32_t kAbiVersion = 2;
 inline constexpr const char* kManifestSymbol = "inklearn_plugin_manifest_v1";
 
 /// The kinds of plugin slot a pipeline has.
@@ -27,10 +28,11 @@ enum class PluginKind : std::uint32_t {
   kStrokeExtractor = 4,
   kRenderer = 5,
   kMetric = 6,
+  kExecutor = 7,
 };
 
-/// "mixture-model", "regressor", "movement-primitive", "stroke-extractor", "renderer", "metric"
-/// (or "unknown").
+/// "mixture-model", "regressor", "movement-primitive", "stroke-extractor", "renderer", "metric",
+/// "executor" (or "unknown").
 INKLEARN_CORE_EXPORT const char* kind_name(PluginKind kind);
 
 /// Compiler, language level and Eigen layout settings the code was built with. Plugins embed
