@@ -41,3 +41,14 @@ foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres 
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/character_driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120)
 endforeach()
+
+# The executor (robot_driver.cmake): only where the mujoco-arm plugin is built (MuJoCo found).
+if(TARGET mujoco-arm)
+  foreach(case robot_water robot_bad_inputs robot_study)
+    add_test(NAME e2e.${case}
+      COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>
+              -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/robot_driver.cmake)
+    set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 180)
+  endforeach()
+endif()

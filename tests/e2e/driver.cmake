@@ -176,7 +176,13 @@ elseif(CASE STREQUAL "fit_figures")  # inklearn fit --figures (docs/curved-mixtu
 
 elseif(CASE STREQUAL "validate_configs")
   file(GLOB configs ${SOURCE_DIR}/configs/*.json)
+  inklearn(p plugins)
   foreach(c ${configs})
+    file(READ ${c} text)
+    if(text MATCHES "mujoco-arm" AND NOT p_out MATCHES "mujoco-arm")  # built only with MuJoCo
+      message(STATUS "${c}: not validated, this build has no mujoco-arm plugin (no MuJoCo)")
+      continue()
+    endif()
     inklearn(r validate ${c})
     # Configs over data that is not in the repository are checked when the data is there: LASA
     # (never redistributed) and the installed hanzi-writer-data package (scripts/setup-hanzi.sh).

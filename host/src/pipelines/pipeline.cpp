@@ -31,6 +31,7 @@ std::vector<ResolvedSlot> resolve_slots(const Pipeline& pipeline, LoadedConfig& 
   std::vector<ResolvedSlot> out;
   for (const auto& spec : pipeline.slots()) {
     const std::string where = "/" + spec.key;
+    if (spec.optional && !config.resolved.contains(spec.key)) continue;
     if (!config.resolved.contains(spec.key))
       throw ConfigError(where + ": the " + pipeline.name() + " pipeline needs a '" + spec.key + "' slot (a " +
                         kind_name(spec.kind) + " plugin)");
@@ -41,8 +42,11 @@ std::vector<ResolvedSlot> resolve_slots(const Pipeline& pipeline, LoadedConfig& 
       for (const auto& p : registry.plugins())
         known +=
             std::string(known.empty() ? " " : ", ") + p.descriptor->id + " (" + kind_name(p.descriptor->kind) + ")";
+      // The arm simulator is built only where MuJoCo was found (plugins/mujoco-arm/CMakeLists.txt).
+      const std::string hint =
+          id == "mujoco-arm" ? " (mujoco-arm is built only when CMake finds MuJoCo: install libmujoco-dev)" : "";
       throw ConfigError(
-          where + "/plugin: unknown plugin '" + id + "'; loaded plugins:" +
+          where + "/plugin: unknown plugin '" + id + "'" + hint + "; loaded plugins:" +
           (known.empty() ? " none (is the plugin folder on the search path? see `inklearn plugins`)" : known));
     }
     const PluginInfo& info = registry.get(id);

@@ -1,7 +1,8 @@
 // Studies on the "character" pipeline: items are characters of a hanzi folder (hanzi-writer-data
 // <hex>.json + <hex>.png, named by code point) or image files; a run reports its metrics in
 // summary.json (the image metrics, ink IoU, DMP errors) and writes demonstration.png and
-// simulated.png, the pair the metric plugins compare.
+// simulated.png, the pair the metric plugins compare; with an executor, executed.png and its
+// metrics take simulated.png's place.
 #include <algorithm>
 #include <cctype>
 
@@ -152,10 +153,15 @@ class CharacterAdapter final : public PipelineAdapter {
     RunReport r;
     const nlohmann::json summary = read_json_file((run_dir / "summary.json").string());
     for (const auto& [id, value] : summary.at("metrics").items()) r.metrics[id] = metric_value_from_json(value);
+    // A variant with an executor is scored on what the robot wrote (executed.png), so a study
+    // compares simulated and executed writing side by side.
+    const bool executed = summary.contains("executed_metrics") && summary["executed_metrics"].is_object();
+    if (executed)
+      for (const auto& [id, value] : summary["executed_metrics"].items()) r.metrics[id] = metric_value_from_json(value);
     for (const auto& [id, reason] : summary.at("unavailable").items()) r.unavailable[id] = reason.get<std::string>();
     for (const auto& [stage, seconds] : summary.at("stage_seconds").items()) r.stages[stage] = seconds.get<double>();
     r.demonstration = run_dir / "demonstration.png";
-    r.result = run_dir / "simulated.png";
+    r.result = run_dir / (executed ? "executed.png" : "simulated.png");
     r.images_comparable = true;
     return r;
   }

@@ -18,10 +18,12 @@
 
 namespace inklearn::host {
 
-/// One plugin slot of a pipeline: config key ("mixture") and the kind it takes.
+/// One plugin slot of a pipeline: config key ("mixture") and the kind it takes. An optional slot
+/// (e.g. the character pipeline's "executor") may be absent from the config.
 struct SlotSpec {
   std::string key;
   PluginKind kind;
+  bool optional = false;
 };
 
 /// A slot after resolution: the plugin picked for it and its parameters with defaults filled.
@@ -65,7 +67,8 @@ std::unique_ptr<PluginRegistry> make_registry(const std::vector<std::filesystem:
 std::vector<std::filesystem::path> plugin_dirs(const LoadedConfig& config,
                                                const std::vector<std::filesystem::path>& cli_dirs);
 
-/// Checks every slot of `pipeline` in `config.resolved`: the plugin id is loaded (ConfigError
+/// Checks every slot of `pipeline` in `config.resolved` (an absent optional slot is left out): the plugin id is loaded
+/// (ConfigError
 /// "/<slot>/plugin: unknown plugin 'x'; loaded plugins: ..."), its kind fits the slot, and its
 /// params resolve against the plugin's table (pointer "/<slot>/params/..."). Writes the resolved
 /// params back into config.resolved.

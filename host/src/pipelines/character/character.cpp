@@ -129,7 +129,8 @@ class CharacterPipeline final : public Pipeline {
             {"mixture", PluginKind::kMixtureModel},
             {"regressor", PluginKind::kRegressor},
             {"primitive", PluginKind::kMovementPrimitive},
-            {"renderer", PluginKind::kRenderer}};
+            {"renderer", PluginKind::kRenderer},
+            {"executor", PluginKind::kExecutor, true}};
   }
 
   void run(const RunRequest& req) const override {
@@ -144,11 +145,19 @@ class CharacterPipeline final : public Pipeline {
     if (req.fits) result.reused_fits = req.fits->reused() - reused_before;
 
     StageClock clock(result.seconds);
+    if (plugins.executor) {
+      execute_character(result, options, plugins, ctx);
+      clock.lap("execution");
+    }
     const nlohmann::json metrics = evaluate(result, options, plugins);
     clock.lap("metrics");
-    if (options.figures) write_figures(result, options, req.out);
+    if (options.figures) {
+      write_figures(result, options, req.out);
+      if (result.executed) write_execution_figures(result, options, req.out);
+    }
     clock.lap("figures");
     write_outputs(result, options, metrics, plugins, req.out);
+    if (result.executed) write_execution(result, plugins, req.out);
     clock.lap("outputs");
     total.lap("total");
     result.seconds.wall["total"] = whole.wall["total"];

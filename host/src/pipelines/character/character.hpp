@@ -44,6 +44,14 @@ enum class JointModel {
   kTimeSlices,  ///< (t, u, v) moments of K equal time slices (+ EM iterations), method.md §4.1
 };
 
+/// Executing the learnt writing with the optional executor (config "character.execution").
+struct ExecutionOptions {
+  PaperPlacement paper;               ///< where the canvas lies in the robot's world (m, rad)
+  double speed = 0.03;                ///< m/s: one trajectory time unit (1 px of arc length) at this speed
+  std::optional<double> brush_scale;  ///< ellipse factor of the widths; empty: the renderer's "scale" or 3
+  bool generalised = true;            ///< execute the generalised writing too
+};
+
 /// Everything the pipeline reads from a resolved config (docs/configs.md, "character").
 struct Options {
   std::filesystem::path image;        ///< empty: rendered from the stroke data's outlines
@@ -66,6 +74,8 @@ struct Options {
   double scale = 0.5;                     ///< generalisation: size factor k
   std::optional<Eigen::Vector2d> centre;  ///< empty: the image centre
   double time_scale = 1.0;
+
+  ExecutionOptions execution;
 
   bool figures = true;
   int figure_width = 900;
@@ -107,7 +117,8 @@ struct Plugins {
   const PluginRegistry* registry = nullptr;
   SlotPlugin extractor, mixture, regressor, primitive, renderer;
   std::vector<SlotPlugin> metrics;
-  FitCache* fits = nullptr;  ///< stroke fits shared with other runs of a study, or none
+  std::optional<SlotPlugin> executor;  ///< the optional "executor" slot
+  FitCache* fits = nullptr;            ///< stroke fits shared with other runs of a study, or none
 };
 
 /// Plugins from a run request (slots) and the config's "metrics" list ("all" = every loaded
@@ -166,6 +177,13 @@ struct SkippedStroke {
   std::string reason;
 };
 
+/// One execution of a writing by the executor plugin.
+struct Execution {
+  ExecutionResult run;
+  double seconds_per_unit = 0.0;  ///< s per trajectory time unit
+  double metres_per_px = 0.0;     ///< paper scale
+};
+
 /// The whole learnt character and its renderings.
 struct CharacterResult {
   GrayImage demonstration;
@@ -173,12 +191,14 @@ struct CharacterResult {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::vector<StrokeResult> strokes;
   std::vector<SkippedStroke> skipped;
-  GrayImage simulated;               ///< the learnt trajectories rendered on the demonstration's canvas
-  GrayImage generalised;             ///< the generalised character rendered on the same canvas
-  GrayImage generalised_reference;   ///< the demonstration scaled by k about the centre
-  double ink_iou = 0.0;              ///< simulated vs demonstration (gray < 128)
-  double generalised_ink_iou = 0.0;  ///< generalised vs generalised_reference
-  std::size_t reused_fits = 0;       ///< stroke fits taken from an earlier run of the study (Plugins::fits)
+  GrayImage simulated;                            ///< the learnt trajectories rendered on the demonstration's canvas
+  GrayImage generalised;                          ///< the generalised character rendered on the same canvas
+  GrayImage generalised_reference;                ///< the demonstration scaled by k about the centre
+  double ink_iou = 0.0;                           ///< simulated vs demonstration (gray < 128)
+  double generalised_ink_iou = 0.0;               ///< generalised vs generalised_reference
+  std::optional<Execution> executed;              ///< the learnt writing done by the executor
+  std::optional<Execution> executed_generalised;  ///< the generalised writing done by the executor
+  std::size_t reused_fits = 0;  ///< stroke fits taken from an earlier run of the study (Plugins::fits)
   StageTimes seconds;
 };
 
@@ -213,6 +233,21 @@ void write_outputs(const CharacterResult& result, const Options& options, const 
 /// Writes summary.json: input, variant, stroke counts, headline metrics and the stage times.
 void write_summary(const CharacterResult& result, const Options& options, const Plugins& plugins,
                    const nlohmann::json& metrics, const LoadedConfig& config, ResultsDir& out);
+
+/// Runs the executor (when the config has one) on the learnt and the generalised trajectories.
+/// \throws DataError (unreachable placement, a trajectory off the paper), AlgorithmError.
+void execute_character(CharacterResult& result, const Options& options, const Plugins& plugins, const RunContext& ctx);
+/// metrics.json's "executed" block: every metric and the ink IoU of executed.png (and of the
+/// executed generalisation), beside simulated.png's.
+nlohmann::json evaluate_execution(const CharacterResult& result, const Plugins& plugins);
+/// The metric plugins' entries for (reference, test) as in metrics.json "image".
+nlohmann::json image_metrics(const Plugins& plugins, const GrayImage& reference, const GrayImage& test);
+/// Writes executed*.png and executed/ (per-step CSVs, the press test, execution.json).
+void write_execution(const CharacterResult& result, const Plugins& plugins, ResultsDir& out);
+/// summary.json's "execution" block (null without an executor).
+nlohmann::json execution_summary(const CharacterResult& result, const Plugins& plugins);
+/// The executor figures: tip path coloured by pressure, joints against their limits.
+void write_execution_figures(const CharacterResult& result, const Options& options, ResultsDir& out);
 
 /// Writes the figures (paper Figs. 4, 6, 7 and the components figure) into `out/figures/`.
 void write_figures(const CharacterResult& result, const Options& options, ResultsDir& out);

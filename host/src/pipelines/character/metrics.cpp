@@ -26,6 +26,8 @@ nlohmann::json metric_entry(const Metric& m, const MetricValue& v) {
   return e;
 }
 
+}  // namespace
+
 nlohmann::json image_metrics(const Plugins& plugins, const GrayImage& reference, const GrayImage& test) {
   nlohmann::json out = nlohmann::json::object();
   for (std::size_t i = 0; i < plugins.metrics.size(); ++i) {
@@ -42,6 +44,8 @@ nlohmann::json image_metrics(const Plugins& plugins, const GrayImage& reference,
   }
   return out;
 }
+
+namespace {
 
 nlohmann::json point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
@@ -70,20 +74,22 @@ nlohmann::json evaluate(CharacterResult& r, const Options& options, const Plugin
   r.generalised_reference = scale_about(r.demonstration, r.centre, options.scale);
   r.ink_iou = glyph::ink_iou(r.demonstration, r.simulated);
   r.generalised_ink_iou = glyph::ink_iou(r.generalised_reference, r.generalised);
-  return {{"format", "inklearn.character-metrics"},
-          {"format_version", 1},
-          {"reference", "demonstration.png"},
-          {"test", "simulated.png"},
-          {"image", image_metrics(plugins, r.demonstration, r.simulated)},
-          {"ink_iou", r.ink_iou},
-          {"generalised",
-           {{"scale", options.scale},
-            {"centre", point(r.centre)},
-            {"time_scale", options.time_scale},
-            {"reference", "generalised_reference.png"},
-            {"test", "generalised.png"},
-            {"ink_iou", r.generalised_ink_iou}}},
-          {"dmp", dmp_errors(r)}};
+  nlohmann::json doc = {{"format", "inklearn.character-metrics"},
+                        {"format_version", 1},
+                        {"reference", "demonstration.png"},
+                        {"test", "simulated.png"},
+                        {"image", image_metrics(plugins, r.demonstration, r.simulated)},
+                        {"ink_iou", r.ink_iou},
+                        {"generalised",
+                         {{"scale", options.scale},
+                          {"centre", point(r.centre)},
+                          {"time_scale", options.time_scale},
+                          {"reference", "generalised_reference.png"},
+                          {"test", "generalised.png"},
+                          {"ink_iou", r.generalised_ink_iou}}},
+                        {"dmp", dmp_errors(r)}};
+  if (r.executed) doc["executed"] = evaluate_execution(r, plugins);
+  return doc;
 }
 
 }  // namespace inklearn::host::character

@@ -116,6 +116,16 @@ Options parse_options(const LoadedConfig& config, const std::string& regressor_i
     o.centre = Eigen::Vector2d(gen["centre"][0].get<double>(), gen["centre"][1].get<double>());
   o.time_scale = gen.at("time_scale").get<double>();
 
+  const nlohmann::json& ex = ch.at("execution");
+  const nlohmann::json& paper = ex.at("paper");
+  o.execution.paper.width = 1e-3 * paper.at("width_mm").get<double>();
+  o.execution.paper.centre =
+      1e-3 * Eigen::Vector2d(paper.at("centre_mm")[0].get<double>(), paper.at("centre_mm")[1].get<double>());
+  o.execution.paper.yaw = paper.at("yaw_deg").get<double>() * 3.14159265358979323846 / 180.0;
+  o.execution.speed = 1e-3 * ex.at("speed_mm_s").get<double>();
+  if (ex.at("brush_scale").is_number()) o.execution.brush_scale = ex["brush_scale"].get<double>();
+  o.execution.generalised = ex.at("generalised").get<bool>();
+
   const nlohmann::json& out = c.at("outputs");
   o.figures = out.at("figures").get<bool>();
   o.figure_width = out.at("figure_size")[0].get<int>();
@@ -139,6 +149,8 @@ Plugins resolve_plugins(const LoadedConfig& config, const std::vector<ResolvedSl
       p.primitive = sp;
     else if (s.key == "renderer")
       p.renderer = sp;
+    else if (s.key == "executor")
+      p.executor = sp;
   }
   const nlohmann::json& list = config.resolved.at("metrics");
   if (list.is_string()) {  // "all"

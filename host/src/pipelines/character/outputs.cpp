@@ -163,6 +163,21 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
   headline["generalised_ink_iou"] = r.generalised_ink_iou;
   headline["dmp_max_relative_error"] = metrics.at("dmp").at("max_relative_error");
   headline["dmp_max_relative_end_error"] = metrics.at("dmp").at("max_relative_end_error");
+  // With an executor, the same headline for executed.png (what a study compares, study/adapter_character.cpp).
+  nlohmann::json executed = nullptr;
+  if (metrics.contains("executed")) {
+    executed = nlohmann::json::object();
+    for (const auto& [id, m] : metrics["executed"].at("image").items()) executed[id] = m.at("value");
+    executed["ink_iou"] = metrics["executed"].at("ink_iou");
+    const nlohmann::json& gen = metrics["executed"].at("generalised");
+    if (gen.is_object()) executed["generalised_ink_iou"] = gen.at("ink_iou");
+  }
+  nlohmann::json images = {{"demonstration", "demonstration.png"},
+                           {"simulated", "simulated.png"},
+                           {"generalised", "generalised.png"},
+                           {"generalised_reference", "generalised_reference.png"}};
+  if (r.executed) images["executed"] = "executed.png";
+  if (r.executed_generalised) images["executed_generalised"] = "executed_generalised.png";
   nlohmann::json components = nlohmann::json::array(), skipped = nlohmann::json::array();
   int total = 0, curved = 0;
   for (const auto& s : r.strokes) {
@@ -194,17 +209,16 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
                                                               : "posterior"},
          {"deviation", o.deviation},
          {"primitive", plugins.primitive.id},
-         {"renderer", plugins.renderer.id}}},
+         {"renderer", plugins.renderer.id},
+         {"executor", plugins.executor ? nlohmann::json(plugins.executor->id) : nlohmann::json(nullptr)}}},
        {"strokes",
         {{"extracted", r.strokes.size() + r.skipped.size()}, {"learnt", r.strokes.size()}, {"skipped", skipped}}},
        {"components", {{"per_stroke", components}, {"total", total}, {"curved", curved}}},
        {"metrics", headline},
        {"unavailable", unavailable},
-       {"images",
-        {{"demonstration", "demonstration.png"},
-         {"simulated", "simulated.png"},
-         {"generalised", "generalised.png"},
-         {"generalised_reference", "generalised_reference.png"}}},
+       {"executed_metrics", executed},
+       {"execution", execution_summary(r, plugins)},
+       {"images", images},
        {"reused_fits", r.reused_fits},
        {"stage_seconds", r.seconds.wall},
        {"stage_cpu_seconds", r.seconds.cpu},

@@ -1,0 +1,12 @@
+# Benchmark of the executor (docs/robot.md): 水 learnt once, then written by the mujoco-arm plugin
+# --reps times; JSON lines on stdout. Built only where the plugin is (MuJoCo found).
+if(NOT TARGET mujoco-arm)
+  return()
+endif()
+add_executable(robot_bench robot_bench.cpp)
+target_link_libraries(robot_bench PRIVATE inklearn_bench_pipeline CLI11::CLI11)
+foreach(plugin hanzi-strokes fgmm fgmr dmp brush iqa mujoco-arm)
+  if(TARGET ${plugin})
+    add_dependencies(robot_bench ${plugin})
+  endif()
+endforeach()
