@@ -1,5 +1,6 @@
 // Conformance of every discovered metric plugin to kinds/metric.hpp on 水 and distortions of it:
-// an identical pair scores the metric's ideal(), a distorted pair scores worse in the metric's
+// an identical pair scores the metric's ideal() (for an unbounded metric, better than any
+// distorted pair), a distorted pair scores worse in the metric's
 // direction (more so for a stronger distortion), values are deterministic, an unavailable value
 // says why, and images of different sizes are refused.
 #include <catch2/catch.hpp>
@@ -51,11 +52,11 @@ TEST_CASE("every metric: ideal() for identical images, worse for distorted ones,
       CHECK(same.reason.size() > 10);
       continue;
     }
-    if (std::isinf(m->ideal()))
-      CHECK(same.value == m->ideal());
+    const double v_near = m->evaluate(ref, near).value, v_far = m->evaluate(ref, far).value;
+    if (std::isinf(m->ideal()))  // unbounded (PSNR: +inf for identical images; IFC: finite, above any other)
+      CHECK((same.value == m->ideal() || better(m->direction(), same.value, v_near)));
     else
       CHECK(same.value == Approx(m->ideal()).margin(1e-6));
-    const double v_near = m->evaluate(ref, near).value, v_far = m->evaluate(ref, far).value;
     CHECK(std::isfinite(v_near));
     CHECK(std::isfinite(v_far));
     CHECK(better(m->direction(), same.value, v_near));

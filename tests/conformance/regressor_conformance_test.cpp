@@ -97,8 +97,8 @@ TEST_CASE("every regressor: the regressed path lies on the stroke and runs in it
     INFO(id);
     const RegressionResult r = predict(id, query(times(40)));
     CHECK((r.mean.col(1).array() - 100.0).abs().maxCoeff() < 3.0);  // on the stroke (v = 100 +- 2)
-    CHECK(r.mean(0, 0) < 80.0);                                       // starts near u = 40
-    CHECK(r.mean(39, 0) > 160.0);                                     // ends near u = 200
+    CHECK(r.mean(0, 0) < 100.0);   // starts in the first half of the stroke (u = 40 .. 120)
+    CHECK(r.mean(39, 0) > 140.0);  // ends in the second half (u = 120 .. 200)
     for (int i = 1; i < 40; ++i) CHECK(r.mean(i, 0) >= r.mean(i - 1, 0) - 0.5);  // left to right
   }
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace inklearn {
 
@@ -39,11 +40,13 @@ struct Stroke {
   Eigen::MatrixXd median;
 };
 
-/// The strokes of one image, in writing order.
+/// The strokes of one image, in writing order. `details` holds what the extractor wants a reader
+/// of the run to see (e.g. a registration's confidence); the pipeline writes it into summary.json.
 struct StrokeSet {
   int width = 0;
   int height = 0;
   std::vector<Stroke> strokes;
+  nlohmann::json details = nlohmann::json::object();
 };
 
 /// Time interval and time marginal of each component of a stroke's spatial mixture, produced by

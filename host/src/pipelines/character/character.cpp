@@ -6,6 +6,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
 #include "inklearn/host/csv.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "pipelines/character/character.hpp"
 #include "pipelines/registry.hpp"
 
@@ -82,6 +83,12 @@ CharacterResult learn_character(const Options& o, const Plugins& plugins, const 
   clock.lap("input");
   const StrokeSet set = extract(o, plugins, r.demonstration, stroke_data, ctx);
   clock.lap("extraction");
+  r.extraction = set.details;
+  if (!stroke_data.is_null()) {
+    const glyph::PixelGlyph prior = glyph::to_pixels(glyph::parse_glyph(stroke_data, o.stroke_data.string()),
+                                                     r.demonstration.width, r.demonstration.height);
+    for (const auto& m : prior.medians) r.prior_medians.push_back(glyph::to_sample_frame(m));
+  }
 
   const int w = r.demonstration.width, h = r.demonstration.height;
   r.centre = o.centre ? *o.centre : Eigen::Vector2d(0.5 * w - 0.5, 0.5 * h - 0.5);  // sample frame

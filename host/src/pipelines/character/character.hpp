@@ -199,6 +199,10 @@ struct CharacterResult {
   std::optional<Execution> executed;              ///< the learnt writing done by the executor
   std::optional<Execution> executed_generalised;  ///< the generalised writing done by the executor
   std::size_t reused_fits = 0;  ///< stroke fits taken from an earlier run of the study (Plugins::fits)
+  nlohmann::json extraction = nlohmann::json::object();  ///< the extractor's details (StrokeSet::details)
+  /// The prior's medians (stroke data) placed on the image by the em box alone, sample frame: what
+  /// a registering extractor starts from (figures/strokes.png). Empty without stroke data.
+  std::vector<Eigen::MatrixXd> prior_medians;
   StageTimes seconds;
 };
 

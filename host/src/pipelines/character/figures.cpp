@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "inklearn/host/plot.hpp"
 #include "inklearn/host/plot_mixture.hpp"
@@ -161,7 +162,31 @@ void em_trace_figure(const CharacterResult& r, const Options& o, const std::file
 
 }  // namespace
 
+// The strokes as extracted: each stroke's samples in its own colour, its prior trajectory (solid,
+// a dot at the start, an arrow at the end) and, where there is stroke data, the prior's medians as
+// the em box alone places them (dashed): for a registering extractor, the prior before and after.
+void strokes_figure(const CharacterResult& r, const Options& o, const std::filesystem::path& file) {
+  plot::Figure fig = image_figure(o, r, "strokes (colour), prior trajectories: placed (dashed), as extracted (solid)");
+  const Color palette[] = {kBlue, kOrange, kGreen, kPurple, {230, 159, 0}, {86, 180, 233}, {240, 228, 66},
+                           {120, 120, 120}};
+  for (std::size_t i = 0; i < r.prior_medians.size(); ++i)
+    fig.add_line(r.prior_medians[i], kGray, 1.0, i == 0 ? "prior, placed by the em box" : "", plot::LineStyle::kDashed);
+  for (std::size_t i = 0; i < r.strokes.size(); ++i) {
+    const StrokeResult& s = r.strokes[i];
+    const Color c = palette[static_cast<std::size_t>(s.index) % std::size(palette)];
+    fig.add_points(s.stroke.samples, {c}, 0.8, "");
+    const Eigen::MatrixXd& m = s.stroke.median;
+    fig.add_line(m, kBlack, 1.5, i == 0 ? "prior, as extracted (start dot, end arrow)" : "");
+    fig.add_point(at(m, 0), kBlack, 3.0, "");
+    const Eigen::Index e = m.rows() - 1;
+    const Eigen::Vector2d d = at(m, e) - at(m, std::max<Eigen::Index>(0, e - 3));
+    if (d.norm() > 1e-9) fig.add_arrow(at(m, e) - 8.0 * d.normalized(), at(m, e), kBlack, 1.5, "");
+  }
+  fig.save_png(file);
+}
+
 void write_figures(const CharacterResult& r, const Options& o, ResultsDir& out) {
+  strokes_figure(r, o, out.file("figures/strokes.png"));
   time_encoding_figure(r, o, out.file("figures/time_encoding.png"));
   time_series_figure(r, o, out.file("figures/x_y_time.png"));
   generalisation_figure(r, o, out.file("figures/generalisation.png"));

@@ -213,6 +213,7 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
          {"executor", plugins.executor ? nlohmann::json(plugins.executor->id) : nlohmann::json(nullptr)}}},
        {"strokes",
         {{"extracted", r.strokes.size() + r.skipped.size()}, {"learnt", r.strokes.size()}, {"skipped", skipped}}},
+       {"extraction", r.extraction},
        {"components", {{"per_stroke", components}, {"total", total}, {"curved", curved}}},
        {"metrics", headline},
        {"unavailable", unavailable},

@@ -27,7 +27,8 @@ class INKLEARN_CORE_EXPORT Metric : public Plugin {
   /// Short upper-case name as in the paper ("PSNR").
   virtual std::string name() const = 0;
   virtual MetricDirection direction() const = 0;
-  /// The value for identical images (e.g. +inf for PSNR, 1 for SSIM, 0 for MSE).
+  /// The best value: that of identical images for a bounded metric (1 for SSIM, 0 for MSE); +inf for
+  /// an unbounded one (PSNR reaches it for identical images, IFC only approaches it).
   virtual double ideal() const = 0;
   /// reference = demonstration, test = rendering (order matters for VIF, IFC, VOI).
   /// Checks both are non-empty 8-bit images of the same size.
