@@ -1,0 +1,3 @@
+inklearn_add_test(registration_tests
+  SOURCES cpd_test.cpp
+  LIBS inklearn_registration)
