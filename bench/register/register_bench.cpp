@@ -141,6 +141,15 @@ void emit(nlohmann::json j) {
   std::fflush(stdout);
 }
 
+void emit_confidence(const char* task, const std::string& hex, const reg::Result& r, double cpu) {
+  const reg::Confidence& c = r.confidence;
+  emit({{"task", task}, {"char", hex}, {"confidence", c.score},
+        {"ink_explained", c.ink_explained}, {"median_on_ink", c.median_on_ink},
+        {"weakest_stroke_on_ink", c.weakest_stroke_on_ink},
+        {"ink_in_outlines", c.ink_in_outlines}, {"outlines_on_ink", c.outlines_on_ink}, {"global_on_ink", c.global_on_ink},
+        {"displacement_px", c.displacement_px}, {"cpu_ms", cpu}});
+}
+
 void task_deformed(const Run& run, double strength) {
   reg::DeformOptions d = run.deform;
   d.strength = strength;
@@ -152,9 +161,9 @@ void task_deformed(const Run& run, double strength) {
     const Scores s = score(r, sample);
     tally.add(r, cpu, &s);
     if (run.per_char) {
-      emit({{"task", "deformed_char"}, {"char", run.chars[i].hex}, {"strength", strength},
+      emit_confidence("deformed_char", run.chars[i].hex, r, cpu);
+      emit({{"task", "deformed_char_scores"}, {"char", run.chars[i].hex}, {"strength", strength},
             {"ink_right", s.ink_right}, {"median_px", quantile(s.distances, 0.5)},
-            {"confidence", r.confidence.score}, {"ms", r.timings.total_ms}, {"cpu_ms", cpu},
             {"points_ms", r.timings.points_ms}, {"global_ms", r.timings.global_ms},
             {"nonrigid_ms", r.timings.nonrigid_ms}, {"strokes_ms", r.timings.strokes_ms},
             {"labels_ms", r.timings.labels_ms}, {"affine_it", r.affine_iterations},
@@ -177,7 +186,9 @@ void task_wrong(const Run& run) {
     const reg::Sample sample = reg::another_hand(run.chars[i].glyph, run.seed + i, run.deform);
     const Glyph& other = run.chars[(i + 1) % run.chars.size()].glyph;
     double cpu = 0;
-    tally.add(timed_register(other, sample.image, run.options, cpu), cpu, nullptr);
+    const reg::Result r = timed_register(other, sample.image, run.options, cpu);
+    tally.add(r, cpu, nullptr);
+    if (run.per_char) emit_confidence("wrong_char", run.chars[i].hex, r, cpu);
   }
   nlohmann::json j = tally.json();
   j["task"] = "wrong_prior";
@@ -198,9 +209,7 @@ void task_font(const Run& run) {
     const reg::Result r = timed_register(run.chars[i].glyph, image, run.options, cpu);
     tally.add(r, cpu, nullptr);
     if (run.per_char) {
-      emit({{"task", "font_char"}, {"char", run.chars[i].hex}, {"confidence", r.confidence.score},
-            {"ink_explained", r.confidence.ink_explained},
-            {"median_on_ink", r.confidence.median_on_ink}, {"ms", r.timings.total_ms}});
+      emit_confidence("font_char", run.chars[i].hex, r, cpu);
     }
   }
   nlohmann::json j = tally.json();
@@ -231,7 +240,9 @@ int main(int argc, char** argv) {
   app.add_option("--control-points", run.options.control_points);
   app.add_option("--beta", run.options.nonrigid.beta);
   app.add_option("--lambda", run.options.nonrigid.lambda);
+  app.add_option("--rank-tolerance", run.options.nonrigid.rank_tolerance);
   app.add_option("--nonrigid-iterations", run.options.nonrigid.cpd.max_iterations);
+  app.add_option("--sigma2-min", run.options.nonrigid.cpd.sigma2_min, "floor of the non-rigid sigma^2 (units: image side^2)");
   app.add_option("--affine-iterations", run.options.affine.max_iterations);
   app.add_option("--stroke-iterations", run.options.stroke_iterations);
   app.add_option("--min-confidence", run.options.min_confidence);

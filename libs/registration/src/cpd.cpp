@@ -5,6 +5,7 @@
 #include <string>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "estep.hpp"
@@ -98,23 +99,32 @@ NonrigidResult nonrigid_cpd(const Points& x, const Points& y, const Points& cont
   r.field.beta = options.beta;
   r.field.weights = Eigen::MatrixX2d::Zero(control.rows(), 2);
   r.sigma2 = sigma2 > 0 ? sigma2 : initial_sigma2(x, y);
-  const Eigen::MatrixXd gyc = gaussian(y, control, options.beta);
-  Eigen::MatrixXd gcc = gaussian(control, control, options.beta);
-  gcc.diagonal().array() += 1e-6;
+  // Low-rank basis: the eigenvectors of G_CC with eigenvalues above rank_tolerance of the
+  // largest. W = Q A, so the regulariser is tr(A^T L A) and the M-step an r x r solve; the
+  // dropped directions are the near-dependent, high-frequency ones that made the field swing
+  // between the points.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gaussian(control, control, options.beta));
+  const Eigen::VectorXd& values = eig.eigenvalues();  // ascending
+  Eigen::Index first = 0;
+  while (first + 1 < values.size() && values(first) < options.rank_tolerance * values.maxCoeff()) ++first;
+  const Eigen::MatrixXd q = eig.eigenvectors().rightCols(values.size() - first);
+  const Eigen::VectorXd lambda = values.tail(values.size() - first);
+  const Eigen::MatrixXd basis = gaussian(y, control, options.beta) * q;  // M x r
   detail::Estep e;
   Points ty = y;
-  Eigen::MatrixXd lhs(control.rows(), control.rows());
+  Eigen::MatrixXd lhs(q.cols(), q.cols());
+  Eigen::MatrixX2d a(q.cols(), 2);
   for (r.iterations = 1; r.iterations <= options.cpd.max_iterations; ++r.iterations) {
     e.run(x, ty, r.sigma2, options.cpd.outlier_weight);
-    lhs.noalias() = gyc.transpose() * e.p1.asDiagonal() * gyc;
-    lhs += options.lambda * r.sigma2 * gcc;
-    const Points rhs = gyc.transpose() * (e.px - e.p1.asDiagonal() * y);
-    r.field.weights = lhs.ldlt().solve(rhs);
-    ty = y + gyc * r.field.weights;
+    lhs.noalias() = basis.transpose() * e.p1.asDiagonal() * basis;
+    lhs.diagonal() += options.lambda * r.sigma2 * lambda;
+    a = lhs.ldlt().solve(basis.transpose() * (e.px - e.p1.asDiagonal() * y));
+    ty = y + basis * a;
     const double before = r.sigma2;
     r.sigma2 = detail::update_sigma2(e, x, ty, options.cpd.sigma2_min);
     if (converged(before, r.sigma2, options.cpd.tolerance)) break;
   }
+  r.field.weights = q * a;
   r.iterations = std::min(r.iterations, options.cpd.max_iterations);
   return r;
 }

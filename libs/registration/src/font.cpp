@@ -26,15 +26,19 @@ GrayImage render_font(const std::string& text, const std::filesystem::path& font
   const double dx = options.offset * n * (2 * rng.uniform() - 1);
   const double dy = options.offset * n * (2 * rng.uniform() - 1);
   // Draw once at the origin to find the ink's box, then centre it (plus the offset).
-  cv::Mat probe(2 * n, 2 * n, CV_8U, cv::Scalar(255));
-  ft->putText(probe, text, {n / 2, n / 2}, height, cv::Scalar(0), -1, cv::LINE_AA, false);
-  cv::Mat ink = probe < 128;
+  // (The FreeType module draws on 3-channel images only.)
+  cv::Mat probe(2 * n, 2 * n, CV_8UC3, cv::Scalar::all(255));
+  ft->putText(probe, text, {n / 2, n / 2}, height, cv::Scalar::all(0), -1, cv::LINE_AA, false);
+  cv::Mat gray;
+  cv::cvtColor(probe, gray, cv::COLOR_BGR2GRAY);
+  const cv::Mat ink = gray < 128;
   const cv::Rect box = cv::boundingRect(ink);
   if (box.area() == 0) throw DataError("render_font: " + font.string() + " draws no ink for \"" + text + "\"");
   const int ox = static_cast<int>(std::lround(n / 2.0 + dx - (box.x + box.width / 2.0) + n / 2.0));
   const int oy = static_cast<int>(std::lround(n / 2.0 + dy - (box.y + box.height / 2.0) + n / 2.0));
-  cv::Mat image(n, n, CV_8U, cv::Scalar(255));
-  ft->putText(image, text, {ox, oy}, height, cv::Scalar(0), -1, cv::LINE_AA, false);
+  cv::Mat image(n, n, CV_8UC3, cv::Scalar::all(255));
+  ft->putText(image, text, {ox, oy}, height, cv::Scalar::all(0), -1, cv::LINE_AA, false);
+  cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
   GrayImage out;
   out.width = n;
   out.height = n;

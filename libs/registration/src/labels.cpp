@@ -74,8 +74,10 @@ Labelling label_ink(const Ink& ink, const std::vector<glyph::Outline>& outlines,
   for (int r = 0; r < h; ++r) {
     const auto* m = ink.mask.ptr<std::uint8_t>(r);
     for (int c = 0; c < w; ++c) {
-      if (!m[c]) continue;
       const std::size_t i = static_cast<std::size_t>(r) * w + c;
+      out.inside += count[i] > 0;
+      if (!m[c]) continue;
+      out.inside_ink += count[i] > 0;
       int label = kUnexplained;
       if (count[i] == 1) {
         label = first[i];

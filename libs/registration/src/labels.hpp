@@ -14,6 +14,8 @@ struct Labelling {
   std::vector<int> labels;         ///< per pixel: stroke, kPaper or kUnexplained
   std::vector<int> stroke_pixels;  ///< per stroke: ink pixels labelled with it
   int explained = 0;               ///< ink pixels with a stroke
+  int inside_ink = 0;              ///< ink pixels inside at least one outline
+  int inside = 0;                  ///< pixels inside at least one outline
 };
 
 /// Labels the ink of `ink` by the registered `outlines` and dense `medians` (image frame): inside

@@ -99,6 +99,15 @@ std::vector<Eigen::Vector2d> stroke_shifts(const Points& x, const Points& y,
   return shift;
 }
 
+// The per-stroke shifts as one row per prior point.
+Points shift_rows(const std::vector<Eigen::Vector2d>& shift, const std::vector<int>& stroke) {
+  Points out(static_cast<Eigen::Index>(stroke.size()), 2);
+  for (std::size_t m = 0; m < stroke.size(); ++m) {
+    out.row(static_cast<Eigen::Index>(m)) = shift[static_cast<std::size_t>(stroke[m])].transpose();
+  }
+  return out;
+}
+
 glyph::Outline warp_outline(const glyph::Outline& outline, const Warp& warp, std::size_t s) {
   glyph::Outline out;
   out.bounds.setEmpty();
@@ -111,25 +120,39 @@ glyph::Outline warp_outline(const glyph::Outline& outline, const Warp& warp, std
   return out;
 }
 
-Confidence confidence_of(const detail::Ink& ink, const detail::Labelling& labels,
-                         const std::vector<Eigen::MatrixXd>& medians) {
-  Confidence c;
-  c.ink_explained = static_cast<double>(labels.explained) / ink.count;
-  const float near = static_cast<float>(std::max(1.5, 0.5 * ink.half_width));
+// Share of `points` (image frame) within `near` px of ink.
+double on_ink_share(const detail::Ink& ink, const Eigen::MatrixXd& points, float near) {
   int on = 0;
-  int all = 0;
-  for (const auto& m : medians) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      const int col = static_cast<int>(std::floor(m(i, 0)));
-      const int row = static_cast<int>(std::floor(m(i, 1)));
-      ++all;
-      if (col >= 0 && row >= 0 && col < ink.to_ink.cols && row < ink.to_ink.rows &&
-          ink.to_ink.at<float>(row, col) <= near) {
-        ++on;
-      }
-    }
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const int col = static_cast<int>(std::floor(points(i, 0)));
+    const int row = static_cast<int>(std::floor(points(i, 1)));
+    on += col >= 0 && row >= 0 && col < ink.to_ink.cols && row < ink.to_ink.rows &&
+          ink.to_ink.at<float>(row, col) <= near;
   }
-  c.median_on_ink = all ? static_cast<double>(on) / all : 0.0;
+  return points.rows() ? static_cast<double>(on) / static_cast<double>(points.rows()) : 0.0;
+}
+
+Confidence confidence_of(const detail::Ink& ink, const detail::Labelling& labels,
+                         const std::vector<Eigen::MatrixXd>& medians, const Points& global,
+                         const Points& final_points) {
+  Confidence c;
+  const float near = static_cast<float>(std::max(1.5, 0.5 * ink.half_width));
+  c.ink_explained = static_cast<double>(labels.explained) / ink.count;
+  c.ink_in_outlines = static_cast<double>(labels.inside_ink) / ink.count;
+  c.outlines_on_ink = labels.inside ? static_cast<double>(labels.inside_ink) / labels.inside : 0.0;
+  c.weakest_stroke_on_ink = 1.0;
+  double on = 0;
+  double all = 0;
+  for (const auto& m : medians) {
+    const double share = on_ink_share(ink, m, near);
+    c.weakest_stroke_on_ink = std::min(c.weakest_stroke_on_ink, share);
+    on += share * static_cast<double>(m.rows());
+    all += static_cast<double>(m.rows());
+  }
+  c.median_on_ink = all > 0 ? on / all : 0.0;
+  c.global_on_ink = on_ink_share(ink, global, near);
+  c.displacement_px = std::sqrt((final_points - global).squaredNorm() /
+                                static_cast<double>(global.rows()));
   c.score = std::min(c.ink_explained, c.median_on_ink);
   return c;
 }
@@ -176,7 +199,8 @@ Result register_prior(const glyph::Glyph& prior, const GrayImage& image, const O
   }
   detail::Labelling labels = detail::label_ink(ink, r.outlines, r.medians,
                                                options.max_distance_factor * ink.half_width);
-  r.confidence = confidence_of(ink, labels, r.medians);
+  const Points final_points = (warp.field.apply(ya) + shift_rows(warp.shift, pp.stroke)) / warp.scale;
+  r.confidence = confidence_of(ink, labels, r.medians, ya / warp.scale, final_points);
   r.accepted = r.confidence.score >= options.min_confidence;
   r.labels = std::move(labels.labels);
   r.stroke_pixels = std::move(labels.stroke_pixels);

@@ -5,7 +5,8 @@
 /// the fixed set X (N x 2, the data) by EM. Affine CPD follows the paper's Fig. 3; non-rigid CPD
 /// restricts the displacement field to Gaussians centred on K control points (a Nyström-style
 /// low-rank form of the paper's Fig. 4: v(p) = sum_k exp(-|p - c_k|^2 / (2 beta^2)) w_k with the
-/// regulariser lambda/2 tr(W^T G_CC W)), so each M-step is a K x K solve instead of M x M.
+/// regulariser lambda/2 tr(W^T G_CC W)), restricted further to the leading eigenvectors of G_CC
+/// (a low-rank kernel), so each M-step is an r x r solve (r <= K) instead of M x M.
 /// Coordinates are whatever the caller uses; beta is in the same unit.
 #include <Eigen/Core>
 
@@ -57,6 +58,8 @@ struct NonrigidOptions {
   CpdOptions cpd;
   double beta = 0.1;    ///< kernel width (unit of the points)
   double lambda = 2.0;  ///< smoothness weight of the regulariser
+  /// Eigenvectors of G_CC whose eigenvalue is below this share of the largest are dropped.
+  double rank_tolerance = 1e-3;
 };
 
 struct NonrigidResult {

@@ -40,7 +40,7 @@ struct Options {
   int prior_points = 180;       ///< target number of median samples
   CpdOptions affine{0.1, 50, 1e-4, 1e-8};
   /// beta is in units of the image's longer side.
-  NonrigidOptions nonrigid{{0.1, 40, 1e-4, 1e-8}, 0.12, 1.0};
+  NonrigidOptions nonrigid{{0.1, 40, 1e-4, 1.5e-5}, 0.12, 1.0, 1e-3};
   bool use_nonrigid = true;  ///< false: the global (affine) step alone, then step 4
   int control_points = 48;
   int stroke_iterations = 8;         ///< per-stroke translation steps; 0 switches step 4 off
@@ -55,6 +55,11 @@ struct Options {
 struct Confidence {
   double ink_explained = 0;  ///< share of ink pixels labelled with a stroke
   double median_on_ink = 0;  ///< share of registered median points on (or next to) ink
+  double ink_in_outlines = 0;  ///< share of ink pixels inside a registered outline
+  double outlines_on_ink = 0;  ///< share of the registered outlines' area that is ink
+  double weakest_stroke_on_ink = 0;  ///< the smallest such share of one stroke
+  double global_on_ink = 0;  ///< share of the prior's points on ink after the global step alone
+  double displacement_px = 0;  ///< RMS move of the prior's points by steps 3 and 4
   double score = 0;          ///< min of the two
 };
 
