@@ -9,7 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
+#include "inklearn/glyph/package.hpp"
 #include "inklearn/registration/registration.hpp"
 #include "inklearn/registration/synth.hpp"
 
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
     reg::DeformOptions d;
     d.strength = strength;
     const inklearn::GrayImage image =
-        source == "font" ? reg::render_font(reg::utf8_of(static_cast<char32_t>(std::stoul(code, nullptr, 16))),
+        source == "font" ? reg::render_font(inklearn::glyph::utf8_of(std::stol(code, nullptr, 16)),
                                             reg::lxgw_wenkai_font(), seed)
                          : reg::another_hand(glyph, seed, d).image;
     const reg::Result r = reg::register_prior(glyph, image, {});

@@ -11,7 +11,8 @@
 
 #include "char_files.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
+#include "inklearn/glyph/package.hpp"
 #include "inklearn/registration/registration.hpp"
 #include "inklearn/registration/synth.hpp"
 
@@ -201,10 +202,10 @@ void task_font(const Run& run) {
   const auto font = reg::lxgw_wenkai_font();
   Tally tally;
   for (std::size_t i = 0; i < run.chars.size(); ++i) {
-    const auto cp = static_cast<char32_t>(std::stoul(run.chars[i].hex, nullptr, 16));
+    const long cp = std::stol(run.chars[i].hex, nullptr, 16);
     reg::FontOptions f;
     f.image_size = run.deform.image_size;
-    const inklearn::GrayImage image = reg::render_font(reg::utf8_of(cp), font, run.seed + i, f);
+    const inklearn::GrayImage image = reg::render_font(inklearn::glyph::utf8_of(cp), font, run.seed + i, f);
     double cpu = 0;
     const reg::Result r = timed_register(run.chars[i].glyph, image, run.options, cpu);
     tally.add(r, cpu, nullptr);
@@ -227,7 +228,7 @@ int main(int argc, char** argv) {
   std::vector<double> strengths{1.0};
   int every = 1;
   Run run;
-  app.add_option("--data", data, "folder of hanzi-writer-data documents")->required();
+  app.add_option("--data", data, "folder of hanzi-writer-data documents, or @hanzi-writer-data")->required();
   app.add_option("--tasks", tasks, "deformed, wrong, font");
   app.add_option("--strengths", strengths, "deformation strengths of the deformed task");
   app.add_option("--every", every, "take every N-th character")->check(CLI::Range(1, 1000000));
@@ -246,12 +247,14 @@ int main(int argc, char** argv) {
   app.add_option("--affine-iterations", run.options.affine.max_iterations);
   app.add_option("--stroke-iterations", run.options.stroke_iterations);
   app.add_option("--min-confidence", run.options.min_confidence);
+  app.add_option("--max-anisotropy", run.options.max_anisotropy);
   bool affine_only = false;
   app.add_flag("--affine-only", affine_only, "skip the non-rigid step");
   CLI11_PARSE(app, argc, argv);
   run.options.use_nonrigid = !affine_only;
   try {
-    const auto files = inklearn::bench::list_characters(data);
+    const auto files = inklearn::bench::list_characters(
+        inklearn::glyph::resolve_data_dir(data, std::filesystem::current_path()));
     for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(every)) {
       run.chars.push_back({files[i].hex, inklearn::glyph::load_glyph(files[i].json)});
     }

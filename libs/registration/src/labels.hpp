@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "points.hpp"
 
 namespace inklearn::registration::detail {

@@ -26,6 +26,21 @@ double median_of(std::vector<float>& v) {
   return *mid;
 }
 
+// Skeleton pixel centres of `mask` (image frame), thinned on its bounding box.
+Points thin(const cv::Mat& mask) {
+  // A margin of 2 px: thinning treats the box's edge as paper only where there is paper.
+  const cv::Rect box = (cv::boundingRect(mask) + cv::Point(-2, -2) + cv::Size(4, 4)) & cv::Rect(0, 0, mask.cols, mask.rows);
+  cv::Mat skeleton;
+  cv::ximgproc::thinning(mask(box), skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(skeleton, pixels);
+  Points out(static_cast<Eigen::Index>(pixels.size()), 2);
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    out.row(static_cast<Eigen::Index>(i)) << box.x + pixels[i].x + 0.5, box.y + pixels[i].y + 0.5;
+  }
+  return out;
+}
+
 }  // namespace
 
 Ink analyse_ink(const GrayImage& image, const Options& options) {
@@ -48,37 +63,31 @@ Ink analyse_ink(const GrayImage& image, const Options& options) {
                     std::to_string(static_cast<int>(std::lround(100 * share))) +
                     " % of its pixels), not a character on paper; binarise it or invert it");
   }
-  cv::ximgproc::thinning(ink.mask, ink.skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
   cv::Mat to_paper;
   cv::distanceTransform(ink.mask, to_paper, cv::DIST_L2, cv::DIST_MASK_3);
   cv::distanceTransform(~ink.mask, ink.to_ink, cv::DIST_L2, cv::DIST_MASK_3);
+  ink.skeleton = thin(ink.mask);
   std::vector<float> widths;
-  for (int r = 0; r < image.height; ++r) {
-    const auto* s = ink.skeleton.ptr<std::uint8_t>(r);
-    const auto* d = to_paper.ptr<float>(r);
-    for (int c = 0; c < image.width; ++c) {
-      if (s[c]) widths.push_back(d[c]);
-    }
+  widths.reserve(static_cast<std::size_t>(ink.skeleton.rows()));
+  for (Eigen::Index i = 0; i < ink.skeleton.rows(); ++i) {
+    widths.push_back(to_paper.at<float>(static_cast<int>(ink.skeleton(i, 1)), static_cast<int>(ink.skeleton(i, 0))));
   }
   ink.half_width = std::max(1.0, median_of(widths));
   return ink;
 }
 
-Points skeleton_points(const cv::Mat& skeleton, int target) {
-  std::vector<cv::Point> pixels;
-  cv::findNonZero(skeleton, pixels);
-  const double cell = std::max(1.0, static_cast<double>(pixels.size()) / std::max(1, target));
-  const int gw = static_cast<int>(std::ceil(skeleton.cols / cell)) + 1;
-  const int gh = static_cast<int>(std::ceil(skeleton.rows / cell)) + 1;
+Points skeleton_points(const Points& skeleton, int width, int height, int target) {
+  const double cell = std::max(1.0, static_cast<double>(skeleton.rows()) / std::max(1, target));
+  const int gw = static_cast<int>(std::ceil(width / cell)) + 1;
+  const int gh = static_cast<int>(std::ceil(height / cell)) + 1;
   std::vector<std::uint8_t> taken(static_cast<std::size_t>(gw) * gh, 0);
-  Points out(static_cast<Eigen::Index>(pixels.size()), 2);
+  Points out(skeleton.rows(), 2);
   Eigen::Index n = 0;
-  for (const cv::Point& p : pixels) {
-    const auto key = static_cast<std::size_t>(static_cast<int>(p.y / cell)) * gw +
-                     static_cast<std::size_t>(p.x / cell);
+  for (Eigen::Index i = 0; i < skeleton.rows(); ++i) {
+    const auto key = static_cast<std::size_t>(skeleton(i, 1) / cell) * gw + static_cast<std::size_t>(skeleton(i, 0) / cell);
     if (taken[key]) continue;
     taken[key] = 1;
-    out.row(n++) << p.x + 0.5, p.y + 0.5;
+    out.row(n++) = skeleton.row(i);
   }
   out.conservativeResize(n, 2);
   return out;

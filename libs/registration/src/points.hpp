@@ -15,18 +15,20 @@ namespace inklearn::registration::detail {
 struct Ink {
   cv::Mat mask;         ///< CV_8U, 255 on ink
   int count = 0;        ///< ink pixels
-  cv::Mat skeleton;     ///< CV_8U, 255 on the one-pixel skeleton
+  Points skeleton;      ///< skeleton pixel centres (image frame)
   cv::Mat to_ink;       ///< CV_32F, distance of each pixel to the nearest ink pixel
   double half_width = 1;  ///< median distance of skeleton pixels to the paper
 };
 
-/// Ink mask, skeleton and stroke width of `image`. \throws DataError for an empty image, no ink
+/// Ink mask, skeleton and stroke width of `image`. The skeleton is thinned on the ink's bounding
+/// box only (thinning is the costliest step; at half resolution it cost 0.1 px of median error and
+/// saved no measurable time). \throws DataError for an empty image, no ink
 /// or an image that is mostly ink (shares in `options`).
 Ink analyse_ink(const GrayImage& image, const Options& options);
 
-/// About `target` skeleton pixels (centres, image frame): one per occupied cell of a square grid
-/// whose cell size makes the count come close to the target.
-Points skeleton_points(const cv::Mat& skeleton, int target);
+/// About `target` of the skeleton points: one per occupied cell of a square grid whose cell size
+/// makes the count come close to the target.
+Points skeleton_points(const Points& skeleton, int width, int height, int target);
 
 /// `polyline` (M x 2) resampled by arc length with at most `spacing` between points; both ends
 /// kept.

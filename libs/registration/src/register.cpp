@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include <Eigen/SVD>
+
 #include "estep.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/registration/registration.hpp"
@@ -38,10 +40,10 @@ void check_prior(const glyph::Glyph& prior) {
 }
 
 void check_options(const Options& o) {
-  if (o.image_points < 8 || o.prior_points < 8 || o.control_points < 1 ||
+  if (o.image_points < 8 || o.prior_points < 8 || o.control_points < 1 || !(o.max_anisotropy >= 1) ||
       o.stroke_iterations < 0 || !(o.median_spacing > 0) || !(o.max_distance_factor >= 0)) {
     throw DataError("register_prior: options need image_points, prior_points >= 8, "
-                    "control_points >= 1, stroke_iterations >= 0, median_spacing > 0 and "
+                    "control_points >= 1, max_anisotropy >= 1, stroke_iterations >= 0, median_spacing > 0 and "
                     "max_distance_factor >= 0");
   }
 }
@@ -71,6 +73,21 @@ AffineMap moment_start(const Points& x, const Points& y) {
   m.a = s * Eigen::Matrix2d::Identity();
   m.t = mx.transpose() - s * my.transpose();
   return m;
+}
+
+// `m` with the ratio of its singular values limited to `max_ratio`, keeping the image of `pivot`:
+// for a line-like prior (一) affine CPD leaves the scale across the line free.
+AffineMap limit_anisotropy(const AffineMap& m, double max_ratio, const Eigen::Vector2d& pivot) {
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(m.a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector2d s = svd.singularValues();
+  const double mean = std::sqrt(s(0) * s(1));
+  const double half = std::sqrt(max_ratio);
+  if (!(mean > 0) || s(0) <= max_ratio * s(1)) return m;
+  s = s.cwiseMax(mean / half).cwiseMin(mean * half);
+  AffineMap out;
+  out.a = svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
+  out.t = m.a * pivot + m.t - out.a * pivot;
+  return out;
 }
 
 // EM steps in which each stroke may translate: the strokes compete for the data points through
@@ -153,7 +170,7 @@ Confidence confidence_of(const detail::Ink& ink, const detail::Labelling& labels
   c.global_on_ink = on_ink_share(ink, global, near);
   c.displacement_px = std::sqrt((final_points - global).squaredNorm() /
                                 static_cast<double>(global.rows()));
-  c.score = std::min(c.ink_explained, c.median_on_ink);
+  c.score = std::min(c.median_on_ink, 0.5 * (c.ink_in_outlines + c.outlines_on_ink));
   return c;
 }
 
@@ -168,7 +185,7 @@ Result register_prior(const glyph::Glyph& prior, const GrayImage& image, const O
   const detail::PriorPoints pp = detail::prior_points(pixels.medians, options.prior_points);
   Warp warp;
   warp.scale = 1.0 / std::max(image.width, image.height);
-  const Points x = detail::skeleton_points(ink.skeleton, options.image_points) * warp.scale;
+  const Points x = detail::skeleton_points(ink.skeleton, image.width, image.height, options.image_points) * warp.scale;
   if (x.rows() < 3) {
     throw DataError("register_prior: the ink has fewer than 3 skeleton points; not a character");
   }
@@ -176,7 +193,7 @@ Result register_prior(const glyph::Glyph& prior, const GrayImage& image, const O
   const auto t1 = Clock::now();
   const AffineMap start = moment_start(x, y);
   const AffineResult affine = affine_cpd(x, start.apply(y), options.affine);
-  warp.affine = start.then(affine.map);
+  warp.affine = limit_anisotropy(start.then(affine.map), options.max_anisotropy, y.colwise().mean().transpose());
   const Points ya = warp.affine.apply(y);
   const auto t2 = Clock::now();
   NonrigidResult nonrigid{{farthest_points(ya, 1), Eigen::MatrixX2d::Zero(1, 2), 1.0},
@@ -216,10 +233,11 @@ void require_accepted(const Result& result, const Options& options) {
   if (result.accepted) return;
   char buf[320];
   std::snprintf(buf, sizeof buf,
-                "the prior does not match the image: %.1f %% of the ink is explained by its "
-                "strokes and %.1f %% of its registered medians lie on ink (confidence %.3f < "
-                "%.3f); is it the prior of another character?",
-                100 * result.confidence.ink_explained, 100 * result.confidence.median_on_ink,
+                "the prior does not match the image: %.1f %% of the ink lies inside its registered "
+                "outlines and %.1f %% of their area is ink, %.1f %% of its registered medians lie on ink "
+                "(confidence %.3f < %.3f); is it the prior of another character?",
+                100 * result.confidence.ink_in_outlines, 100 * result.confidence.outlines_on_ink,
+                100 * result.confidence.median_on_ink,
                 result.confidence.score, options.min_confidence);
   throw DataError(buf);
 }

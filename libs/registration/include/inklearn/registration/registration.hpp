@@ -23,7 +23,7 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/types.hpp"
 #include "inklearn/registration/cpd.hpp"
 
@@ -40,27 +40,33 @@ struct Options {
   int prior_points = 180;       ///< target number of median samples
   CpdOptions affine{0.1, 50, 1e-4, 1e-8};
   /// beta is in units of the image's longer side.
-  NonrigidOptions nonrigid{{0.1, 40, 1e-4, 1.5e-5}, 0.12, 1.0, 1e-3};
+  NonrigidOptions nonrigid{{0.1, 40, 1e-4, 1.5e-5}, 0.2, 1.0, 1e-3};
   bool use_nonrigid = true;  ///< false: the global (affine) step alone, then step 4
   int control_points = 48;
-  int stroke_iterations = 8;         ///< per-stroke translation steps; 0 switches step 4 off
+  /// Per-stroke translation steps (0: step 4 off). Off by default: after the non-rigid step it
+  /// changed nothing measurable on the synthetic sets (it does help after the affine step alone).
+  int stroke_iterations = 0;
   double max_distance_factor = 2.5;  ///< reach of a median for ink outside every outline
   double median_spacing = 2.0;       ///< px between the points of a returned median
-  /// Below this confidence (min of ink_explained and median_on_ink) a caller refuses: the
-  /// prior does not describe the image (e.g. another character's prior). Chosen by measurement
-  /// (bench/register/README.md): correct priors score >= 0.9x, wrong ones mostly < 0.8.
-  double min_confidence = 0.85;
+  double max_anisotropy = 1.6;  ///< largest ratio of the global map's singular values
+  /// Below this confidence (Confidence::score) a caller refuses: the prior does not describe
+  /// the image (e.g. another character's prior). Chosen by measurement on 60 characters
+  /// (bench/register/README.md): right priors at moderate deformation all score above it, LXGW
+  /// WenKai renderings 98 %, wrong characters' priors 3 %.
+  double min_confidence = 0.72;
 };
 
 struct Confidence {
-  double ink_explained = 0;  ///< share of ink pixels labelled with a stroke
+  double ink_explained = 0;  ///< share of ink pixels labelled with a stroke (1 - unexplained)
   double median_on_ink = 0;  ///< share of registered median points on (or next to) ink
   double ink_in_outlines = 0;  ///< share of ink pixels inside a registered outline
   double outlines_on_ink = 0;  ///< share of the registered outlines' area that is ink
   double weakest_stroke_on_ink = 0;  ///< the smallest such share of one stroke
   double global_on_ink = 0;  ///< share of the prior's points on ink after the global step alone
   double displacement_px = 0;  ///< RMS move of the prior's points by steps 3 and 4
-  double score = 0;          ///< min of the two
+  /// min(median_on_ink, (ink_in_outlines + outlines_on_ink) / 2): the medians must lie on ink,
+  /// and the registered outlines must cover the ink and be covered by it.
+  double score = 0;
 };
 
 /// Wall-clock milliseconds per step.

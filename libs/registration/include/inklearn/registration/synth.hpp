@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/core/glyph.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/types.hpp"
 
 namespace inklearn::registration {
@@ -61,8 +61,5 @@ GrayImage render_font(const std::string& text, const std::filesystem::path& font
 /// The LXGW WenKai Regular font file of Debian's fonts-lxgw-wenkai.
 /// \throws DataError naming the package when it is not installed.
 std::filesystem::path lxgw_wenkai_font();
-
-/// UTF-8 encoding of a Unicode code point (for render_font from a hanzi-writer-data file name).
-std::string utf8_of(char32_t code_point);
 
 }  // namespace inklearn::registration
