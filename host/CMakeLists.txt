@@ -19,6 +19,19 @@ foreach(schema_file ${INKLEARN_SCHEMA_FILES})
 endforeach()
 configure_file(src/config/embedded_schemas.cpp.in ${INKLEARN_HOST_GENERATED}/embedded_schemas.cpp @ONLY)
 
+# ---- The report page's script and style (host/src/report/assets) are embedded the same way ----
+# Each assets/<file> becomes the entry "<file>" (report.js, report.css, ...).
+file(GLOB INKLEARN_REPORT_ASSETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/assets/*)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${INKLEARN_REPORT_ASSETS})
+set(INKLEARN_REPORT_ASSET_ENTRIES "")
+foreach(asset_file ${INKLEARN_REPORT_ASSETS})
+  get_filename_component(asset_name ${asset_file} NAME)
+  file(READ ${asset_file} asset_text)
+  string(APPEND INKLEARN_REPORT_ASSET_ENTRIES
+    "    {\"${asset_name}\", R\"inklearn_asset(${asset_text})inklearn_asset\"},\n")
+endforeach()
+configure_file(src/report/embedded_assets.cpp.in ${INKLEARN_HOST_GENERATED}/embedded_report_assets.cpp @ONLY)
+
 # ---- Git revision, refreshed on every build (only rewritten when it changes) ------------------
 set(INKLEARN_GIT_SHA_CPP ${INKLEARN_HOST_GENERATED}/git_sha.cpp)
 set(INKLEARN_GIT_SHA_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${INKLEARN_GIT_SHA_CPP}
@@ -28,7 +41,8 @@ add_custom_target(inklearn_host_git_sha COMMAND ${CMAKE_COMMAND} ${INKLEARN_GIT_
   BYPRODUCTS ${INKLEARN_GIT_SHA_CPP} COMMENT "inklearn: git revision" VERBATIM)
 
 add_library(inklearn_host_lib STATIC ${INKLEARN_HOST_SOURCES}
-  ${INKLEARN_HOST_GENERATED}/embedded_schemas.cpp ${INKLEARN_GIT_SHA_CPP})
+  ${INKLEARN_HOST_GENERATED}/embedded_schemas.cpp ${INKLEARN_HOST_GENERATED}/embedded_report_assets.cpp
+  ${INKLEARN_GIT_SHA_CPP})
 add_dependencies(inklearn_host_lib inklearn_host_git_sha)
 target_include_directories(inklearn_host_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

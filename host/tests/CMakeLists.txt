@@ -10,6 +10,9 @@ inklearn_add_test(host_tests
           results_dir_test.cpp plot_test.cpp fit_test.cpp cli_test.cpp
           study_stats_test.cpp study_runs_test.cpp compare_test.cpp fit_cache_test.cpp
   LIBS inklearn_host_lib inklearn_host_test_support opencv_core opencv_imgcodecs)
+# The study report (host/src/report); its private headers are the host's src/.
+inklearn_add_test(report_tests SOURCES report_test.cpp LIBS inklearn_host_lib)
+target_include_directories(report_tests PRIVATE ${PROJECT_SOURCE_DIR}/host/src)
 # compare_test evaluates the iqa metric plugins from the build's plugin folder.
 if(TARGET iqa)
   add_dependencies(host_tests iqa)

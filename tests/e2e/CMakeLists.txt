@@ -41,3 +41,16 @@ foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres 
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/character_driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120)
 endforeach()
+
+# `inklearn report` in headless Chromium (report_e2e.py, Python standard library only): the 水
+# study, a 60-character study ($INKLEARN_HANZI_DIR; skipped when unset) and a LASA study with
+# failed, missing and cut-off runs. Skipped with a message when chromium is not installed.
+find_program(INKLEARN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(INKLEARN_PYTHON3 python3)
+foreach(case water sixty lasa_gaps)
+  add_test(NAME e2e.report_${case}
+    COMMAND ${INKLEARN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/report_e2e.py ${case} --inklearn $<TARGET_FILE:inklearn>
+            --png-check $<TARGET_FILE:inklearn_png_check> --fixtures $<TARGET_FILE:inklearn_lasa_fixtures>
+            --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/work/report_${case})
+  set_tests_properties(e2e.report_${case} PROPERTIES LABELS e2e TIMEOUT 240 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+endforeach()

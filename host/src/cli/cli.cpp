@@ -9,6 +9,7 @@
 #include "inklearn/host/commands.hpp"
 #include "inklearn/host/compare.hpp"
 #include "inklearn/host/progress.hpp"
+#include "inklearn/host/report.hpp"
 #include "inklearn/host/study.hpp"
 #include "inklearn/host/version.hpp"
 
@@ -29,7 +30,14 @@ struct Args {
   CompareOptions compare;
   study::StudyOptions bench;
   std::filesystem::path bench_data;
+  bool bench_report = false;
+  report::ReportOptions report_options;
 };
+
+void print_report(const report::ReportResult& r, std::ostream& out, std::ostream& err) {
+  for (const auto& note : r.notes) err << "inklearn: note: " << note << "\n";
+  out << "report: " << r.file.string() << " (" << (r.bytes + 512) / 1024 << " KiB, " << r.seconds << " s)\n";
+}
 
 void add_plugin_path(CLI::App* cmd, Args& a) {
   cmd->add_option("--plugin-path", a.plugin_paths,
@@ -122,7 +130,19 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   bench->add_option("--stop-after", a.bench.stop_after,
                     "Stop after this many new runs, before the summary (0 = no limit)");
   bench->add_flag("-q,--quiet", a.bench.quiet, "No progress on stderr");
+  bench->add_flag("--report", a.bench_report, "Also write DIR/report.html (inklearn report), even when stopped early");
   add_plugin_path(bench, a);
+
+  CLI::App* report_cmd = app.add_subcommand("report",
+                                            "Write one self-contained HTML page for a study folder: summary tables, "
+                                            "distributions, items with thumbnails, runs, failures (docs/report.md)");
+  report_cmd->add_option("dir", a.report_options.study_dir, "Study folder (written by inklearn bench)")->required();
+  report_cmd->add_option("--out", a.report_options.out, "The page (default DIR/report.html)");
+  report_cmd
+      ->add_option("--inline-units", a.report_options.inline_units,
+                   "Units (item x seed) whose thumbnails and run details go into the page; the others' pictures "
+                   "load from the run folders beside it")
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -153,6 +173,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       if (!a.bench_data.empty()) a.bench.data = a.bench_data;
       a.bench.terminal = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
       study::run_study(a.bench, out, err);
+      if (a.bench_report) {
+        a.report_options.study_dir = a.bench.out;
+        print_report(report::write_report(a.report_options), out, err);
+      }
+    } else if (report_cmd->parsed()) {
+      print_report(report::write_report(a.report_options), out, err);
     }
     return 0;
   } catch (const Error& e) {

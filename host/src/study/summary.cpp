@@ -56,19 +56,6 @@ std::string csv_field(const std::string& s) {
 
 const char* arrow(const MetricSpec& m) { return m.direction == MetricDirection::kHigherIsBetter ? "↑" : "↓"; }
 
-// Values of variant v available on every unit where all of `variants` are available.
-std::vector<std::vector<double>> paired(const Results& r, std::size_t metric,
-                                        const std::vector<std::size_t>& variants) {
-  std::vector<std::vector<double>> out(variants.size());
-  for (std::size_t u = 0; u < r.units; ++u) {
-    bool all = true;
-    for (std::size_t v : variants) all = all && !std::isnan(r.values[metric][v][u]);
-    if (!all) continue;
-    for (std::size_t j = 0; j < variants.size(); ++j) out[j].push_back(r.values[metric][variants[j]][u]);
-  }
-  return out;
-}
-
 std::vector<double> available(const std::vector<double>& values) {
   std::vector<double> out;
   for (double v : values)
@@ -314,6 +301,18 @@ std::string timings(const Plan& plan, const Results& r) {
 }
 
 }  // namespace
+
+std::vector<std::vector<double>> paired(const Results& r, std::size_t metric,
+                                        const std::vector<std::size_t>& variants) {
+  std::vector<std::vector<double>> out(variants.size());
+  for (std::size_t u = 0; u < r.units; ++u) {
+    bool all = true;
+    for (std::size_t v : variants) all = all && !std::isnan(r.values[metric][v][u]);
+    if (!all) continue;
+    for (std::size_t j = 0; j < variants.size(); ++j) out[j].push_back(r.values[metric][variants[j]][u]);
+  }
+  return out;
+}
 
 std::vector<std::size_t> ordering_chain(const Plan& plan) {
   std::vector<std::size_t> chain;

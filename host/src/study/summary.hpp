@@ -26,6 +26,10 @@ struct Results {
 /// of keys outside the plan are ignored.
 Results arrange(const Plan& plan, const std::vector<nlohmann::json>& rows);
 
+/// The values of metric `metric` of each of `variants` on the units where all of them are
+/// available (paired values: out[j][k] is variants[j] on the k-th such unit).
+std::vector<std::vector<double>> paired(const Results& r, std::size_t metric, const std::vector<std::size_t>& variants);
+
 /// Writes summary.md, summary.csv and timings.csv into `out_dir`.
 void write_summary(const Plan& plan, const Results& results, const std::filesystem::path& out_dir);
 
