@@ -174,15 +174,15 @@ def browse(args, html, name, expect_thumbs=True, offline=False):
         b.close()
 
 
-def report(args, study_dir, out, budget_mb, budget_s):
+def report(args, study_dir, out, budget_mb):
+    """`inklearn report`; the page must stay within its size budget. Its time is printed, not
+    checked (timed goals live in bench/report, docs/report.md)."""
     p = run([args.inklearn, "report", study_dir, "--out", out])
     m = re.search(r"\(([0-9]+) KiB, ([0-9.e-]+) s\)", p.stdout)
-    size, seconds = os.path.getsize(out), float(m.group(2)) if m else float("nan")
-    print("report: %s, %.2f MB, %.3f s" % (out, size / 1e6, seconds))
+    size = os.path.getsize(out)
+    print("report: %s, %.2f MB, %s s" % (out, size / 1e6, m.group(2) if m else "?"))
     if size > budget_mb * 1e6:
         fail("the page is %.2f MB, over the budget of %.1f MB" % (size / 1e6, budget_mb))
-    if not seconds < budget_s:
-        fail("the report took %.3f s, over %.1f s" % (seconds, budget_s))
     return p
 
 
@@ -198,7 +198,7 @@ def case_water(args):
         fail("the 水 study's page lacks the paper's figures or the claimed ordering")
     moved = os.path.join(args.work, "elsewhere")
     os.makedirs(moved, exist_ok=True)
-    report(args, study, os.path.join(moved, "water.html"), 5, 2)
+    report(args, study, os.path.join(moved, "water.html"), 5)
     if page_data(os.path.join(moved, "water.html"))["link_base"] != "../table2":
         fail("a page written elsewhere must link to the run folders relative to itself")
     browse(args, os.path.join(study, "report.html"), "water")
@@ -215,7 +215,7 @@ def case_sixty(args):
          "--data", data_dir, "--jobs", "2", "-q"])
     print("study: %.1f s" % (time.time() - start))
     out = os.path.join(study, "report.html")
-    report(args, study, out, 5, 2)
+    report(args, study, out, 5)
     data = page_data(out)
     if len(data["units"]["item"]) < 60:
         fail("%s holds %d characters, expected at least 60" % (data_dir, len(data["units"]["item"])))
@@ -239,24 +239,27 @@ def case_lasa_gaps(args):
     p = run([args.inklearn, "bench", study_file, "--out", study, "--jobs", "1", "--stop-after", "5", "-q", "--report"])
     if "stopped before the end" not in p.stdout or "1 run is not in runs.jsonl" not in p.stderr:
         fail("a stopped study's report must say a run is missing:\n" + p.stdout + p.stderr)
+    d = page_data(os.path.join(study, "report.html"))
+    if d["status"]["not_run"] != 1 or d["status"]["failed"] != 2 or "not finite" not in d["errors"][0]["error"]:
+        fail("the stopped study's page must count 1 run not run and 2 failed with their errors: %s" % d["status"])
+    # Resumed to the end, the page's numbers are summary.csv's.
+    run([args.inklearn, "bench", study_file, "--out", study, "--resume", "-q", "--report"])
+    check_against_csv(page_data(os.path.join(study, "report.html")), os.path.join(study, "summary.csv"))
+    # Then a run folder is deleted and a row cut off in the middle (a kill while writing it).
     shutil.rmtree(os.path.join(study, "runs", "Synthetic", "K3"))
     with open(os.path.join(study, "runs.jsonl"), "a") as f:
-        f.write('{"item": "Synthetic2", "vari')  # a kill in the middle of writing a row
+        f.write('{"item": "Synthetic2", "vari')
     out = os.path.join(study, "report.html")
-    p = report(args, study, out, 5, 2)
+    report(args, study, out, 5)
     d = page_data(out)
     notes = " | ".join(d["status"]["notes"])
-    for want in ("not in runs.jsonl", "no run folder any more", "partly written line"):
+    for want in ("no run folder any more", "partly written line"):
         if want not in notes:
             fail("the report's notes lack '%s': %s" % (want, notes))
-    if d["status"]["failed"] != 2 or not d["errors"] or "not finite" not in d["errors"][0]["error"]:
-        fail("the failed runs and their errors are not in the page: %s" % d["errors"])
+    if d["status"]["failed"] != 2 or d["status"]["folder_missing"] != 1:
+        fail("the page must count 2 failed runs and 1 without its folder: %s" % d["status"])
     print("notes: " + notes)
     browse(args, out, "lasa-gaps")
-    # Resumed to the end, the page's numbers are summary.csv's.
-    os.remove(os.path.join(study, "report.html"))
-    run([args.inklearn, "bench", study_file, "--out", study, "--resume", "-q", "--report"])
-    check_against_csv(page_data(out), os.path.join(study, "summary.csv"))
 
 
 def main():

@@ -39,7 +39,7 @@ std::string thumbnail_uri(const std::filesystem::path& file, int size, bool gray
     image = small;
   }
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) return "";
+  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 6})) return "";
   return "data:image/png;base64," + base64(png.data(), png.size());
 }
 

@@ -35,6 +35,8 @@ std::string html_escape(const std::string& text) {
   return out;
 }
 
+namespace {
+
 // The header, written here rather than by the script so that it is painted at once, before the
 // browser has parsed the data: name, description, counts, and what is missing.
 std::string header_html(const nlohmann::json& data) {
@@ -64,6 +66,8 @@ std::string header_html(const nlohmann::json& data) {
   return h + "</header>\n";
 }
 
+}  // namespace
+
 std::string render_page(const std::string& title, const nlohmann::json& data) {
   std::string json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string safe;  // "</script>" must not end the element early; "<\/" is the same JSON string
@@ -84,8 +88,10 @@ std::string render_page(const std::string& title, const nlohmann::json& data) {
   page += html_escape(title);
   page += "</title>\n<style>\n";
   page += asset("report.css");
+  page += "</style>\n</head>\n<body>\n";
+  page += header_html(data);
   page +=
-      "</style>\n</head>\n<body>\n<div id=\"app\"><noscript>This report draws its tables and plots with "
+      "<div id=\"app\"><noscript>This report draws its tables and plots with "
       "JavaScript; the same numbers are in summary.md and summary.csv of the study folder.</noscript></div>\n"
       "<script type=\"application/json\" id=\"inklearn-data\">";
   page += safe;

@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 #include <system_error>
+#include <thread>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
@@ -216,12 +217,26 @@ void states_part(const StudyFolder& f, nlohmann::json& out) {
                    {"notes", f.notes}};
 }
 
+// Runs fn(k) for k < n on the machine's cores (reading and encoding pictures and JSON files of
+// independent runs); fn must only write its own slot k.
+template <class Fn>
+void for_each_index(std::size_t n, const Fn& fn) {
+  const std::size_t threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < std::min<std::size_t>(threads, n); ++t)
+    pool.emplace_back([&, t] {
+      for (std::size_t k = t; k < n; k += threads) fn(k);
+    });
+  for (auto& th : pool) th.join();
+}
+
 // Thumbnails of the chosen units: [demonstration, result of each variant] ("" = none).
 nlohmann::json thumbs_part(const StudyFolder& f, const std::vector<std::size_t>& chosen, const nlohmann::json& names,
                            int px) {
   const bool gray = f.resolved.value("pipeline", std::string()) == "character";
-  nlohmann::json thumbs = nlohmann::json::object();
-  for (std::size_t u : chosen) {
+  std::vector<nlohmann::json> per_unit(chosen.size());
+  for_each_index(chosen.size(), [&](std::size_t k) {
+    const std::size_t u = chosen[k];
     nlohmann::json t = nlohmann::json::array();
     std::size_t v0 = 0;
     const bool any = first_ok(f, u, &v0) != nullptr;
@@ -232,8 +247,10 @@ nlohmann::json thumbs_part(const StudyFolder& f, const std::vector<std::size_t>&
       t.push_back(f.states[v][u] == RunState::kOk
                       ? thumbnail_uri(image_path(names["result"], f.dir / f.run_folder(v, u), key), px, gray)
                       : "");
-    thumbs[std::to_string(u)] = t;
-  }
+    per_unit[k] = std::move(t);
+  });
+  nlohmann::json thumbs = nlohmann::json::object();
+  for (std::size_t k = 0; k < chosen.size(); ++k) thumbs[std::to_string(chosen[k])] = std::move(per_unit[k]);
   return thumbs;
 }
 
@@ -248,9 +265,16 @@ nlohmann::json details_part(const StudyFolder& f, const std::vector<std::size_t>
         const bool has_figures = fs::is_directory(f.dir / f.run_folder(v, u) / "figures", ec);
         if (f.states[v][u] == RunState::kOk && has_figures == (pass == 0)) order.emplace_back(v, u);
       }
+  std::vector<nlohmann::json> summaries(order.size()), strokes(order.size());
+  for_each_index(order.size(), [&](std::size_t k) {
+    const fs::path dir = f.dir / f.run_folder(order[k].first, order[k].second);
+    summaries[k] = read_json_or_null(dir / "summary.json");
+    strokes[k] = stroke_measures(dir);
+  });
   nlohmann::json details = nlohmann::json::object();
   std::uintmax_t used = 0;
-  for (const auto& [v, u] : order) {
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto [v, u] = order[k];
     const fs::path dir = f.dir / f.run_folder(v, u);
     const nlohmann::json* row = f.results.rows[v][u];
     nlohmann::json pictures = nlohmann::json::array();
@@ -262,8 +286,8 @@ nlohmann::json details_part(const StudyFolder& f, const std::vector<std::size_t>
     }
     details[std::to_string(v) + "," + std::to_string(u)] = {{"stages", row->value("stages", nlohmann::json::object())},
                                                             {"seconds", row->value("seconds", nlohmann::json())},
-                                                            {"summary", read_json_or_null(dir / "summary.json")},
-                                                            {"strokes", stroke_measures(dir)},
+                                                            {"summary", std::move(summaries[k])},
+                                                            {"strokes", std::move(strokes[k])},
                                                             {"pictures", pictures}};
   }
   return details;
