@@ -54,3 +54,4 @@ foreach(case water sixty lasa_gaps)
             --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/work/report_${case})
   set_tests_properties(e2e.report_${case} PROPERTIES LABELS e2e TIMEOUT 240 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
 endforeach()
+set_tests_properties(e2e.report_sixty PROPERTIES TIMEOUT 900)  # it runs the 180 runs first

@@ -80,7 +80,8 @@ const ItemsTable = (() => {
     }
     function header() {
       const [a, b] = ui.pair(), m = ui.metricSpec();
-      const cols = [["unit", "#"], ["label", "item"], ["seed", "seed"], ["strokes", "strokes"], ["state", "not ok"], [null, "demonstration"]];
+      const cols = [["unit", "#"], ["label", "item"], ["seed", "seed"], ["strokes", "strokes"], ["state", "not ok"]];
+      if (D.images.demonstration) cols.push([null, "demonstration"]);
       for (let v = 0; v < V; ++v) cols.push([null, D.study.variants[v].name]);
       for (let v = 0; v < V; ++v) cols.push(["v" + v, m.name + " " + D.study.variants[v].name]);
       cols.push(["diff", m.name + " " + D.study.variants[a].name + " − " + D.study.variants[b].name], [null, "run folders"]);
@@ -113,9 +114,10 @@ const ItemsTable = (() => {
       const tr = h("tr", { "data-unit": u });
       const notOk = key("state", u);
       const label = h("a", { href: "#run=" + ui.firstOkOr0(u) + "," + u }, D.units.label[u]);
-      tr.append(h("td", {}, String(u + 1)), h("td", { class: "l" }, label, " ", h("span", { class: "muted" }, D.units.item[u])),
+      tr.append(h("td", {}, String(u + 1)), h("td", { class: "l" }, label, D.units.item[u] === D.units.label[u] ? "" : " ", D.units.item[u] === D.units.label[u] ? "" : h("span", { class: "muted" }, D.units.item[u])),
         h("td", {}, String(D.units.seed[u])), h("td", {}, D.units.strokes[u] === null ? "" : String(D.units.strokes[u])),
-        h("td", { class: notOk ? "state-failed" : "" }, String(notOk)), h("td", {}, picture(u, null)));
+        h("td", { class: notOk ? "state-failed" : "" }, String(notOk)));
+      if (D.images.demonstration) tr.append(h("td", {}, picture(u, null)));
       for (let v = 0; v < V; ++v) tr.append(h("td", {}, picture(u, v)));
       for (let v = 0; v < V; ++v) tr.append(h("td", {}, ui.fmt(D.values[ui.metric()][v][u])));
       tr.append(h("td", {}, ui.fmtDiff(diffOf(u))));
