@@ -11,6 +11,7 @@ original ones. The numbers in that page are the small study's, repeated: the fol
 report's scaling, not a result. Prints one JSON line per measurement."""
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -52,9 +53,13 @@ def main():
         os.makedirs(dst)
         runs = scaled_folder(src, dst, items)
         out = os.path.join(dst, "report.html")
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.time()
         subprocess.run([os.path.join(build, "bin", "inklearn"), "report", dst], check=True, capture_output=True)
         seconds = time.time() - start
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        load = os.getloadavg()[0]
         size = os.path.getsize(out)
         binary = cdp.find_chromium()
         paint = render = sort_ms = ready_at = None
@@ -71,7 +76,8 @@ def main():
                                      "'#items-table th[data-sort=v0]').click(); return performance.now() - t; })()")
             finally:
                 b.close()
-        print(json.dumps({"bench": "report", "items": items, "runs": runs, "generate_s": round(seconds, 3),
+        print(json.dumps({"bench": "report", "items": items, "runs": runs, "generate_s": round(seconds, 3), "generate_cpu_s": round(cpu, 3),
+                          "load": round(load, 1),
                           "page_mb": round(size / 1e6, 2), "first_contentful_paint_ms": paint and round(paint),
                           "drawn_ms": ready_at and round(ready_at), "script_ms": render and round(render), "sort_ms": sort_ms and round(sort_ms)}))
     finally:

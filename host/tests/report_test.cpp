@@ -141,7 +141,22 @@ TEST_CASE("report: the data survives being put into the page", "[report]") {
   CHECK(page_number(HUGE_VAL) == "inf");
   CHECK(page_number(1.0 / 3.0, 9).get<double>() == 0.333333333);
   CHECK(html_escape("a<b & \"c\">") == "a&lt;b &amp; &quot;c&quot;&gt;");
-  const std::string page = render_page("t", {{"error", "</script><script>alert(1)</script>"}});
+  const nlohmann::json data = {
+      {"error", "</script><script>alert(1)</script>"},
+      {"study",
+       {{"name", "a<b"},
+        {"description", ""},
+        {"pipeline", "lasa"},
+        {"items", 1},
+        {"seeds", {1}},
+        {"variants", nlohmann::json::array()},
+        {"data_dir", "d"},
+        {"created_utc", ""},
+        {"host", nlohmann::json::object()}}},
+      {"status", {{"ok", 1}, {"failed", 0}, {"not_run", 0}, {"folder_missing", 0}, {"notes", {"x & y"}}}}};
+  const std::string page = render_page("t", data);
+  CHECK_THAT(page, Catch::Contains("<h1>Study a&lt;b</h1>"));
+  CHECK_THAT(page, Catch::Contains("<li>x &amp; y</li>"));
   const std::size_t start = page.find("id=\"inklearn-data\">") + 19, end = page.find("</script>", start);
   const nlohmann::json back = nlohmann::json::parse(page.substr(start, end - start));
   CHECK(back["error"] == "</script><script>alert(1)</script>");

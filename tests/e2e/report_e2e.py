@@ -93,6 +93,7 @@ def png_check(args, file, w, h, colours):
 
 def box_of(b, selector):
     r = b.evaluate("(() => { const e = document.querySelector(%s); if (!e) return null; e.scrollIntoView(); "
+                   "scrollBy(0, -60); "
                    "const r = e.getBoundingClientRect(); return {x: r.left + scrollX, y: r.top + scrollY, "
                    "width: Math.min(r.width, 1400), height: Math.min(r.height, 900)}; })()" % json.dumps(selector))
     if r is None or r["width"] < 10 or r["height"] < 10:
