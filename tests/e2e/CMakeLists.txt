@@ -52,3 +52,16 @@ if(TARGET mujoco-arm)
     set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 180)
   endforeach()
 endif()
+# `inklearn report` in headless Chromium (report_e2e.py, Python standard library only): the 水
+# study, the 60-character study (installed hanzi-writer-data; skipped without) and a LASA study with
+# failed, missing and cut-off runs. Skipped with a message when chromium is not installed.
+find_program(INKLEARN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(INKLEARN_PYTHON3 python3)
+foreach(case water sixty lasa_gaps)
+  add_test(NAME e2e.report_${case}
+    COMMAND ${INKLEARN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/report_e2e.py ${case} --inklearn $<TARGET_FILE:inklearn>
+            --png-check $<TARGET_FILE:inklearn_png_check> --fixtures $<TARGET_FILE:inklearn_lasa_fixtures>
+            --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/work/report_${case})
+  set_tests_properties(e2e.report_${case} PROPERTIES LABELS e2e TIMEOUT 240 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+endforeach()
+set_tests_properties(e2e.report_sixty PROPERTIES TIMEOUT 900)  # it runs the 180 runs first
