@@ -114,8 +114,9 @@ class CharacterAdapter final : public PipelineAdapter {
 
   nlohmann::json apply_item(nlohmann::json config, const Item& item, const fs::path& dir) const override {
     nlohmann::json data = nlohmann::json::object();
-    if (config.contains("data") && config["data"].contains("render_size"))
-      data["render_size"] = config["data"]["render_size"];
+    if (config.contains("data"))  // how a character without an image file is drawn carries over to every item
+      for (const char* key : {"render_size", "font", "font_seed"})
+        if (config["data"].contains(key)) data[key] = config["data"][key];
     if (item.key.rfind("image-", 0) == 0) {
       data["image"] = item.file.string();
     } else {

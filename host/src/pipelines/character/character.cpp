@@ -7,6 +7,8 @@
 #include "inklearn/core/json_schema.hpp"
 #include "inklearn/host/csv.hpp"
 #include "inklearn/glyph/glyph.hpp"
+#include "inklearn/glyph/package.hpp"
+#include "inklearn/registration/synth.hpp"
 #include "pipelines/character/character.hpp"
 #include "pipelines/registry.hpp"
 
@@ -70,7 +72,15 @@ CharacterResult learn_character(const Options& o, const Plugins& plugins, const 
   StageClock clock(r.seconds);
   nlohmann::json stroke_data;  // null: none
   if (!o.stroke_data.empty()) stroke_data = read_json_file(o.stroke_data.string());
-  if (o.image.empty()) {
+  if (o.image.empty() && !o.font.empty()) {
+    registration::FontOptions font;
+    font.image_size = o.render_size;
+    // Each character its own placement: the seed mixes font_seed with the code point.
+    const auto cp = static_cast<std::uint64_t>(std::max(glyph::single_code_point(o.label), 0L));
+    r.demonstration = registration::render_font(o.label, o.font, o.font_seed * 0x9E3779B97F4A7C15ull + cp, font);
+    r.notes.push_back("no image file: the demonstration is the character in the font " + o.font.filename().string() +
+                      " at " + std::to_string(o.render_size) + " px (font_seed " + std::to_string(o.font_seed) + ")");
+  } else if (o.image.empty()) {
     r.demonstration = render_outlines(stroke_data, o.render_size, o.stroke_data.string());
     r.notes.push_back("no image file: the demonstration is rendered from the outlines at " +
                       std::to_string(o.render_size) + " px");

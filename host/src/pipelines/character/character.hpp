@@ -56,7 +56,9 @@ struct ExecutionOptions {
 struct Options {
   std::filesystem::path image;        ///< empty: rendered from the stroke data's outlines
   std::filesystem::path stroke_data;  ///< empty: none (e.g. the skeleton extractor)
-  int render_size = 256;              ///< side of the image rendered from outlines
+  int render_size = 256;              ///< side of the image rendered from outlines (or the font)
+  std::filesystem::path font;         ///< non-empty: the image is the character in this font
+  std::uint64_t font_seed = 1;        ///< placement and size of the font rendering
   std::string label;                  ///< the character or the image's file name, for titles
 
   ComponentRule components;

@@ -6,6 +6,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/glyph/package.hpp"
+#include "inklearn/registration/synth.hpp"
 #include "pipelines/character/character.hpp"
 
 namespace inklearn::host::character {
@@ -31,6 +32,12 @@ std::pair<std::string, std::string> character_names(const std::string& spec) {
 void resolve_data(const LoadedConfig& config, Options& o) {
   const nlohmann::json& data = config.resolved.at("data");
   o.render_size = data.at("render_size").get<int>();
+  if (data.contains("font")) {
+    const std::string font = data["font"].get<std::string>();
+    o.font = font == "lxgw-wenkai" ? registration::lxgw_wenkai_font() : relative_to(config.dir, font);
+    if (!fs::is_regular_file(o.font)) throw DataError("/data/font: " + o.font.string() + " is not a font file");
+    o.font_seed = data.at("font_seed").get<std::uint64_t>();
+  }
   if (data.contains("hanzi_dir")) {
     const fs::path dir = glyph::resolve_data_dir(data["hanzi_dir"].get<std::string>(), config.dir);
     if (!fs::is_directory(dir)) throw DataError("/data/hanzi_dir: " + dir.string() + " is not a folder");
