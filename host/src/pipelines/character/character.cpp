@@ -1,5 +1,6 @@
 // The "character" pipeline: from one static image of a character to a learnt writing skill, its
 // reproduction and generalisation, and the simulated writing (docs/character-pipeline.md).
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 
