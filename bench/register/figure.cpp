@@ -76,9 +76,9 @@ int main(int argc, char** argv) {
     reg::DeformOptions d;
     d.strength = strength;
     const inklearn::GrayImage image =
-        source == "font" ? reg::render_font(inklearn::glyph::utf8_of(std::stol(code, nullptr, 16)),
-                                            reg::lxgw_wenkai_font(), seed)
-                         : reg::another_hand(glyph, seed, d).image;
+        source == "font"
+            ? reg::render_font(inklearn::glyph::utf8_of(std::stol(code, nullptr, 16)), reg::lxgw_wenkai_font(), seed)
+            : reg::another_hand(glyph, seed, d).image;
     const reg::Result r = reg::register_prior(glyph, image, {});
     const cv::Mat gray(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels.data()));
     cv::Mat left, right;
@@ -93,8 +93,8 @@ int main(int argc, char** argv) {
     cv::Mat row;
     cv::hconcat(std::vector{left, right, labels}, row);
     cv::imwrite(out, row);
-    std::printf("{\"confidence\": %.4f, \"ink_explained\": %.4f, \"median_on_ink\": %.4f}\n",
-                r.confidence.score, r.confidence.ink_explained, r.confidence.median_on_ink);
+    std::printf("{\"confidence\": %.4f, \"ink_explained\": %.4f, \"median_on_ink\": %.4f}\n", r.confidence.score,
+                r.confidence.ink_explained, r.confidence.median_on_ink);
   } catch (const inklearn::Error& e) {
     std::fprintf(stderr, "register_figure: %s\n", e.what());
     return 1;

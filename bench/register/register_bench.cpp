@@ -34,8 +34,8 @@ double cpu_ms() {
 }
 
 // register_prior with its thread CPU time.
-reg::Result timed_register(const Glyph& prior, const inklearn::GrayImage& image,
-                           const reg::Options& options, double& cpu) {
+reg::Result timed_register(const Glyph& prior, const inklearn::GrayImage& image, const reg::Options& options,
+                           double& cpu) {
   const double t0 = cpu_ms();
   reg::Result r = reg::register_prior(prior, image, options);
   cpu = cpu_ms() - t0;
@@ -144,11 +144,17 @@ void emit(nlohmann::json j) {
 
 void emit_confidence(const char* task, const std::string& hex, const reg::Result& r, double cpu) {
   const reg::Confidence& c = r.confidence;
-  emit({{"task", task}, {"char", hex}, {"confidence", c.score},
-        {"ink_explained", c.ink_explained}, {"median_on_ink", c.median_on_ink},
+  emit({{"task", task},
+        {"char", hex},
+        {"confidence", c.score},
+        {"ink_explained", c.ink_explained},
+        {"median_on_ink", c.median_on_ink},
         {"weakest_stroke_on_ink", c.weakest_stroke_on_ink},
-        {"ink_in_outlines", c.ink_in_outlines}, {"outlines_on_ink", c.outlines_on_ink}, {"global_on_ink", c.global_on_ink},
-        {"displacement_px", c.displacement_px}, {"cpu_ms", cpu}});
+        {"ink_in_outlines", c.ink_in_outlines},
+        {"outlines_on_ink", c.outlines_on_ink},
+        {"global_on_ink", c.global_on_ink},
+        {"displacement_px", c.displacement_px},
+        {"cpu_ms", cpu}});
 }
 
 void task_deformed(const Run& run, double strength) {
@@ -163,11 +169,17 @@ void task_deformed(const Run& run, double strength) {
     tally.add(r, cpu, &s);
     if (run.per_char) {
       emit_confidence("deformed_char", run.chars[i].hex, r, cpu);
-      emit({{"task", "deformed_char_scores"}, {"char", run.chars[i].hex}, {"strength", strength},
-            {"ink_right", s.ink_right}, {"median_px", quantile(s.distances, 0.5)},
-            {"points_ms", r.timings.points_ms}, {"global_ms", r.timings.global_ms},
-            {"nonrigid_ms", r.timings.nonrigid_ms}, {"strokes_ms", r.timings.strokes_ms},
-            {"labels_ms", r.timings.labels_ms}, {"affine_it", r.affine_iterations},
+      emit({{"task", "deformed_char_scores"},
+            {"char", run.chars[i].hex},
+            {"strength", strength},
+            {"ink_right", s.ink_right},
+            {"median_px", quantile(s.distances, 0.5)},
+            {"points_ms", r.timings.points_ms},
+            {"global_ms", r.timings.global_ms},
+            {"nonrigid_ms", r.timings.nonrigid_ms},
+            {"strokes_ms", r.timings.strokes_ms},
+            {"labels_ms", r.timings.labels_ms},
+            {"affine_it", r.affine_iterations},
             {"nonrigid_it", r.nonrigid_iterations}});
     }
   }
@@ -243,7 +255,8 @@ int main(int argc, char** argv) {
   app.add_option("--lambda", run.options.nonrigid.lambda);
   app.add_option("--rank-tolerance", run.options.nonrigid.rank_tolerance);
   app.add_option("--nonrigid-iterations", run.options.nonrigid.cpd.max_iterations);
-  app.add_option("--sigma2-min", run.options.nonrigid.cpd.sigma2_min, "floor of the non-rigid sigma^2 (units: image side^2)");
+  app.add_option("--sigma2-min", run.options.nonrigid.cpd.sigma2_min,
+                 "floor of the non-rigid sigma^2 (units: image side^2)");
   app.add_option("--affine-iterations", run.options.affine.max_iterations);
   app.add_option("--stroke-iterations", run.options.stroke_iterations);
   app.add_option("--min-confidence", run.options.min_confidence);
@@ -253,8 +266,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   run.options.use_nonrigid = !affine_only;
   try {
-    const auto files = inklearn::bench::list_characters(
-        inklearn::glyph::resolve_data_dir(data, std::filesystem::current_path()));
+    const auto files =
+        inklearn::bench::list_characters(inklearn::glyph::resolve_data_dir(data, std::filesystem::current_path()));
     for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(every)) {
       run.chars.push_back({files[i].hex, inklearn::glyph::load_glyph(files[i].json)});
     }

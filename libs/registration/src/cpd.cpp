@@ -16,36 +16,28 @@ namespace {
 
 void check_inputs(const Points& x, const Points& y, const CpdOptions& o, const char* what) {
   if (x.rows() == 0 || y.rows() == 0) {
-    throw DataError(std::string(what) + ": both point sets must be non-empty (got " +
-                    std::to_string(x.rows()) + " data and " + std::to_string(y.rows()) +
-                    " model points)");
+    throw DataError(std::string(what) + ": both point sets must be non-empty (got " + std::to_string(x.rows()) +
+                    " data and " + std::to_string(y.rows()) + " model points)");
   }
-  if (!(o.outlier_weight >= 0.0 && o.outlier_weight < 1.0) || o.max_iterations < 1 ||
-      !(o.tolerance >= 0.0)) {
-    throw DataError(std::string(what) +
-                    ": outlier_weight must lie in [0, 1), max_iterations >= 1, tolerance >= 0");
+  if (!(o.outlier_weight >= 0.0 && o.outlier_weight < 1.0) || o.max_iterations < 1 || !(o.tolerance >= 0.0)) {
+    throw DataError(std::string(what) + ": outlier_weight must lie in [0, 1), max_iterations >= 1, tolerance >= 0");
   }
 }
 
-bool converged(double before, double after, double tolerance) {
-  return std::abs(before - after) <= tolerance * before;
-}
+bool converged(double before, double after, double tolerance) { return std::abs(before - after) <= tolerance * before; }
 
 // exp(-|a_i - b_j|^2 / (2 beta^2)), rows of a by rows of b.
 Eigen::MatrixXd gaussian(const Points& a, const Points& b, double beta) {
   const Eigen::VectorXd asq = a.rowwise().squaredNorm();
   const Eigen::RowVectorXd bsq = b.rowwise().squaredNorm().transpose();
   Eigen::MatrixXd g = a * b.transpose();
-  g.array() = (((2.0 * g.array()).colwise() - asq.array()).rowwise() - bsq.array()) /
-              (2.0 * beta * beta);
+  g.array() = (((2.0 * g.array()).colwise() - asq.array()).rowwise() - bsq.array()) / (2.0 * beta * beta);
   return g.array().min(0.0).exp().matrix();
 }
 
 }  // namespace
 
-Points AffineMap::apply(const Points& p) const {
-  return ((p * a.transpose()).rowwise() + t.transpose());
-}
+Points AffineMap::apply(const Points& p) const { return ((p * a.transpose()).rowwise() + t.transpose()); }
 
 AffineMap AffineMap::then(const AffineMap& next) const { return {next.a * a, next.a * t + next.t}; }
 
@@ -58,8 +50,7 @@ double initial_sigma2(const Points& x, const Points& y) {
   return total / (2.0 * m * n);
 }
 
-AffineResult affine_cpd(const Points& x, const Points& y, const CpdOptions& options,
-                        double sigma2) {
+AffineResult affine_cpd(const Points& x, const Points& y, const CpdOptions& options, double sigma2) {
   check_inputs(x, y, options, "affine_cpd");
   AffineResult r;
   r.sigma2 = sigma2 > 0 ? sigma2 : initial_sigma2(x, y);
@@ -84,12 +75,10 @@ AffineResult affine_cpd(const Points& x, const Points& y, const CpdOptions& opti
   return r;
 }
 
-Points GaussianField::apply(const Points& p) const {
-  return p + gaussian(p, control, beta) * weights;
-}
+Points GaussianField::apply(const Points& p) const { return p + gaussian(p, control, beta) * weights; }
 
-NonrigidResult nonrigid_cpd(const Points& x, const Points& y, const Points& control,
-                            const NonrigidOptions& options, double sigma2) {
+NonrigidResult nonrigid_cpd(const Points& x, const Points& y, const Points& control, const NonrigidOptions& options,
+                            double sigma2) {
   check_inputs(x, y, options.cpd, "nonrigid_cpd");
   if (control.rows() == 0 || !(options.beta > 0.0) || !(options.lambda > 0.0)) {
     throw DataError("nonrigid_cpd: needs at least one control point, beta > 0 and lambda > 0");

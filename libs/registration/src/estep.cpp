@@ -10,8 +10,7 @@
 namespace inklearn::registration::detail {
 namespace {
 
-#define INKLEARN_ESTEP_CLONES \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define INKLEARN_ESTEP_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 
 // exp(x) for x <= 0 (clamped at -87): 2^round(t) times a degree-6 Taylor polynomial of 2^f on
 // |f| <= 1/2 (relative error below 3e-7); a plain expression, so the loops below vectorise.
@@ -19,15 +18,14 @@ inline float exp_neg(float x) {
   const float t = std::max(x, -87.0F) * std::numbers::log2e_v<float>;
   const float n = std::nearbyint(t);
   const float f = (t - n) * std::numbers::ln2_v<float>;
-  const float p =
-      1.0F + f * (1.0F + f * (0.5F + f * (1.0F / 6 + f * (1.0F / 24 + f * (1.0F / 120 + f / 720)))));
+  const float p = 1.0F + f * (1.0F + f * (0.5F + f * (1.0F / 6 + f * (1.0F / 24 + f * (1.0F / 120 + f / 720)))));
   const auto bits = static_cast<std::int32_t>(n + 127.0F) << 23;
   return p * std::bit_cast<float>(bits);
 }
 
 INKLEARN_ESTEP_CLONES
-void accumulate(const float* yu, const float* yv, int m, const Points& x, float k, float c,
-                float* column, float* p1, float* pxu, float* pxv, double* pt1) {
+void accumulate(const float* yu, const float* yv, int m, const Points& x, float k, float c, float* column, float* p1,
+                float* pxu, float* pxv, double* pt1) {
   for (Eigen::Index n = 0; n < x.rows(); ++n) {
     const auto xu = static_cast<float>(x(n, 0));
     const auto xv = static_cast<float>(x(n, 1));
@@ -67,11 +65,10 @@ void Estep::run(const Points& x, const Points& y, double sigma2, double w) {
     yv_[static_cast<std::size_t>(i)] = static_cast<float>(y(i, 1));
   }
   pt1.resize(x.rows());
-  const double c = 2.0 * std::numbers::pi * sigma2 * w / (1.0 - w) * static_cast<double>(m) /
-                   static_cast<double>(x.rows());
-  accumulate(yu_.data(), yv_.data(), m, x, static_cast<float>(1.0 / (2.0 * sigma2)),
-             static_cast<float>(c), column_.data(), p1_.data(), pxu_.data(), pxv_.data(),
-             pt1.data());
+  const double c =
+      2.0 * std::numbers::pi * sigma2 * w / (1.0 - w) * static_cast<double>(m) / static_cast<double>(x.rows());
+  accumulate(yu_.data(), yv_.data(), m, x, static_cast<float>(1.0 / (2.0 * sigma2)), static_cast<float>(c),
+             column_.data(), p1_.data(), pxu_.data(), pxv_.data(), pt1.data());
   p1.resize(m);
   px.resize(m, 2);
   for (int i = 0; i < m; ++i) {

@@ -8,8 +8,8 @@
 
 namespace inklearn::registration {
 
-GrayImage render_font(const std::string& text, const std::filesystem::path& font,
-                      std::uint64_t seed, const FontOptions& options) {
+GrayImage render_font(const std::string& text, const std::filesystem::path& font, std::uint64_t seed,
+                      const FontOptions& options) {
   if (options.image_size < 16 || !(options.size_min > 0 && options.size_min <= options.size_max)) {
     throw DataError("render_font: needs image_size >= 16 and 0 < size_min <= size_max");
   }
@@ -21,8 +21,7 @@ GrayImage render_font(const std::string& text, const std::filesystem::path& font
   }
   Rng rng(seed);
   const int n = options.image_size;
-  const int height = static_cast<int>(
-      n * (options.size_min + (options.size_max - options.size_min) * rng.uniform()));
+  const int height = static_cast<int>(n * (options.size_min + (options.size_max - options.size_min) * rng.uniform()));
   const double dx = options.offset * n * (2 * rng.uniform() - 1);
   const double dy = options.offset * n * (2 * rng.uniform() - 1);
   // Draw once at the origin to find the ink's box, then centre it (plus the offset).

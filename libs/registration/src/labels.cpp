@@ -30,8 +30,7 @@ struct NearestMedian {
         owner.at<int>(r, c) = static_cast<int>(s);
       }
     }
-    cv::distanceTransform(seeds, distance, seed, cv::DIST_L2, cv::DIST_MASK_5,
-                          cv::DIST_LABEL_PIXEL);
+    cv::distanceTransform(seeds, distance, seed, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
     double max_label = 0;
     cv::minMaxLoc(seed, nullptr, &max_label);
     stroke_of_seed.assign(static_cast<std::size_t>(max_label) + 1, -1);

@@ -29,7 +29,8 @@ double median_of(std::vector<float>& v) {
 // Skeleton pixel centres of `mask` (image frame), thinned on its bounding box.
 Points thin(const cv::Mat& mask) {
   // A margin of 2 px: thinning treats the box's edge as paper only where there is paper.
-  const cv::Rect box = (cv::boundingRect(mask) + cv::Point(-2, -2) + cv::Size(4, 4)) & cv::Rect(0, 0, mask.cols, mask.rows);
+  const cv::Rect box =
+      (cv::boundingRect(mask) + cv::Point(-2, -2) + cv::Size(4, 4)) & cv::Rect(0, 0, mask.cols, mask.rows);
   cv::Mat skeleton;
   cv::ximgproc::thinning(mask(box), skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
   std::vector<cv::Point> pixels;
@@ -55,8 +56,8 @@ Ink analyse_ink(const GrayImage& image, const Options& options) {
   ink.count = cv::countNonZero(ink.mask);
   const double share = static_cast<double>(ink.count) / static_cast<double>(area);
   if (share < options.min_ink_share) {
-    throw DataError("register_prior: the image has no ink (" + std::to_string(ink.count) +
-                    " pixels darker than " + std::to_string(options.ink_threshold) + ")");
+    throw DataError("register_prior: the image has no ink (" + std::to_string(ink.count) + " pixels darker than " +
+                    std::to_string(options.ink_threshold) + ")");
   }
   if (share > options.max_ink_share) {
     throw DataError("register_prior: the image is mostly ink (" +
@@ -84,7 +85,8 @@ Points skeleton_points(const Points& skeleton, int width, int height, int target
   Points out(skeleton.rows(), 2);
   Eigen::Index n = 0;
   for (Eigen::Index i = 0; i < skeleton.rows(); ++i) {
-    const auto key = static_cast<std::size_t>(skeleton(i, 1) / cell) * gw + static_cast<std::size_t>(skeleton(i, 0) / cell);
+    const auto key =
+        static_cast<std::size_t>(skeleton(i, 1) / cell) * gw + static_cast<std::size_t>(skeleton(i, 0) / cell);
     if (taken[key]) continue;
     taken[key] = 1;
     out.row(n++) = skeleton.row(i);
@@ -101,8 +103,7 @@ Eigen::MatrixXd resample(const Eigen::MatrixXd& polyline, double spacing) {
   double seg_start = 0;
   for (int i = 0; i <= pieces; ++i) {
     const double s = len * i / pieces;
-    while (seg + 1 < polyline.rows() &&
-           seg_start + (polyline.row(seg) - polyline.row(seg - 1)).norm() < s) {
+    while (seg + 1 < polyline.rows() && seg_start + (polyline.row(seg) - polyline.row(seg - 1)).norm() < s) {
       seg_start += (polyline.row(seg) - polyline.row(seg - 1)).norm();
       ++seg;
     }
@@ -129,8 +130,7 @@ PriorPoints prior_points(const std::vector<Eigen::MatrixXd>& medians, int target
   for (std::size_t s = 0; s < parts.size(); ++s) {
     out.points.middleRows(row, parts[s].rows()) = parts[s];
     row += parts[s].rows();
-    out.stroke.insert(out.stroke.end(), static_cast<std::size_t>(parts[s].rows()),
-                      static_cast<int>(s));
+    out.stroke.insert(out.stroke.end(), static_cast<std::size_t>(parts[s].rows()), static_cast<int>(s));
   }
   return out;
 }

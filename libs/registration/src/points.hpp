@@ -13,10 +13,10 @@
 namespace inklearn::registration::detail {
 
 struct Ink {
-  cv::Mat mask;         ///< CV_8U, 255 on ink
-  int count = 0;        ///< ink pixels
-  Points skeleton;      ///< skeleton pixel centres (image frame)
-  cv::Mat to_ink;       ///< CV_32F, distance of each pixel to the nearest ink pixel
+  cv::Mat mask;           ///< CV_8U, 255 on ink
+  int count = 0;          ///< ink pixels
+  Points skeleton;        ///< skeleton pixel centres (image frame)
+  cv::Mat to_ink;         ///< CV_32F, distance of each pixel to the nearest ink pixel
   double half_width = 1;  ///< median distance of skeleton pixels to the paper
 };
 

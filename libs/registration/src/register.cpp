@@ -24,8 +24,9 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 
 void check_prior(const glyph::Glyph& prior) {
   if (prior.medians.empty()) {
-    throw DataError("register_prior: the prior has no medians (a hanzi-writer-data entry with "
-                    "\"medians\" is needed: they give the strokes' order and direction)");
+    throw DataError(
+        "register_prior: the prior has no medians (a hanzi-writer-data entry with "
+        "\"medians\" is needed: they give the strokes' order and direction)");
   }
   for (std::size_t s = 0; s < prior.medians.size(); ++s) {
     if (prior.medians[s].rows() < 2 || prior.medians[s].cols() != 2) {
@@ -34,17 +35,18 @@ void check_prior(const glyph::Glyph& prior) {
     }
   }
   if (prior.strokes.size() != prior.medians.size()) {
-    throw DataError("register_prior: the prior has " + std::to_string(prior.strokes.size()) +
-                    " outlines but " + std::to_string(prior.medians.size()) + " medians");
+    throw DataError("register_prior: the prior has " + std::to_string(prior.strokes.size()) + " outlines but " +
+                    std::to_string(prior.medians.size()) + " medians");
   }
 }
 
 void check_options(const Options& o) {
   if (o.image_points < 8 || o.prior_points < 8 || o.control_points < 1 || !(o.max_anisotropy >= 1) ||
       o.stroke_iterations < 0 || !(o.median_spacing > 0) || !(o.max_distance_factor >= 0)) {
-    throw DataError("register_prior: options need image_points, prior_points >= 8, "
-                    "control_points >= 1, max_anisotropy >= 1, stroke_iterations >= 0, median_spacing > 0 and "
-                    "max_distance_factor >= 0");
+    throw DataError(
+        "register_prior: options need image_points, prior_points >= 8, "
+        "control_points >= 1, max_anisotropy >= 1, stroke_iterations >= 0, median_spacing > 0 and "
+        "max_distance_factor >= 0");
   }
 }
 
@@ -92,9 +94,8 @@ AffineMap limit_anisotropy(const AffineMap& m, double max_ratio, const Eigen::Ve
 
 // EM steps in which each stroke may translate: the strokes compete for the data points through
 // the shared posteriors; a stroke's shift is its posterior-weighted mean residual.
-std::vector<Eigen::Vector2d> stroke_shifts(const Points& x, const Points& y,
-                                           const std::vector<int>& stroke, std::size_t strokes,
-                                           double sigma2, const Options& options) {
+std::vector<Eigen::Vector2d> stroke_shifts(const Points& x, const Points& y, const std::vector<int>& stroke,
+                                           std::size_t strokes, double sigma2, const Options& options) {
   std::vector<Eigen::Vector2d> shift(strokes, Eigen::Vector2d::Zero());
   detail::Estep e;
   Points ty = y;
@@ -168,8 +169,7 @@ Confidence confidence_of(const detail::Ink& ink, const detail::Labelling& labels
   }
   c.median_on_ink = all > 0 ? on / all : 0.0;
   c.global_on_ink = on_ink_share(ink, global, near);
-  c.displacement_px = std::sqrt((final_points - global).squaredNorm() /
-                                static_cast<double>(global.rows()));
+  c.displacement_px = std::sqrt((final_points - global).squaredNorm() / static_cast<double>(global.rows()));
   c.score = std::min(c.median_on_ink, 0.5 * (c.ink_in_outlines + c.outlines_on_ink));
   return c;
 }
@@ -196,16 +196,14 @@ Result register_prior(const glyph::Glyph& prior, const GrayImage& image, const O
   warp.affine = limit_anisotropy(start.then(affine.map), options.max_anisotropy, y.colwise().mean().transpose());
   const Points ya = warp.affine.apply(y);
   const auto t2 = Clock::now();
-  NonrigidResult nonrigid{{farthest_points(ya, 1), Eigen::MatrixX2d::Zero(1, 2), 1.0},
-                          affine.sigma2, 0};
+  NonrigidResult nonrigid{{farthest_points(ya, 1), Eigen::MatrixX2d::Zero(1, 2), 1.0}, affine.sigma2, 0};
   if (options.use_nonrigid) {
     const Points control = farthest_points(ya, options.control_points);
     nonrigid = nonrigid_cpd(x, ya, control, options.nonrigid, affine.sigma2);
   }
   warp.field = nonrigid.field;
   const auto t3 = Clock::now();
-  warp.shift = stroke_shifts(x, warp.field.apply(ya), pp.stroke, prior.medians.size(),
-                             nonrigid.sigma2, options);
+  warp.shift = stroke_shifts(x, warp.field.apply(ya), pp.stroke, prior.medians.size(), nonrigid.sigma2, options);
   const auto t4 = Clock::now();
   Result r;
   r.width = image.width;
@@ -214,8 +212,8 @@ Result register_prior(const glyph::Glyph& prior, const GrayImage& image, const O
     r.medians.push_back(warp.apply(detail::resample(pixels.medians[s], options.median_spacing), s));
     r.outlines.push_back(warp_outline(pixels.outlines[s], warp, s));
   }
-  detail::Labelling labels = detail::label_ink(ink, r.outlines, r.medians,
-                                               options.max_distance_factor * ink.half_width);
+  detail::Labelling labels =
+      detail::label_ink(ink, r.outlines, r.medians, options.max_distance_factor * ink.half_width);
   const Points final_points = (warp.field.apply(ya) + shift_rows(warp.shift, pp.stroke)) / warp.scale;
   r.confidence = confidence_of(ink, labels, r.medians, ya / warp.scale, final_points);
   r.accepted = r.confidence.score >= options.min_confidence;
@@ -237,8 +235,7 @@ void require_accepted(const Result& result, const Options& options) {
                 "outlines and %.1f %% of their area is ink, %.1f %% of its registered medians lie on ink "
                 "(confidence %.3f < %.3f); is it the prior of another character?",
                 100 * result.confidence.ink_in_outlines, 100 * result.confidence.outlines_on_ink,
-                100 * result.confidence.median_on_ink,
-                result.confidence.score, options.min_confidence);
+                100 * result.confidence.median_on_ink, result.confidence.score, options.min_confidence);
   throw DataError(buf);
 }
 

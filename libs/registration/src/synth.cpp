@@ -20,11 +20,11 @@ struct Deformation {
   double scale = 1;
   Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
   Vec translation = Vec::Zero();
-  std::array<Vec, 3> freq;   // cycles per em box
-  std::array<Vec, 3> amp;    // em units
+  std::array<Vec, 3> freq;  // cycles per em box
+  std::array<Vec, 3> amp;   // em units
   std::array<double, 3> phase{};
-  std::vector<Vec> shift;    // per stroke
-  std::vector<double> width; // per stroke factor
+  std::vector<Vec> shift;     // per stroke
+  std::vector<double> width;  // per stroke factor
 
   Vec global(const Vec& p) const {
     Vec d = Vec::Zero();
@@ -42,8 +42,7 @@ Deformation draw(Rng& rng, std::size_t strokes, const DeformOptions& o) {
   d.scale = 1 + t * (between(rng, o.scale_min, o.scale_max) - 1);
   const double angle = t * between(rng, -o.rotation_deg, o.rotation_deg) * std::numbers::pi / 180;
   d.rotation = Eigen::Rotation2Dd(angle).toRotationMatrix();
-  d.translation = t * Vec(between(rng, -o.translation, o.translation),
-                          between(rng, -o.translation, o.translation));
+  d.translation = t * Vec(between(rng, -o.translation, o.translation), between(rng, -o.translation, o.translation));
   double power = 0;
   for (std::size_t k = 0; k < d.freq.size(); ++k) {
     const double f = between(rng, 0.5, 1.5);
@@ -106,8 +105,8 @@ std::vector<int> true_labels(const glyph::PixelGlyph& pg, const GrayImage& image
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t s = 0; s < inside.size(); ++s) {
       if (covers > 0 && !inside[s][i]) continue;
-      const double d = covers > 0 ? glyph::distance_to_polyline(pg.medians[s], p)
-                                  : glyph::distance_to_outline(pg.outlines[s], p);
+      const double d =
+          covers > 0 ? glyph::distance_to_polyline(pg.medians[s], p) : glyph::distance_to_outline(pg.outlines[s], p);
       if (d < best) best = d, labels[i] = static_cast<int>(s);
     }
   }
@@ -120,8 +119,9 @@ Sample another_hand(const glyph::Glyph& prior, std::uint64_t seed, const DeformO
   if (options.image_size < 16 || !(options.strength >= 0) ||
       !(options.scale_min > 0 && options.scale_min <= options.scale_max) ||
       !(options.width_change >= 0 && options.width_change < 1)) {
-    throw DataError("another_hand: needs image_size >= 16, strength >= 0, "
-                    "0 < scale_min <= scale_max and width_change in [0, 1)");
+    throw DataError(
+        "another_hand: needs image_size >= 16, strength >= 0, "
+        "0 < scale_min <= scale_max and width_change in [0, 1)");
   }
   Rng rng(seed);
   const Deformation d = draw(rng, prior.strokes.size(), options);

@@ -26,7 +26,8 @@ Points shape(int n) {
 // curve: that is no error).
 double mean_nearest(const Points& a, const Points& b) {
   double sum = 0;
-  for (Eigen::Index i = 0; i < a.rows(); ++i) sum += std::sqrt((b.rowwise() - a.row(i)).rowwise().squaredNorm().minCoeff());
+  for (Eigen::Index i = 0; i < a.rows(); ++i)
+    sum += std::sqrt((b.rowwise() - a.row(i)).rowwise().squaredNorm().minCoeff());
   return sum / static_cast<double>(a.rows());
 }
 

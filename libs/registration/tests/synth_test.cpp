@@ -18,10 +18,12 @@ TEST_CASE("another_hand is deterministic from its seed and labels every ink pixe
   CHECK(a.image.pixels != c.image.pixels);
   REQUIRE(a.labels.size() == a.image.pixels.size());
   std::vector<int> per_stroke(prior.strokes.size(), 0);
+  int mismatched = 0;
   for (std::size_t i = 0; i < a.labels.size(); ++i) {
-    CHECK((a.image.pixels[i] < 128) == (a.labels[i] >= 0));
+    mismatched += (a.image.pixels[i] < 128) != (a.labels[i] >= 0);
     if (a.labels[i] >= 0) ++per_stroke[static_cast<std::size_t>(a.labels[i])];
   }
+  CHECK(mismatched == 0);
   for (int n : per_stroke) CHECK(n > 0);
   CHECK(a.medians.size() == prior.medians.size());
 }

@@ -18,8 +18,8 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 struct CpdOptions {
   double outlier_weight = 0.1;  ///< w of the uniform outlier component, in [0, 1)
   int max_iterations = 40;
-  double tolerance = 1e-3;      ///< stop when sigma^2 changes by less than this fraction
-  double sigma2_min = 1e-8;     ///< floor of sigma^2 (same unit squared as the points)
+  double tolerance = 1e-3;   ///< stop when sigma^2 changes by less than this fraction
+  double sigma2_min = 1e-8;  ///< floor of sigma^2 (same unit squared as the points)
 };
 
 /// p -> a p + t.
@@ -42,12 +42,11 @@ double initial_sigma2(const Points& x, const Points& y);
 
 /// Affine CPD of `y` to `x`, starting from y itself (compose a start map before calling).
 /// `sigma2` <= 0 means initial_sigma2(x, y). \throws DataError for empty sets or bad options.
-AffineResult affine_cpd(const Points& x, const Points& y, const CpdOptions& options,
-                        double sigma2 = 0);
+AffineResult affine_cpd(const Points& x, const Points& y, const CpdOptions& options, double sigma2 = 0);
 
 /// A smooth displacement field: p -> p + sum_k g(p, c_k) w_k, g(p, c) = exp(-|p-c|^2/(2 beta^2)).
 struct GaussianField {
-  Points control;                 ///< K x 2 control points
+  Points control;                                    ///< K x 2 control points
   Eigen::Matrix<double, Eigen::Dynamic, 2> weights;  ///< K x 2 coefficients w_k
   double beta = 1;
 
@@ -71,8 +70,8 @@ struct NonrigidResult {
 /// Non-rigid CPD of `y` to `x` with the displacement field spanned by Gaussians on `control`
 /// (K x 2, K >= 1; e.g. a subset of y). `sigma2` <= 0 means initial_sigma2(x, y).
 /// \throws DataError for empty sets or bad options.
-NonrigidResult nonrigid_cpd(const Points& x, const Points& y, const Points& control,
-                            const NonrigidOptions& options, double sigma2 = 0);
+NonrigidResult nonrigid_cpd(const Points& x, const Points& y, const Points& control, const NonrigidOptions& options,
+                            double sigma2 = 0);
 
 /// Up to `count` rows of `p` chosen by farthest-point sampling from its first row (all rows when
 /// p has no more than `count`).

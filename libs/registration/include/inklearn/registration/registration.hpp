@@ -12,7 +12,7 @@
 /// 2. global: a moment start (centroids and spreads of the two point sets), then affine CPD;
 /// 3. non-rigid: CPD with a Gaussian displacement field on `control_points` control points;
 /// 4. per stroke: a translation of each stroke by a few EM steps in which the strokes compete for
-///    the image points (strokes of a hand move independently);
+///    the image points (strokes of a hand move independently); off by default (stroke_iterations);
 /// 5. labels: the prior's outlines are carried by the same warp; an ink pixel inside exactly one
 ///    registered outline gets that stroke, one inside several or none the stroke of the nearest
 ///    registered median (none: only within `max_distance_factor` stroke half-widths, otherwise
@@ -23,8 +23,8 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/types.hpp"
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/registration/cpd.hpp"
 
 namespace inklearn::registration {
@@ -48,7 +48,7 @@ struct Options {
   int stroke_iterations = 0;
   double max_distance_factor = 2.5;  ///< reach of a median for ink outside every outline
   double median_spacing = 2.0;       ///< px between the points of a returned median
-  double max_anisotropy = 1.6;  ///< largest ratio of the global map's singular values
+  double max_anisotropy = 1.6;       ///< largest ratio of the global map's singular values
   /// Below this confidence (Confidence::score) a caller refuses: the prior does not describe
   /// the image (e.g. another character's prior). Chosen by measurement on 60 characters
   /// (bench/register/README.md): right priors at moderate deformation all score above it, LXGW
@@ -57,13 +57,13 @@ struct Options {
 };
 
 struct Confidence {
-  double ink_explained = 0;  ///< share of ink pixels labelled with a stroke (1 - unexplained)
-  double median_on_ink = 0;  ///< share of registered median points on (or next to) ink
-  double ink_in_outlines = 0;  ///< share of ink pixels inside a registered outline
-  double outlines_on_ink = 0;  ///< share of the registered outlines' area that is ink
+  double ink_explained = 0;          ///< share of ink pixels labelled with a stroke (1 - unexplained)
+  double median_on_ink = 0;          ///< share of registered median points on (or next to) ink
+  double ink_in_outlines = 0;        ///< share of ink pixels inside a registered outline
+  double outlines_on_ink = 0;        ///< share of the registered outlines' area that is ink
   double weakest_stroke_on_ink = 0;  ///< the smallest such share of one stroke
-  double global_on_ink = 0;  ///< share of the prior's points on ink after the global step alone
-  double displacement_px = 0;  ///< RMS move of the prior's points by steps 3 and 4
+  double global_on_ink = 0;          ///< share of the prior's points on ink after the global step alone
+  double displacement_px = 0;        ///< RMS move of the prior's points by steps 3 and 4
   /// min(median_on_ink, (ink_in_outlines + outlines_on_ink) / 2): the medians must lie on ink,
   /// and the registered outlines must cover the ink and be covered by it.
   double score = 0;
@@ -100,8 +100,7 @@ struct Result {
 /// Registers `prior` to `image` (see the file comment).
 /// \throws DataError when the prior has no stroke or a median with fewer than 2 points, the
 /// image is empty, has no ink, or is mostly ink; or options are invalid.
-Result register_prior(const glyph::Glyph& prior, const GrayImage& image,
-                      const Options& options = {});
+Result register_prior(const glyph::Glyph& prior, const GrayImage& image, const Options& options = {});
 
 /// \throws DataError saying the prior does not match the image (with both confidence shares and
 /// the threshold) when `result` was not accepted.

@@ -14,8 +14,8 @@
 
 #include <Eigen/Core>
 
-#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/core/types.hpp"
+#include "inklearn/glyph/glyph.hpp"
 
 namespace inklearn::registration {
 
@@ -23,7 +23,7 @@ namespace inklearn::registration {
 /// prior itself, 2: twice as far from it).
 struct DeformOptions {
   double strength = 1.0;
-  double scale_min = 0.85;        ///< global scale drawn in [scale_min, scale_max]
+  double scale_min = 0.85;  ///< global scale drawn in [scale_min, scale_max]
   double scale_max = 1.05;
   double rotation_deg = 6.0;      ///< global rotation drawn in +-rotation_deg
   double translation = 40.0;      ///< em units, global shift drawn in +-translation per axis
@@ -48,9 +48,9 @@ Sample another_hand(const glyph::Glyph& prior, std::uint64_t seed, const DeformO
 
 struct FontOptions {
   int image_size = 256;
-  double size_min = 0.70;   ///< font height drawn in [size_min, size_max] of the image side
+  double size_min = 0.70;  ///< font height drawn in [size_min, size_max] of the image side
   double size_max = 0.92;
-  double offset = 0.06;     ///< centre shifted by up to this share of the image side per axis
+  double offset = 0.06;  ///< centre shifted by up to this share of the image side per axis
 };
 
 /// `text` (one character, UTF-8) rendered black on white with `font` at a placement and size
