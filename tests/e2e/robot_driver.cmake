@@ -87,8 +87,9 @@ elseif(CASE STREQUAL "robot_study")  # the executor as a variant: simulated agai
   endif()
   # The arm variant is scored on executed.png: its study row holds the executed metrics.
   json_get(exe ${runs}/arm/seed-1/summary.json executed_metrics ssim)
-  file(READ ${WORK}/study/runs.jsonl rows)
-  string(FIND "${rows}" "${exe}" at)
+  string(SUBSTRING "${exe}" 0 8 exe)  # CMake prints 17 digits, the study 16
+  file(STRINGS ${WORK}/study/runs.jsonl rows REGEX "\"variant\":\"arm\"")
+  string(FIND "${rows}" "\"ssim\":${exe}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the study's rows do not hold the arm's executed SSIM ${exe}:\n${rows}")
   endif()
