@@ -8,7 +8,8 @@ endif()
 set(INKLEARN_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/inklearn)
 
 file(GLOB INKLEARN_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(inklearn_python MODULE ${INKLEARN_PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimisation (it only lengthens the link; the work is in core and plugins).
+pybind11_add_module(inklearn_python MODULE NO_EXTRAS ${INKLEARN_PYTHON_SOURCES})
 target_link_libraries(inklearn_python PRIVATE inklearn_host_lib inklearn_core)
 target_include_directories(inklearn_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The core library is found relative to the module: <build>/lib from <build>/python/inklearn, and

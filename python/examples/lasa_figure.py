@@ -17,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Ellipse  # noqa: E402
 import numpy as np  # noqa: E402
 
 import inklearn  # noqa: E402
@@ -69,9 +70,11 @@ def main():
     fig, ax = plt.subplots(figsize=(7, 6))
     for i, (_, pos) in enumerate(shape["demos"]):
         ax.plot(pos[:, 0], pos[:, 1], color="0.7", lw=1, label="demonstrations" if i == 0 else None)
-    sd = np.sqrt(np.stack([cov[:, 0, 0], cov[:, 1, 1]], axis=1))
-    ax.fill_between(mean[:, 0], mean[:, 1] - 2 * sd[:, 1], mean[:, 1] + 2 * sd[:, 1], color="tab:blue", alpha=0.15,
-                    label="GMR mean +- 2 sd (y)")
+    for i in range(0, len(t), 12):  # the GMR covariance: 2-sd ellipses along the mean
+        vals, vecs = np.linalg.eigh(cov[i])
+        angle = np.degrees(np.arctan2(vecs[1, 1], vecs[0, 1]))
+        ax.add_patch(Ellipse(mean[i], 4 * np.sqrt(vals[1]), 4 * np.sqrt(vals[0]), angle=angle, color="tab:blue",
+                             alpha=0.12, label="GMR 2-sd ellipses" if i == 0 else None))
     ax.plot(mean[:, 0], mean[:, 1], color="tab:blue", lw=2, label=f"GMR mean (K = {args.components})")
     ax.plot(reproduced[:, 0], reproduced[:, 1], "--", color="tab:orange", lw=2, label="DMP reproduction")
     ax.plot(generalised[:, 0], generalised[:, 1], color="tab:green", lw=2, label="DMP from a new start")

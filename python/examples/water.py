@@ -64,6 +64,7 @@ def main():
         out = Path(args.keep) if args.keep else work / "results"
         result = inklearn.run(cfg, out, force=bool(args.keep))
         draw(result, args.out)
+        print(f"water: results {result.path}" if args.keep else "water: results in a temporary folder (removed; --keep DIR keeps them)")
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -89,15 +90,15 @@ def draw(result, png):
     ax.set_title("ink samples, FGMM axes (black), DMP reproductions")
     ax.legend(fontsize=7, loc="lower right")
     axes[2].imshow(mpimg.imread(result.path / "simulated.png"), cmap="gray")
-    values = {m["id"]: m["value"] for m in result.metrics["metrics"]} if result.metrics else {}
-    axes[2].set_title("brush rendering  " + "  ".join(f"{k} {v:.3g}" for k, v in values.items()
-                                                       if isinstance(v, (int, float))))
+    image = result.metrics["image"]
+    values = "  ".join(f"{m['name']} {m['value']:.3g}" for m in image.values() if m["available"])
+    axes[2].set_title(f"brush rendering: {values}  ink IoU {result.metrics['ink_iou']:.3f}")
     for a in (axes[0], axes[2]):
         a.axis("off")
     fig.suptitle(f"{result.config['data']['character']} from Python: inklearn.run -> {len(strokes)} strokes")
     fig.tight_layout()
     fig.savefig(png, dpi=90)
-    print(f"water: {len(strokes)} strokes; results {result.path}; figure: {png}")
+    print(f"water: {len(strokes)} strokes; figure: {png}")
 
 
 if __name__ == "__main__":

@@ -48,13 +48,16 @@ _inklearn.set_plugin_dirs(_default_plugin_dirs())
 
 
 class RunResult:
-    """The results folder of one ``run``: ``path``, ``config`` (config.resolved.json), ``metrics``
-    (metrics.json, or None), ``files`` (every file, relative), ``json(name)`` and ``table(name)``."""
+    """The results folder of one ``run``: ``path``, ``config`` (the resolved config: every default
+    filled), ``resolved`` (the whole config.resolved.json: also plugins with versions, host, seed),
+    ``metrics`` (metrics.json, or None), ``files`` (every file, relative), ``json(name)`` and
+    ``table(name)``."""
 
     def __init__(self, path):
         self.path = _Path(path)
         self.files = sorted(str(p.relative_to(self.path)) for p in self.path.rglob("*") if p.is_file())
-        self.config = self.json("config.resolved.json")
+        self.resolved = self.json("config.resolved.json")
+        self.config = self.resolved["config"]
         self.metrics = self.json("metrics.json") if (self.path / "metrics.json").is_file() else None
 
     def json(self, name):

@@ -7,6 +7,7 @@
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "common.hpp"
 #include "inklearn/core/errors.hpp"
@@ -23,7 +24,7 @@ namespace {
 using Paths = std::vector<std::filesystem::path>;
 
 // The module's folders followed by the caller's extra ones (the host adds $INKLEARN_PLUGIN_PATH).
-Paths dirs_with(const std::vector<std::string>& extra) {
+Paths dirs_with(const Paths& extra) {
   Paths out = module_plugin_dirs();
   out.insert(out.end(), extra.begin(), extra.end());
   return out;
@@ -65,8 +66,7 @@ py::list rejected_plugins() {
   return out;
 }
 
-std::string run(const std::string& config, const std::string& out, bool force, bool verbose,
-                const std::vector<std::string>& plugin_path) {
+std::string run(const std::string& config, const std::string& out, bool force, bool verbose, const Paths& plugin_path) {
   const Paths dirs = dirs_with(plugin_path);
   std::ostringstream text;
   const py::gil_scoped_release release;
@@ -77,7 +77,7 @@ std::string run(const std::string& config, const std::string& out, bool force, b
 
 std::string bench(const std::string& study, const std::string& out, int jobs, bool resume,
                   const std::optional<std::string>& data, std::size_t stop_after, bool verbose,
-                  const std::vector<std::string>& plugin_path) {
+                  const Paths& plugin_path) {
   host::study::StudyOptions o;
   o.study_file = study;
   o.out = out;
@@ -96,8 +96,7 @@ std::string bench(const std::string& study, const std::string& out, int jobs, bo
 }
 
 py::object compare(const std::string& reference, const std::string& test,
-                   const std::optional<std::vector<std::string>>& metrics,
-                   const std::vector<std::string>& plugin_path) {
+                   const std::optional<std::vector<std::string>>& metrics, const Paths& plugin_path) {
   host::CompareOptions o;
   o.reference = reference;
   o.test = test;
@@ -110,11 +109,12 @@ py::object compare(const std::string& reference, const std::string& test,
   return doc;
 }
 
-py::dict lasa_shape(const std::string& name, const std::optional<std::string>& dir) {
+py::dict lasa_shape(const std::string& name, const std::optional<std::filesystem::path>& dir) {
   host::LasaShape shape;
   {
     const py::gil_scoped_release release;
-    const std::filesystem::path folder = host::resolve_lasa_dir(dir, std::filesystem::current_path());
+    const std::filesystem::path folder = host::resolve_lasa_dir(
+        dir ? std::optional<std::string>(dir->string()) : std::nullopt, std::filesystem::current_path());
     shape = host::read_lasa_shape(folder / (name + ".mat"));
   }
   py::dict out;
@@ -130,7 +130,7 @@ py::dict lasa_shape(const std::string& name, const std::optional<std::string>& d
 }  // namespace
 
 void bind_host(py::module_& m) {
-  const auto no_dirs = std::vector<std::string>{};
+  const auto no_dirs = Paths{};
   m.def(
       "version", [] { return std::string(host::version()); }, "The inklearn version of this build.");
   m.def(
@@ -154,7 +154,7 @@ void bind_host(py::module_& m) {
       py::arg("name"), "An embedded document schema ('config', 'fit-result', ...) or a plugin's parameter schema.");
   m.def(
       "validate",
-      [](const std::string& file, const std::vector<std::string>& plugin_path) {
+      [](const std::filesystem::path& file, const Paths& plugin_path) {
         const Paths dirs = dirs_with(plugin_path);
         std::ostringstream out;
         const py::gil_scoped_release release;

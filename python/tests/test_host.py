@@ -28,7 +28,7 @@ def test_run_returns_the_results(tmp_path):
     r = inklearn.run(cfg, tmp_path / "out")
     assert r.path == tmp_path / "out" and "metrics.json" in r.files and "simulated.png" in r.files
     assert r.config["mixture"]["plugin"] == "gmm" and r.config["mixture"]["params"]["components"] == 3
-    assert r.metrics is not None
+    assert r.metrics["format"] == "inklearn.character-metrics" and r.metrics["image"]["psnr"]["value"] > 10
     rep = r.table("strokes/" + sorted({f.split("/")[1] for f in r.files if f.startswith("strokes/")})[0] +
                   "/reproduction.csv")
     assert set(rep) == {"t", "u", "v"} and np.all(np.diff(rep["t"]) > 0)
@@ -49,8 +49,8 @@ def test_compare_gives_metric_values():
     assert values["mse"] == 0 and values["psnr"] == float("inf") and values["ssim"] == pytest.approx(1)
     full = inklearn.compare(png, png, metrics="mse", full=True)
     assert full["format"] == "inklearn.compare" and full["metrics"][0]["better"] == "lower"
-    with pytest.raises(inklearn.DataError):
-        inklearn.compare(png, HANZI / "4e00.png")  # sizes differ or unreadable: DataError as the CLI
+    with pytest.raises(inklearn.DataError, match="no-such.png"):
+        inklearn.compare(png, HANZI / "no-such.png")
 
 
 def test_bench_runs_a_small_study(tmp_path):

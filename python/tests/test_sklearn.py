@@ -9,7 +9,7 @@ from conftest import arc, blobs
 sklearn = pytest.importorskip("sklearn")
 from sklearn.base import clone  # noqa: E402
 from sklearn.mixture import GaussianMixture as SkGaussianMixture  # noqa: E402
-from sklearn.model_selection import GridSearchCV  # noqa: E402
+from sklearn.model_selection import GridSearchCV, KFold  # noqa: E402
 
 
 def start(X):
@@ -56,7 +56,8 @@ def test_clone_and_grid_search_over_n_components():
     gm = inklearn.GaussianMixture(2, random_state=1, plugin_params={"n_init": 3})
     c = clone(gm)
     assert c is not gm and c.get_params() == gm.get_params()
-    search = GridSearchCV(inklearn.GaussianMixture(random_state=1), {"n_components": [1, 2, 3, 4]}, cv=3)
+    search = GridSearchCV(inklearn.GaussianMixture(random_state=1), {"n_components": [1, 2, 3, 4]},
+                          cv=KFold(3, shuffle=True, random_state=0))
     search.fit(X)
     scores = search.cv_results_["mean_test_score"]
     assert scores[0] < scores[1] < scores[2]
