@@ -66,3 +66,25 @@ def test_python_runs_while_a_fit_runs():
     # held GIL: this loop would stall for the whole fit (gap ~ seconds)
     assert gap < 0.5 * seconds, f"the main thread stalled {gap:.3f} s during a {seconds:.3f} s fit"
     assert ticks > 100
+
+
+def test_python_runs_while_a_pipeline_runs(tmp_path):
+    from test_host import character_config
+    cfg = character_config(tmp_path)
+    done = threading.Event()
+
+    def work():
+        inklearn.run(cfg, tmp_path / "out")
+        done.set()
+
+    worker = threading.Thread(target=work)
+    start = last = time.perf_counter()
+    gap = 0.0
+    worker.start()
+    while not done.is_set():
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+    worker.join()
+    wall = time.perf_counter() - start
+    assert (tmp_path / "out" / "metrics.json").is_file()
+    assert gap < 0.5 * wall, f"the main thread stalled {gap:.3f} s during a {wall:.3f} s run"
