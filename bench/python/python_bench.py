@@ -14,7 +14,7 @@ task-specific fields):
 - threads: two GaussianMixture fits in two Python threads vs the same two one after the other
   (wall and process CPU), showing the released GIL.
 
-Usage: python_bench.py [--reps-scale 1] [--iters 100] [--skip-sklearn]
+Usage: python_bench.py [--reps-scale 1] [--iters 100] [--skip-sklearn] [--tasks overhead,gmm,threads]
 """
 import argparse
 import json
@@ -50,9 +50,17 @@ def fit_overhead(reps):
         wall.append(w)
         inner.append(m.seconds)
         over.append(w - m.seconds)
+    # Mixture.params resolves the parameters once more (core's Params::resolve, a JSON Schema check, as
+    # PluginRegistry::create does inside every fit): the share of the overhead that is core's validation.
+    resolve = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        m.params
+        resolve.append(time.perf_counter() - t0)
     emit({"task": "fit_overhead", "impl": "inklearn.fit_mixture", "N": 100, "D": 2, "K": 2, **timing(wall),
           "core_fit_median_s": statistics.median(inner), "overhead_median_us": 1e6 * statistics.median(over),
-          "overhead_min_us": 1e6 * min(over), "goal_us": 50})
+          "overhead_min_us": 1e6 * min(over), "param_validation_median_us": 1e6 * statistics.median(resolve),
+          "goal_us": 50})
 
 
 def mixture_data(n, seed=11):
@@ -141,11 +149,16 @@ def main():
     ap.add_argument("--reps-scale", type=float, default=1.0)
     ap.add_argument("--iters", type=int, default=100)
     ap.add_argument("--skip-sklearn", action="store_true")
+    ap.add_argument("--tasks", default="overhead,gmm,threads")
     args = ap.parse_args()
+    tasks = args.tasks.split(",")
     scale = lambda n: max(1, round(n * args.reps_scale))  # noqa: E731
-    fit_overhead(scale(2000))
-    gmm_fit(scale(5), args.iters, args.skip_sklearn)
-    threads(scale(5))
+    if "overhead" in tasks:
+        fit_overhead(scale(2000))
+    if "gmm" in tasks:
+        gmm_fit(scale(5), args.iters, args.skip_sklearn)
+    if "threads" in tasks:
+        threads(scale(5))
 
 
 if __name__ == "__main__":

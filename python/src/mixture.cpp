@@ -132,11 +132,11 @@ PyMixture fit_mixture(const std::string& plugin, const py::handle& x, std::uint6
   {
     const py::gil_scoped_release release;
     const auto model = reg->create_as<MixtureModel>(plugin, values);
-    const PluginDescriptor* d = model->descriptor();
-    out.params = Params::resolve(ParamTable{d->params, d->n_params}, values).json();
     out.fit = model->fit(samples.matrix(), RunContext{seed, nullptr});
     out.plugin = model->label();
+    out.model = model;
   }
+  out.given = std::move(values);
   out.mixture = std::move(out.fit.mixture);
   out.fit.mixture = Mixture();
   out.fitted = true;
@@ -152,7 +152,12 @@ const FitResult& fit_of(const PyMixture& m) {
 void bind_fit_record(py::class_<PyMixture>& c) {
   c.def_property_readonly("fitted", [](const PyMixture& m) { return m.fitted; })
       .def_property_readonly("plugin", [](const PyMixture& m) { return m.plugin; })
-      .def_property_readonly("params", [](const PyMixture& m) { return to_python(m.params); })
+      .def_property_readonly("params",
+                             [](const PyMixture& m) {
+                               fit_of(m);
+                               const PluginDescriptor* d = m.model->descriptor();
+                               return to_python(Params::resolve(ParamTable{d->params, d->n_params}, m.given).json());
+                             })
       .def_property_readonly("seed", [](const PyMixture& m) { return m.seed; })
       .def_property_readonly("n_iter", [](const PyMixture& m) { return fit_of(m).iterations; })
       .def_property_readonly("converged", [](const PyMixture& m) { return fit_of(m).converged; })
