@@ -1,7 +1,7 @@
 """scikit-learn style estimators over inklearn's plugins: GaussianMixture (any mixture-model
 plugin: gmm, acagmm, fgmm, fgmm-ceres, ...), GMR (a mixture plus a regressor plugin) and DMP (a
 movement-primitive plugin). Pure Python over the compiled core; scikit-learn itself is not
-needed, but ``sklearn.base.clone``, ``GridSearchCV`` and ``Pipeline`` work with them."""
+needed, but ``sklearn.base.clone`` and ``GridSearchCV`` work with them."""
 import inspect
 import json
 import os
