@@ -63,7 +63,8 @@ TEST_CASE("study: runs.jsonl keeps complete rows and drops a cut-off last line")
   CHECK(done.count(RunKey{"a", "GMM", 1}) == 1);
   CHECK(done.count(RunKey{"c", "GMM", 1}) == 0);
   {  // resuming cuts the partial line away before appending
-    RunLog log(file, c.valid_bytes);
+    RunLog log(file);
+    CHECK(log.dropped_torn_tail());
     log.append(row("c", "GMM", 1));
   }
   CHECK(read_text(file) == good + row("c", "GMM", 1).dump() + "\n");
@@ -96,7 +97,7 @@ TEST_CASE("study: an absent runs.jsonl is an empty study; a damaged middle line 
 TEST_CASE("study: run log appends from several threads give whole lines") {
   const fs::path file = inklearn::test::scratch("runs-threads.jsonl");
   {
-    RunLog log(file, 0);
+    RunLog log(file);
     std::vector<std::thread> threads;
     for (int t = 0; t < 4; ++t)
       threads.emplace_back([&, t] {

@@ -19,10 +19,12 @@ foreach(case ${INKLEARN_E2E_CASES})
 endforeach()
 
 # `inklearn compare` and `inklearn bench` (study_driver.cmake).
-foreach(case compare_pairs compare_inputs bench_resume bench_failure bench_bad_configs bench_table2)
+foreach(case compare_pairs compare_inputs bench_resume bench_failure bench_bad_configs bench_table2 bench_crash
+             bench_kill bench_shard)
   add_test(NAME e2e.${case}
     COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
             -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DCRASH_PLUGIN_DIR=${CMAKE_BINARY_DIR}/test-plugins/crash
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/study_driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
 endforeach()

@@ -31,3 +31,9 @@ file(WRITE ${fixture_root}/garbage/inklearn_plugin_garbage.so "this is not an EL
 add_test(NAME loader.plugins_export_only_the_manifest
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${INKLEARN_PLUGIN_DIR})
 set_tests_properties(loader.plugins_export_only_the_manifest PROPERTIES LABELS unit)
+
+# A mixture that segfaults, aborts, hangs or exhausts memory in fit: the study runner's worker
+# processes must record such runs as failed and go on (tests/e2e/study_driver.cmake, bench_crash).
+inklearn_add_plugin(fixture_crashing_mixture SOURCES fixtures/crashing_mixture.cpp)
+set_target_properties(fixture_crashing_mixture PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${fixture_root}/crash
+  OUTPUT_NAME crashing_mixture)

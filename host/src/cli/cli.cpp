@@ -122,6 +122,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   bench->add_option("--stop-after", a.bench.stop_after,
                     "Stop after this many new runs, before the summary (0 = no limit)");
   bench->add_flag("-q,--quiet", a.bench.quiet, "No progress on stderr");
+  study::add_bench_options(*bench, a.bench);
   add_plugin_path(bench, a);
 
   try {
@@ -152,7 +153,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       a.bench.plugin_dirs = a.plugin_paths;
       if (!a.bench_data.empty()) a.bench.data = a.bench_data;
       a.bench.terminal = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
-      study::run_study(a.bench, out, err);
+      study::run_bench(a.bench, out, err);
     }
     return 0;
   } catch (const Error& e) {

@@ -66,6 +66,9 @@ class PipelineAdapter {
   }
   /// `config` set to write the pipeline's own figures (for the study's panel item).
   virtual nlohmann::json with_figures(nlohmann::json config) const { return config; }
+  /// The config of a run in a light study (outputs.mode "light"): only what the summary and a
+  /// later look at the run need (its config, summary.json and metrics).
+  virtual nlohmann::json with_light_outputs(nlohmann::json config) const { return config; }
   /// Runs of one item and seed whose resolved configs give the same non-empty key here fit the
   /// same mixtures: the runner runs them one after another on one FitCache (docs/studies.md,
   /// "Shared fits"). The key only groups runs; the cache itself compares every fit's inputs.

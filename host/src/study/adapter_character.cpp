@@ -135,6 +135,13 @@ class CharacterAdapter final : public PipelineAdapter {
     return config;
   }
 
+  nlohmann::json with_light_outputs(nlohmann::json config) const override {
+    config["outputs"]["figures"] = false;
+    config["outputs"]["strokes"] = false;
+    config["outputs"]["images"] = false;
+    return config;
+  }
+
   // What the stroke fits depend on: the input, the extractor, the mixture and the component rule.
   std::string fit_sharing_key(const nlohmann::json& c) const override {
     const nlohmann::json none, ch = c.value("character", nlohmann::json::object());

@@ -12,6 +12,7 @@
 #include "study/figures.hpp"
 #include "study/plan.hpp"
 #include "study/runner.hpp"
+#include "study/slurm.hpp"
 #include "study/summary.hpp"
 
 namespace inklearn::host::study {
@@ -107,33 +108,112 @@ void validate_study(const fs::path& file, const std::vector<fs::path>& plugin_di
   out << "\n";
 }
 
+Shard parse_shard(const std::string& spec) {
+  const std::string where = "--shard " + spec + ": ";
+  const std::size_t slash = spec.find('/');
+  const auto number = [&](const std::string& text) {
+    if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos)
+      throw ConfigError(where + "expected I/N, two whole numbers with 1 <= I <= N (e.g. 3/8)");
+    return static_cast<std::size_t>(std::stoul(text));
+  };
+  if (slash == std::string::npos) number("");
+  const std::size_t i = number(spec.substr(0, slash)), n = number(spec.substr(slash + 1));
+  if (n < 1) throw ConfigError(where + "the number of shards N must be at least 1");
+  if (i < 1 || i > n)
+    throw ConfigError(where + "the shard number I must be between 1 and N = " + std::to_string(n) +
+                      " (shards are counted from 1)");
+  return {i - 1, n};
+}
+
+namespace {
+
+// The per-run limits: the study's `limits`, overridden by --run-timeout / --run-memory.
+void apply_limits(const Plan& plan, const StudyOptions& options, RunnerOptions& r) {
+  const nlohmann::json& limits = plan.study.at("limits");
+  r.run_seconds = options.run_seconds.value_or(limits.at("run_seconds").get<double>());
+  r.run_memory_mb = options.run_memory_mb.value_or(limits.at("run_memory_mb").get<std::uint64_t>());
+  if (r.run_seconds < 0) throw ConfigError("--run-timeout: must be 0 (no limit) or more seconds");
+}
+
+// The summary, the figures and the line that names them.
+void summarise(const Plan& plan, const fs::path& dir, std::ostream& out) {
+  const RunLogContents all = read_run_log(dir / "runs.jsonl");
+  const Results results = arrange(plan, all.rows);
+  write_summary(plan, results, dir);
+  write_figures(plan, results, dir);
+  out << "summary: " << (dir / "summary.md").string() << "\n";
+}
+
+// --summary-only: DIR must hold this study with every run recorded.
+void summary_only(const Plan& plan, const fs::path& dir, std::ostream& out) {
+  const fs::path resolved = dir / "study.resolved.json";
+  std::error_code ec;
+  if (!fs::exists(resolved, ec)) throw ConfigError(dir.string() + ": no study.resolved.json: not a study folder");
+  if (read_json_file(resolved.string()).value("identity", nlohmann::json()) != plan.identity())
+    throw ConfigError(dir.string() + ": the folder holds another study than " + plan.study_file.string());
+  const std::set<RunKey> done = completed_runs(read_run_log(dir / "runs.jsonl"));
+  std::size_t missing = 0;
+  for (const auto& group : study_groups(plan))
+    for (const Task& t : group)
+      missing += done.count(RunKey{plan.items[t.item].key, plan.variants[t.variant].name, plan.seeds[t.seed]}) == 0;
+  if (missing > 0)
+    throw ConfigError(dir.string() + ": " + std::to_string(missing) +
+                      " runs are not recorded yet, so there is no summary; run them with --resume");
+  summarise(plan, dir, out);
+}
+
+}  // namespace
+
 void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err) {
   if (options.jobs < 1) throw ConfigError("--jobs: must be at least 1");
   if (options.out.empty()) throw ConfigError("--out: the study folder must not be empty");
+  if (options.retry_failed && !options.resume)
+    throw ConfigError("--retry-failed: only with --resume (it runs the failed runs of an existing study folder again)");
+  RunnerOptions runner;
+  runner.jobs = options.jobs;
+  runner.stop_after = options.stop_after;
+  runner.quiet = options.quiet;
+  runner.terminal = options.terminal;
+  if (!options.shard.empty()) runner.shard = parse_shard(options.shard);
+  if (options.slurm && (!options.shard.empty() || options.summary_only || !options.slurm_task.empty()))
+    throw ConfigError("--slurm: not with --shard, --summary-only or --slurm-task (it makes the shards itself)");
+  if (!options.slurm_task.empty()) runner.only = slurm_task_runs(options.slurm_task);
+  if (options.slurm) require_slurm(options.partition);  // before anything is written
   const Plan plan = make_plan(options.study_file, options.data, options.plugin_dirs);
+  apply_limits(plan, options, runner);
   const fs::path dir = fs::absolute(options.out).lexically_normal();
+  if (options.summary_only) return summary_only(plan, dir, out);
   prepare_out_dir(plan, dir, options.resume);
 
   const fs::path log_file = dir / "runs.jsonl";
-  const RunLogContents before = read_run_log(log_file);
-  if (before.partial_tail && !options.quiet)
+  RunLog log(log_file);
+  if (log.dropped_torn_tail() && !options.quiet)
     err << "inklearn: note: " << log_file.string() << ": dropped a partly written last line (the study was killed)\n";
-  RunLog log(log_file, before.valid_bytes);
-  const RunnerResult r =
-      execute_runs(plan, dir, completed_runs(before), log,
-                   RunnerOptions{options.jobs, options.stop_after, options.quiet, options.terminal}, err);
+  if (options.retry_failed) {
+    const std::size_t n =
+        log.remove_rows([](const nlohmann::json& row) { return row.value("status", "") == "failed"; });
+    if (!options.quiet) err << "inklearn: note: --retry-failed: " << n << " failed runs run again\n";
+  }
+  const RunLogContents before = read_run_log(log_file);
+  if (options.slurm) return submit_to_slurm(options, plan, dir, completed_runs(before), out, err);
+  const RunnerResult r = execute_runs(plan, dir, completed_runs(before), log, runner, err);
   out << "runs: " << r.ran << " run now (" << r.failed << " failed), " << r.skipped << " already done, of " << r.total
-      << " (" << std::fixed << std::setprecision(2) << r.seconds << " s)\n";
+      << (runner.shard.count > 1 ? " in shard " + options.shard : std::string()) << " (" << std::fixed
+      << std::setprecision(2) << r.seconds << " s)\n";
   if (!r.complete) {
     out << "stopped before the end: resume with `inklearn bench " << options.study_file.string() << " --out "
         << options.out.string() << " --resume`\n";
     return;
   }
-  const RunLogContents all = read_run_log(log_file);
-  const Results results = arrange(plan, all.rows);
-  write_summary(plan, results, dir);
-  write_figures(plan, results, dir);
-  out << "summary: " << (dir / "summary.md").string() << "\n";
+  if (runner.only) {
+    out << "slurm task done\n";
+    return;
+  }
+  if (runner.shard.count > 1) {
+    out << "shard " << options.shard << " done; once every shard is, `inklearn bench merge` gives the summary\n";
+    return;
+  }
+  summarise(plan, dir, out);
 }
 
 }  // namespace inklearn::host::study

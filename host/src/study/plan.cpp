@@ -224,8 +224,15 @@ PreparedRun prepare_run(const Plan& plan, const Variant& v, std::size_t vi, cons
   for (const auto& m : plan.metrics)
     if (m.plugin) slots.push_back({{"plugin", m.id}, {"params", m.params}});
   run.config.document = plan.adapter->apply_metrics(plan.adapter->apply_item(v.config, item, plan.data_dir), slots);
-  if (plan.panel_item && &plan.items[*plan.panel_item] == &item)
-    run.config.document = plan.adapter->with_figures(std::move(run.config.document));
+  const std::size_t index = static_cast<std::size_t>(&item - plan.items.data());
+  const bool panel = plan.panel_item && *plan.panel_item == index;
+  if (panel) run.config.document = plan.adapter->with_figures(std::move(run.config.document));
+  const nlohmann::json& outputs = plan.study.at("outputs");
+  const std::size_t every = outputs.at("sample_every").get<std::size_t>();
+  const bool sampled = (every > 0 && index % every == 0) || panel ||
+                       std::find(plan.grid_items.begin(), plan.grid_items.end(), index) != plan.grid_items.end();
+  if (outputs.at("mode") == "light" && !sampled)
+    run.config.document = plan.adapter->with_light_outputs(std::move(run.config.document));
   const std::string where = "/variants/" + std::to_string(vi) + " (" + v.name + ") on item " + item.label;
   try {
     const nlohmann::json& schema = host::schema("config");

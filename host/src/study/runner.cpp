@@ -1,7 +1,10 @@
 // Parallel execution of a study's runs (see runner.hpp).
 #include "study/runner.hpp"
 
-#include <atomic>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -9,13 +12,13 @@
 #include <mutex>
 #include <optional>
 #include <ostream>
-#include <thread>
 #include <tuple>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/compare.hpp"
 #include "inklearn/host/results_dir.hpp"
 #include "io/image.hpp"
+#include "study/workers.hpp"
 
 namespace inklearn::host::study {
 namespace {
@@ -36,29 +39,7 @@ std::string one_line(std::string text) {
   return text;
 }
 
-struct Task {
-  std::size_t item, variant, seed;
-};
-
-// The tasks to run, in groups a worker runs one after another on one FitCache: tasks of one item
-// and seed whose configs give the same fit-sharing key; a task without a key is a group of one.
-std::vector<std::vector<Task>> group_tasks(const Plan& plan, const std::vector<Task>& tasks) {
-  std::vector<std::vector<Task>> groups;
-  std::map<std::tuple<std::size_t, std::size_t, std::string>, std::size_t> index;
-  for (const Task& t : tasks) {
-    const std::string key = plan.adapter->fit_sharing_key(plan.runs[t.item][t.variant].config.resolved);
-    if (key.empty()) {
-      groups.push_back({t});
-      continue;
-    }
-    const auto [it, added] = index.try_emplace({t.item, t.seed, key}, groups.size());
-    if (added) groups.emplace_back();
-    groups[it->second].push_back(t);
-  }
-  return groups;
-}
-
-// What a worker thread keeps across its runs: one instance of every metric plugin.
+// What the workers share: one instance of every metric plugin, made before they are forked.
 struct Worker {
   std::vector<std::shared_ptr<Metric>> metrics;  // parallel to plan.metrics (null: reported metric)
   explicit Worker(const Plan& plan) {
@@ -105,17 +86,66 @@ void remove_leftovers(const fs::path& folder) {
     if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(e.path(), ec);
 }
 
-nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const Task& t, const fs::path& out_dir) {
-  const auto start = Clock::now();
+// DIR/.running/<item>__<variant>__seed-<n>, flock()ed while the run is in progress: `bench
+// status` counts a marker it cannot lock as running (the lock dies with its process).
+class RunningMark {
+ public:
+  RunningMark(const fs::path& out_dir, const nlohmann::json& head) {
+    const fs::path dir = out_dir / ".running";
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    file_ = dir / running_mark_name(head["item"].get<std::string>(), head["variant"].get<std::string>(),
+                                    head["seed"].get<std::uint64_t>());
+    fd_ = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ >= 0) ::flock(fd_, LOCK_EX);
+  }
+  ~RunningMark() {
+    if (fd_ < 0) return;
+    std::error_code ec;
+    fs::remove(file_, ec);
+    ::close(fd_);
+  }
+  RunningMark(const RunningMark&) = delete;
+  RunningMark& operator=(const RunningMark&) = delete;
+
+ private:
+  fs::path file_;
+  int fd_ = -1;
+};
+
+// The first fields of a run's row.
+nlohmann::json row_head(const Plan& plan, const Task& t) {
   const Item& item = plan.items[t.item];
   const Variant& variant = plan.variants[t.variant];
   const std::uint64_t seed = plan.seeds[t.seed];
-  const fs::path folder = run_folder(item, variant, seed);
-  nlohmann::json row = {{"item", item.key},
-                        {"label", item.label},
-                        {"variant", variant.name},
-                        {"seed", seed},
-                        {"run_dir", folder.string()}};
+  return {{"item", item.key},
+          {"label", item.label},
+          {"variant", variant.name},
+          {"seed", seed},
+          {"run_dir", run_folder(item, variant, seed).string()}};
+}
+
+// The row of a run that could not be done: status failed, every metric null.
+nlohmann::json failed_row(const Plan& plan, const Task& t, const std::string& error, double seconds) {
+  nlohmann::json row = row_head(plan, t), values = nlohmann::json::object();
+  for (const auto& m : plan.metrics) values[m.id] = nullptr;
+  row["status"] = "failed";
+  row["error"] = one_line(error);
+  row["metrics"] = values;
+  row["unavailable"] = nlohmann::json::object();
+  row["stages"] = nlohmann::json::object();
+  row["seconds"] = seconds;
+  return row;
+}
+
+nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const Task& t, const fs::path& out_dir,
+                       const RunnerOptions& options) {
+  const auto start = Clock::now();
+  const Item& item = plan.items[t.item];
+  const std::uint64_t seed = plan.seeds[t.seed];
+  const fs::path folder = run_folder(item, plan.variants[t.variant], seed);
+  nlohmann::json row = row_head(plan, t);
+  const RunningMark running(out_dir, row);
   nlohmann::json values = nlohmann::json::object(), unavailable = nlohmann::json::object(),
                  stages = nlohmann::json::object();
   try {
@@ -140,9 +170,14 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const T
     stages["study_metrics"] = since(metrics_start);
     row["status"] = "ok";
   } catch (const std::exception& e) {
-    row["status"] = "failed";
-    row["error"] = one_line(e.what());
-    for (const auto& m : plan.metrics) values[m.id] = nullptr;
+    std::string error = e.what();
+    if (options.run_memory_mb > 0 &&
+        (error.find("out of memory") != std::string::npos || error.find("bad_alloc") != std::string::npos))
+      error += " (the per-run memory limit is " + std::to_string(options.run_memory_mb) +
+               " MiB: limits.run_memory_mb, --run-memory)";
+    return failed_row(plan, t, error, since(start));
+  } catch (...) {
+    return failed_row(plan, t, "the run threw an exception that is not a std::exception", since(start));
   }
   row["metrics"] = values;
   row["unavailable"] = unavailable;
@@ -188,6 +223,45 @@ class Progress {
 
 }  // namespace
 
+std::vector<std::vector<Task>> study_groups(const Plan& plan) {
+  std::vector<std::vector<Task>> groups;
+  std::map<std::tuple<std::size_t, std::size_t, std::string>, std::size_t> index;
+  for (std::size_t i = 0; i < plan.items.size(); ++i)
+    for (std::size_t v = 0; v < plan.variants.size(); ++v) {
+      const std::string key = plan.adapter->fit_sharing_key(plan.runs[i][v].config.resolved);
+      for (std::size_t s = 0; s < plan.seeds.size(); ++s) {
+        if (key.empty()) {
+          groups.push_back({{i, v, s}});
+          continue;
+        }
+        const auto [it, added] = index.try_emplace({i, s, key}, groups.size());
+        if (added) groups.emplace_back();
+        groups[it->second].push_back({i, v, s});
+      }
+    }
+  return groups;
+}
+
+std::vector<std::vector<Task>> shard_groups(std::vector<std::vector<Task>> groups, const Shard& shard) {
+  const std::size_t n = groups.size();
+  const std::size_t from = n * shard.index / shard.count, to = n * (shard.index + 1) / shard.count;
+  return {std::make_move_iterator(groups.begin() + static_cast<std::ptrdiff_t>(from)),
+          std::make_move_iterator(groups.begin() + static_cast<std::ptrdiff_t>(to))};
+}
+
+std::string running_mark_name(const std::string& item, const std::string& variant, std::uint64_t seed) {
+  return item + "__" + variant + "__seed-" + std::to_string(seed);
+}
+
+bool run_in_progress(const fs::path& out_dir, const RunKey& key) {
+  const fs::path mark = out_dir / ".running" / running_mark_name(key.item, key.variant, key.seed);
+  const int fd = ::open(mark.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  ::close(fd);
+  return busy;
+}
+
 fs::path run_folder(const Item& item, const Variant& variant, std::uint64_t seed) {
   return fs::path("runs") / item.key / variant.name / ("seed-" + std::to_string(seed));
 }
@@ -196,48 +270,42 @@ RunnerResult execute_runs(const Plan& plan, const fs::path& out_dir, const std::
                           const RunnerOptions& options, std::ostream& progress_out) {
   const auto start = Clock::now();
   RunnerResult r;
-  std::vector<Task> tasks;
-  for (std::size_t i = 0; i < plan.items.size(); ++i)
-    for (std::size_t v = 0; v < plan.variants.size(); ++v)
-      for (std::size_t s = 0; s < plan.seeds.size(); ++s) {
-        ++r.total;
-        if (completed.count(RunKey{plan.items[i].key, plan.variants[v].name, plan.seeds[s]}) != 0)
-          ++r.skipped;
-        else
-          tasks.push_back({i, v, s});
-      }
-  const std::size_t todo = options.stop_after > 0 ? std::min(options.stop_after, tasks.size()) : tasks.size();
-  const std::vector<std::vector<Task>> groups = group_tasks(plan, tasks);
-  Progress progress(progress_out, options, todo);
-  std::atomic<std::size_t> next_group{0}, started{0}, failed{0};
-  std::exception_ptr fatal;
-  std::mutex fatal_mutex;
-  const auto work = [&] {
-    try {
-      Worker worker(plan);
-      for (std::size_t g = next_group++; g < groups.size(); g = next_group++) {
-        FitCache fits;
-        for (const Task& task : groups[g]) {
-          if (started++ >= todo) return;
-          const nlohmann::json row = run_one(plan, worker, fits, task, out_dir);
-          if (row["status"] == "failed") ++failed;
-          log.append(row);
-          progress.done(row);
-        }
-      }
-    } catch (...) {  // runs.jsonl cannot be written, or a metric plugin cannot be created
-      const std::lock_guard<std::mutex> lock(fatal_mutex);
-      if (!fatal) fatal = std::current_exception();
-      next_group = groups.size();
+  std::vector<std::vector<Task>> groups;
+  std::size_t pending = 0;
+  for (const auto& all : shard_groups(study_groups(plan), options.shard)) {
+    std::vector<Task> todo_here;
+    for (const Task& t : all) {
+      const RunKey key{plan.items[t.item].key, plan.variants[t.variant].name, plan.seeds[t.seed]};
+      if (options.only && options.only->count(key) == 0) continue;
+      ++r.total;
+      if (completed.count(key) != 0)
+        ++r.skipped;
+      else
+        todo_here.push_back(t);
     }
+    pending += todo_here.size();
+    if (!todo_here.empty()) groups.push_back(std::move(todo_here));
+  }
+  const std::size_t todo = options.stop_after > 0 ? std::min(options.stop_after, pending) : pending;
+  std::size_t budget = todo;  // --stop-after: the first `todo` runs of the groups, in order
+  for (auto& g : groups) {
+    if (g.size() > budget) g.resize(budget);
+    budget -= g.size();
+  }
+  Progress progress(progress_out, options, todo);
+  std::size_t failed = 0;
+  Worker worker(plan);
+  WorkerCalls calls;
+  calls.run = [&](const Task& task, FitCache& fits) { return run_one(plan, worker, fits, task, out_dir, options); };
+  calls.failed = [&](const Task& task, const std::string& error, double seconds) {
+    return failed_row(plan, task, error, seconds);
   };
-  const int jobs = std::max(
-      1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(std::min(todo, groups.size()), 1))));
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
-  work();
-  for (auto& t : threads) t.join();
-  if (fatal) std::rethrow_exception(fatal);
+  calls.done = [&](const nlohmann::json& row) {
+    if (row["status"] == "failed") ++failed;
+    log.append(row);
+    progress.done(row);
+  };
+  run_in_workers(groups, WorkerLimits{options.jobs, options.run_seconds, options.run_memory_mb}, calls);
   r.ran = todo;
   r.failed = failed;
   r.complete = r.skipped + r.ran == r.total;

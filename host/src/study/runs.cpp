@@ -1,5 +1,15 @@
 #include "inklearn/host/study_runs.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
 #include <system_error>
 
 #include "inklearn/core/errors.hpp"
@@ -52,21 +62,121 @@ std::set<RunKey> completed_runs(const RunLogContents& contents) {
   return keys;
 }
 
-RunLog::RunLog(std::filesystem::path file, std::uintmax_t keep_bytes) : file_(std::move(file)) {
-  std::error_code ec;
-  if (std::filesystem::exists(file_, ec)) {
-    std::filesystem::resize_file(file_, keep_bytes, ec);
-    if (ec) throw DataError(file_.string() + ": cannot cut off the partial last line (" + ec.message() + ")");
+namespace {
+
+std::string os_error() { return std::strerror(errno); }
+
+// flock() for the lifetime of the object.
+class FileLock {
+ public:
+  explicit FileLock(int fd) : fd_(fd) {
+    while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {}
   }
-  out_.open(file_, std::ios::binary | std::ios::app);
-  if (!out_) throw DataError(file_.string() + ": cannot open for writing");
+  ~FileLock() { ::flock(fd_, LOCK_UN); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+bool write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+RunLog::RunLog(std::filesystem::path file) : file_(std::move(file)) {
+  fd_ = ::open(file_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw DataError(file_.string() + ": cannot open for writing (" + os_error() + ")");
+  const FileLock lock(fd_);
+  cut_torn_tail();
+}
+
+RunLog::~RunLog() {
+  if (fd_ < 0) return;
+  ::fdatasync(fd_);
+  ::close(fd_);
+}
+
+// A file that does not end in a newline ends in a line whose writer died (writers hold the lock
+// while they write): cut it off at the last newline.
+void RunLog::cut_torn_tail() {
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || st.st_size == 0) return;
+  const int in = ::open(file_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) throw DataError(file_.string() + ": cannot read (" + os_error() + ")");
+  off_t keep = st.st_size;
+  char buf[4096];
+  bool found = false;
+  while (keep > 0 && !found) {
+    const off_t from = std::max<off_t>(0, keep - static_cast<off_t>(sizeof buf));
+    const ssize_t n = ::pread(in, buf, static_cast<std::size_t>(keep - from), from);
+    if (n <= 0) break;
+    for (ssize_t k = n; k > 0; --k)
+      if (buf[k - 1] == '\n') {
+        found = true;
+        keep = from + k;
+        break;
+      }
+    if (!found) keep = from;
+  }
+  ::close(in);
+  if (keep == st.st_size) return;
+  if (::ftruncate(fd_, keep) != 0)
+    throw DataError(file_.string() + ": cannot cut off the torn last line (" + os_error() + ")");
+  dropped_tail_ = true;
 }
 
 void RunLog::append(const nlohmann::json& row) {
-  const std::string line = row.dump() + "\n";
-  const std::lock_guard<std::mutex> lock(mutex_);
-  out_.write(line.data(), static_cast<std::streamsize>(line.size()));
-  if (!out_.flush()) throw DataError(file_.string() + ": cannot write a run record (disk full?)");
+  const std::string line = row.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  const std::lock_guard<std::mutex> guard(mutex_);
+  const FileLock lock(fd_);
+  cut_torn_tail();
+  if (!write_all(fd_, line)) throw DataError(file_.string() + ": cannot write a run record (" + os_error() + ")");
+  if (now_ns() - last_sync_ns_ > 1'000'000'000) {
+    ::fdatasync(fd_);
+    last_sync_ns_ = now_ns();
+  }
+}
+
+std::size_t RunLog::remove_rows(const std::function<bool(const nlohmann::json&)>& drop) {
+  const std::lock_guard<std::mutex> guard(mutex_);
+  std::string text;
+  std::size_t dropped = 0;
+  {
+    const FileLock lock(fd_);
+    for (const auto& row : read_run_log(file_).rows) {
+      if (drop(row)) {
+        ++dropped;
+        continue;
+      }
+      text += row.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    }
+    if (dropped == 0) return 0;
+    const std::filesystem::path tmp = file_.string() + ".rewrite";
+    const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const bool written = out >= 0 && write_all(out, text) && ::fsync(out) == 0;
+    if (out >= 0) ::close(out);
+    if (!written || ::rename(tmp.c_str(), file_.c_str()) != 0)
+      throw DataError(file_.string() + ": cannot rewrite the file (" + os_error() + ")");
+  }
+  ::close(fd_);  // the replaced file's descriptor; appends go to the new one
+  fd_ = ::open(file_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) throw DataError(file_.string() + ": cannot open for writing (" + os_error() + ")");
+  return dropped;
 }
 
 }  // namespace inklearn::host::study

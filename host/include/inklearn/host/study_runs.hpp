@@ -5,7 +5,7 @@
 /// study can be resumed where it stopped.
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -45,19 +45,36 @@ RunLogContents read_run_log(const std::filesystem::path& file);
 /// The set of keys already in `contents` (the runs a resumed study skips).
 std::set<RunKey> completed_runs(const RunLogContents& contents);
 
-/// Appends rows to runs.jsonl, one line each, flushed at once; safe to call from several threads.
+/// Appends rows to runs.jsonl. Each row is one write() of a complete line to a file opened with
+/// O_APPEND, under an exclusive flock(), so several processes (Slurm tasks of one study) can
+/// append to the same file; before writing, a torn last line (a writer killed in mid-line, which
+/// cannot hold the lock any more) is cut off. The file is fdatasync()ed at most once a second
+/// and when the log is closed: a killed process loses nothing it wrote, a lost machine at most
+/// the last second. Safe to call from several threads.
 class RunLog {
  public:
-  /// Opens `file` for appending after cutting it to `keep_bytes` (drops a partial last line).
-  /// \throws DataError when the file cannot be written.
-  RunLog(std::filesystem::path file, std::uintmax_t keep_bytes);
+  /// Opens (creates) `file` for appending and cuts off a torn last line.
+  /// \throws DataError when the file cannot be opened or written.
+  explicit RunLog(std::filesystem::path file);
+  ~RunLog();
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
   /// \throws DataError when the line cannot be written (disk full).
   void append(const nlohmann::json& row);
+  /// Rewrites the file (a new file renamed over it, under the lock) without the rows for which
+  /// `drop` is true; returns how many were dropped (`--retry-failed`). Only while no other
+  /// process appends to the file (a resume, before its runs start).
+  std::size_t remove_rows(const std::function<bool(const nlohmann::json&)>& drop);
+  /// True when opening cut off a torn last line.
+  bool dropped_torn_tail() const { return dropped_tail_; }
 
  private:
+  void cut_torn_tail();  // with the lock held
   std::filesystem::path file_;
   std::mutex mutex_;
-  std::ofstream out_;
+  int fd_ = -1;
+  bool dropped_tail_ = false;
+  std::int64_t last_sync_ns_ = 0;
 };
 
 }  // namespace inklearn::host::study

@@ -68,6 +68,8 @@ struct Options {
   double time_scale = 1.0;
 
   bool figures = true;
+  bool stroke_files = true;  ///< outputs.strokes: strokes/NN/ (samples, fits, regression CSVs)
+  bool images = true;        ///< outputs.images: demonstration, simulated and generalised PNGs
   int figure_width = 900;
   int figure_height = 800;
   std::uint64_t seed = 1;

@@ -118,6 +118,8 @@ Options parse_options(const LoadedConfig& config, const std::string& regressor_i
 
   const nlohmann::json& out = c.at("outputs");
   o.figures = out.at("figures").get<bool>();
+  o.stroke_files = out.at("strokes").get<bool>();
+  o.images = out.at("images").get<bool>();
   o.figure_width = out.at("figure_size")[0].get<int>();
   o.figure_height = out.at("figure_size")[1].get<int>();
   return o;

@@ -144,12 +144,15 @@ std::string stroke_folder(int index) {
 
 void write_outputs(const CharacterResult& r, const Options& o, const nlohmann::json& metrics, const Plugins& plugins,
                    ResultsDir& out) {
-  write_image(r.demonstration, out.file("demonstration.png"));
-  write_image(r.simulated, out.file("simulated.png"));
-  write_image(r.generalised, out.file("generalised.png"));
-  write_image(r.generalised_reference, out.file("generalised_reference.png"));
+  if (o.images) {
+    write_image(r.demonstration, out.file("demonstration.png"));
+    write_image(r.simulated, out.file("simulated.png"));
+    write_image(r.generalised, out.file("generalised.png"));
+    write_image(r.generalised_reference, out.file("generalised_reference.png"));
+  }
   out.write_json("metrics.json", metrics);
-  for (const auto& s : r.strokes) write_stroke(s, plugins, o.seed, out);
+  if (o.stroke_files)
+    for (const auto& s : r.strokes) write_stroke(s, plugins, o.seed, out);
 }
 
 void write_summary(const CharacterResult& r, const Options& o, const Plugins& plugins, const nlohmann::json& metrics,

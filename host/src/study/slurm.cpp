@@ -1,0 +1,308 @@
+// Studies on Slurm (see slurm.hpp).
+#include "study/slurm.hpp"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "inklearn/core/errors.hpp"
+#include "inklearn/core/json_schema.hpp"
+#include "study/runner.hpp"
+
+namespace inklearn::host::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Output {
+  int rc = -1;
+  std::string text;  // stdout and stderr
+};
+
+Output run(const std::vector<std::string>& argv) {
+  std::string cmd;
+  for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + quote(a);
+  Output o;
+  std::FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return o;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
+  const int status = ::pclose(p);
+  o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');)
+    if (!d.empty() && ::access((fs::path(d) / program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+// What the cluster allows and holds: scontrol show config and sinfo.
+struct Cluster {
+  std::size_t max_array_size = 1001, max_job_count = 10000, cpus = 1;
+};
+
+Cluster read_cluster(const std::string& partition) {
+  std::string missing;
+  for (const char* p : {"sbatch", "squeue", "scontrol", "sinfo"})
+    if (!on_path(p)) missing += std::string(missing.empty() ? "" : ", ") + p;
+  if (!missing.empty())
+    throw ConfigError("--slurm: Slurm's client programs are not on PATH (missing: " + missing +
+                      "); install slurm-client on this machine and point SLURM_CONF at the cluster, or run "
+                      "without --slurm (--jobs N, or --shard I/N with any other scheduler)");
+  const Output config = run({"scontrol", "show", "config"});
+  if (config.rc != 0)
+    throw ConfigError("--slurm: cannot reach the Slurm controller (scontrol show config: " + first_line(config.text) +
+                      "); is slurmctld running, and SLURM_CONF right?");
+  Cluster c;
+  std::istringstream lines(config.text);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+    key.erase(key.find_last_not_of(' ') + 1);
+    const unsigned long long v = std::strtoull(value.c_str(), nullptr, 10);
+    if (key == "MaxArraySize" && v > 0) c.max_array_size = v;
+    if (key == "MaxJobCount" && v > 0) c.max_job_count = v;
+  }
+  std::vector<std::string> args = {"sinfo", "-h", "-o", "%C"};
+  if (!partition.empty()) args.insert(args.end(), {"-p", partition});
+  const Output info = run(args);  // "allocated/idle/other/total"
+  const std::size_t slash = info.text.rfind('/');
+  if (info.rc == 0 && slash != std::string::npos)
+    c.cpus = std::max<std::size_t>(1, std::strtoull(info.text.c_str() + slash + 1, nullptr, 10));
+  return c;
+}
+
+nlohmann::json key_json(const RunKey& k) { return nlohmann::json::array({k.item, k.variant, k.seed}); }
+
+// The runs still to do, packed into tasks of whole groups, about `per_task` runs each.
+std::vector<std::vector<RunKey>> pack(const Plan& plan, const std::set<RunKey>& skip, std::size_t per_task) {
+  std::vector<std::vector<RunKey>> tasks;
+  std::vector<RunKey> current;
+  for (const auto& group : study_groups(plan)) {
+    for (const Task& t : group) {
+      const RunKey k{plan.items[t.item].key, plan.variants[t.variant].name, plan.seeds[t.seed]};
+      if (skip.count(k) == 0) current.push_back(k);
+    }
+    if (current.size() >= per_task) tasks.push_back(std::move(current)), current.clear();
+  }
+  if (!current.empty()) tasks.push_back(std::move(current));
+  return tasks;
+}
+
+// The runs whose marker in DIR/.running is held by a live process (docs: `bench status`).
+std::set<RunKey> running_now(const Plan& plan, const fs::path& dir) {
+  std::set<RunKey> keys;
+  for (const auto& group : study_groups(plan))
+    for (const Task& t : group) {
+      const RunKey k{plan.items[t.item].key, plan.variants[t.variant].name, plan.seeds[t.seed]};
+      if (run_in_progress(dir, k)) keys.insert(k);
+    }
+  return keys;
+}
+
+// Earlier submissions whose jobs are still queued or running: resubmitting would run them twice.
+void refuse_if_queued(const fs::path& dir) {
+  std::ifstream in(dir / "slurm" / "submissions.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json s = nlohmann::json::parse(line, nullptr, false);
+    if (s.is_discarded()) continue;
+    std::string ids;
+    for (const auto& id : s.at("jobs")) ids += (ids.empty() ? "" : ",") + id.get<std::string>();
+    const Output q = run({"squeue", "-h", "-j", ids, "-o", "%i"});
+    if (q.rc == 0 && q.text.find_first_not_of(" \n") != std::string::npos)
+      throw ConfigError(dir.string() + ": submission " + std::to_string(s.at("submission").get<int>()) + " (jobs " +
+                        ids + ") is still in the Slurm queue; wait for it (`inklearn bench status`) or scancel it");
+  }
+}
+
+void write_script(const fs::path& file, const std::string& body) {
+  std::ofstream out(file);
+  out << "#!/bin/sh\n" << body << "\n";
+  if (!out.flush()) throw DataError(file.string() + ": cannot write the job script");
+  ::chmod(file.c_str(), 0755);
+}
+
+std::string submit(const std::vector<std::string>& argv) {
+  const Output o = run(argv);
+  const std::string id = first_line(o.text).substr(0, first_line(o.text).find(';'));
+  if (o.rc != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
+    throw ConfigError("--slurm: sbatch refused the job: " + first_line(o.text));
+  return id;
+}
+
+// The command line every job of the study shares: the program, the study, DIR and its options.
+std::string common_command(const StudyOptions& o, const fs::path& dir) {
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  std::string cmd = quote(n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : "inklearn") + " bench " +
+                    quote(fs::absolute(o.study_file).string()) + " --out " + quote(dir.string()) + " -q";
+  if (o.data) cmd += " --data " + quote(fs::absolute(*o.data).string());
+  for (const auto& p : o.plugin_dirs) cmd += " --plugin-path " + quote(fs::absolute(p).string());
+  if (o.run_seconds) cmd += " --run-timeout " + std::to_string(*o.run_seconds);
+  if (o.run_memory_mb) cmd += " --run-memory " + std::to_string(*o.run_memory_mb);
+  return cmd;
+}
+
+void wait_for(const std::vector<std::string>& jobs, const std::string& summary_job, const fs::path& dir,
+              std::size_t total, bool quiet, std::ostream& err) {
+  std::string ids;
+  for (const auto& j : jobs) ids += j + ",";
+  ids += summary_job;
+  for (;;) {
+    const Output q = run({"squeue", "-h", "-j", ids, "-o", "%i %T"});
+    std::map<std::string, int> states;
+    std::istringstream lines(q.text);
+    bool summary_alive = false;
+    for (std::string id, state; lines >> id >> state;) {
+      ++states[state];
+      if (id == summary_job) summary_alive = true;
+    }
+    if (!quiet) {
+      const RunLogContents c = read_run_log(dir / "runs.jsonl");
+      std::size_t failed = 0;
+      for (const auto& r : c.rows) failed += r.value("status", "") == "failed";
+      err << "[slurm] " << completed_runs(c).size() << "/" << total << " runs recorded (" << failed
+          << " failed); jobs:";
+      for (const auto& [state, n] : states) err << " " << n << " " << state;
+      err << std::endl;
+    }
+    if (q.rc != 0 || !summary_alive) return;
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+}
+
+}  // namespace
+
+void require_slurm(const std::string& partition) { read_cluster(partition); }
+
+void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& dir, const std::set<RunKey>& done,
+                     std::ostream& out, std::ostream& err) {
+  const Cluster cluster = read_cluster(o.partition);
+  refuse_if_queued(dir);
+  std::set<RunKey> skip = done;
+  for (const RunKey& k : running_now(plan, dir)) skip.insert(k);
+  const int cpus = o.cpus_per_task > 0 ? o.cpus_per_task : o.jobs;
+  std::size_t todo = 0, total = 0;
+  for (const auto& group : study_groups(plan)) total += group.size();
+  todo = total - std::min(total, skip.size());
+  // Packing: one task per share of the cluster's CPUs (a task takes `cpus`), unless asked.
+  const std::size_t slots = std::max<std::size_t>(1, cluster.cpus / static_cast<std::size_t>(cpus));
+  const std::size_t per_task =
+      o.runs_per_task > 0 ? o.runs_per_task : std::max<std::size_t>(1, (todo + slots - 1) / slots);
+  const std::vector<std::vector<RunKey>> tasks = pack(plan, skip, per_task);
+  if (tasks.empty()) {
+    out << "slurm: nothing to submit: every run is recorded in " << (dir / "runs.jsonl").string() << "\n";
+    return;
+  }
+  const std::size_t max_array =
+      std::min(o.max_array > 0 ? o.max_array : cluster.max_array_size, cluster.max_array_size);
+  if (tasks.size() + 1 > cluster.max_job_count)
+    throw ConfigError("--slurm: " + std::to_string(tasks.size()) + " tasks exceed the cluster's MaxJobCount of " +
+                      std::to_string(cluster.max_job_count) + "; pack more runs per task (--runs-per-task)");
+
+  const fs::path sdir = dir / "slurm";
+  std::error_code ec;
+  fs::create_directories(sdir / "logs", ec);
+  int k = 1;
+  while (fs::exists(sdir / ("submission-" + std::to_string(k) + ".json"), ec)) ++k;
+  const fs::path manifest = sdir / ("submission-" + std::to_string(k) + ".json");
+  nlohmann::json doc = {{"format", "inklearn.slurm-submission"},
+                        {"format_version", 1},
+                        {"submission", k},
+                        {"tasks", nlohmann::json::array()}};
+  for (const auto& t : tasks) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& key : t) runs.push_back(key_json(key));
+    doc["tasks"].push_back(runs);
+  }
+  {
+    std::ofstream m(manifest);
+    m << doc.dump() << "\n";
+    if (!m.flush()) throw DataError(manifest.string() + ": cannot write the manifest");
+  }
+  const std::string common = common_command(o, dir);
+  std::vector<std::string> base = {"sbatch", "--parsable", "--job-name", "inklearn-" + plan.name};
+  if (!o.partition.empty()) base.insert(base.end(), {"--partition", o.partition});
+  if (!o.time_limit.empty()) base.insert(base.end(), {"--time", o.time_limit});
+  std::vector<std::string> jobs;
+  for (std::size_t first = 0, a = 1; first < tasks.size(); first += max_array, ++a) {
+    const std::size_t count = std::min(max_array, tasks.size() - first);
+    const fs::path script = sdir / ("submission-" + std::to_string(k) + "-array-" + std::to_string(a) + ".sh");
+    write_script(script, "exec " + common + " --resume --jobs " + std::to_string(cpus) + " --slurm-task " +
+                             quote(manifest.string()) + ":$((" + std::to_string(first) + " + SLURM_ARRAY_TASK_ID))");
+    std::vector<std::string> argv = base;
+    argv.insert(argv.end(), {"--array", "0-" + std::to_string(count - 1), "--cpus-per-task", std::to_string(cpus),
+                             "--output", (sdir / "logs" / "%A_%a.out").string(), script.string()});
+    jobs.push_back(submit(argv));
+  }
+  const fs::path script = sdir / ("submission-" + std::to_string(k) + "-summary.sh");
+  write_script(script, "exec " + common + " --summary-only");
+  std::string after = "afterany";
+  for (const auto& j : jobs) after += ":" + j;
+  std::vector<std::string> argv = base;
+  argv.insert(argv.end(), {"--dependency", after, "--cpus-per-task", "1", "--output",
+                           (sdir / "logs" / "summary-%j.out").string(), script.string()});
+  const std::string summary_job = submit(argv);
+  {
+    nlohmann::json record = {{"submission", k},       {"manifest", manifest.string()},
+                             {"jobs", jobs},          {"summary_job", summary_job},
+                             {"tasks", tasks.size()}, {"runs", todo}};
+    std::ofstream log(sdir / "submissions.jsonl", std::ios::app);
+    log << record.dump() << "\n";
+  }
+  out << "slurm: submission " << k << ": " << todo << " runs in " << tasks.size() << " tasks of about " << per_task
+      << " runs (" << cpus << " CPUs each) as " << jobs.size() << " job array" << (jobs.size() > 1 ? "s" : "") << " (";
+  for (std::size_t j = 0; j < jobs.size(); ++j) out << (j ? ", " : "") << jobs[j];
+  out << "), summary job " << summary_job << "\n";
+  if (o.no_wait) {
+    out << "not waiting: follow it with `inklearn bench status " << dir.string() << "`\n";
+    return;
+  }
+  wait_for(jobs, summary_job, dir, total, o.quiet, err);
+  const std::set<RunKey> now = completed_runs(read_run_log(dir / "runs.jsonl"));
+  if (now.size() < total)
+    throw DataError(dir.string() + ": the Slurm jobs ended with " + std::to_string(total - now.size()) + " of " +
+                    std::to_string(total) + " runs not recorded (a task was killed or failed; its log is in " +
+                    (sdir / "logs").string() + "); resubmit them with --resume --slurm");
+  out << "summary: " << (dir / "summary.md").string() << "\n";
+}
+
+std::set<RunKey> slurm_task_runs(const std::string& spec) {
+  const std::size_t colon = spec.rfind(':');
+  if (colon == std::string::npos) throw ConfigError("--slurm-task " + spec + ": expected MANIFEST:INDEX");
+  const std::string file = spec.substr(0, colon);
+  const nlohmann::json doc = read_json_file(file);
+  const std::size_t index = std::strtoull(spec.c_str() + colon + 1, nullptr, 10);
+  if (!doc.contains("tasks") || index >= doc["tasks"].size())
+    throw ConfigError("--slurm-task " + spec + ": the manifest has no task " + std::to_string(index));
+  std::set<RunKey> keys;
+  for (const auto& k : doc["tasks"][index])
+    keys.insert({k.at(0).get<std::string>(), k.at(1).get<std::string>(), k.at(2).get<std::uint64_t>()});
+  return keys;
+}
+
+}  // namespace inklearn::host::study

@@ -1,0 +1,33 @@
+#pragma once
+// `inklearn bench STUDY --out DIR --slurm` (docs/studies.md, "On a Slurm cluster"): the runs
+// still missing from DIR are packed into array tasks (groups that share fits stay in one task),
+// written as a manifest DIR/slurm/submission-<k>.json, and submitted as one or more job arrays
+// plus a summary job that runs after them (afterany). Each task is `inklearn bench ... --resume
+// --slurm-task MANIFEST:INDEX`: the ordinary worker processes on the task's CPUs, appending to
+// DIR/runs.jsonl. What is missing after a kill is found from DIR's own files, never from sacct.
+#include <filesystem>
+#include <iosfwd>
+#include <set>
+#include <string>
+
+#include "inklearn/host/study.hpp"
+#include "inklearn/host/study_runs.hpp"
+#include "study/plan.hpp"
+
+namespace inklearn::host::study {
+
+/// Checks that Slurm's programs are on PATH and its controller answers.
+/// \throws ConfigError naming what is missing.
+void require_slurm(const std::string& partition);
+
+/// Submits the runs of `plan` not in `done` (and not running now) and, unless --no-wait, waits
+/// for the summary job showing progress. \throws ConfigError when Slurm is missing or refuses
+/// the jobs (naming what is missing), DataError when runs are still missing at the end.
+void submit_to_slurm(const StudyOptions& options, const Plan& plan, const std::filesystem::path& dir,
+                     const std::set<RunKey>& done, std::ostream& out, std::ostream& err);
+
+/// The runs of one task of a submission: `spec` is MANIFEST:INDEX.
+/// \throws ConfigError when the manifest cannot be read or has no such task.
+std::set<RunKey> slurm_task_runs(const std::string& spec);
+
+}  // namespace inklearn::host::study
