@@ -333,7 +333,12 @@ elseif(CASE STREQUAL "bench_crash")  # worker processes: a crashing plugin costs
   expect_fail(v "--retry-failed: only with --resume")
 
 elseif(CASE STREQUAL "bench_kill")  # SIGKILL at several moments, then --resume: nothing lost or doubled
-  set(study ${SOURCE_DIR}/configs/table2-60.json)
+  # configs/table2.json on all six characters of tests/data/hanzi: 18 runs.
+  file(READ ${SOURCE_DIR}/configs/table2.json text)
+  string(JSON text SET "${text}" base "\"${SOURCE_DIR}/configs/water-fgmm-da.json\"")
+  string(JSON text SET "${text}" items "\"all\"")
+  set(study ${WORK}/table2-six.json)
+  file(WRITE ${study} "${text}")
   set(data ${SOURCE_DIR}/tests/data/hanzi)
   inklearn(a bench ${study} --data ${data} --out ${WORK}/straight --jobs 2 -q)
   expect_ok(a)
@@ -376,6 +381,20 @@ elseif(CASE STREQUAL "bench_kill")  # SIGKILL at several moments, then --resume:
   endif()
   expect_same(${WORK}/straight/summary.md ${WORK}/killed/summary.md)
   expect_same(${WORK}/straight/summary.csv ${WORK}/killed/summary.csv)
+  # Light outputs: the same summary; runs outside the figures keep only config, summary and metrics.
+  string(JSON text SET "${text}" outputs "{\"mode\": \"light\"}")
+  file(WRITE ${WORK}/light.json "${text}")
+  inklearn(l bench ${WORK}/light.json --data ${data} --out ${WORK}/light --jobs 2 -q)
+  expect_ok(l)
+  expect_same(${WORK}/straight/summary.md ${WORK}/light/summary.md)
+  set(light_run ${WORK}/light/runs/4e00/GMM/seed-1)
+  expect_files(${light_run} config.resolved.json summary.json metrics.json)
+  foreach(f strokes simulated.png demonstration.png figures)
+    if(EXISTS ${light_run}/${f})
+      message(FATAL_ERROR "a light run wrote ${f}")
+    endif()
+  endforeach()
+  expect_files(${WORK}/light/runs/6c34/GMM/seed-1 simulated.png strokes/01/learnt.csv)  # the panel's item
 
 elseif(CASE STREQUAL "bench_shard")  # --shard I/N + bench merge = one run; bad specs and mixed folders refused
   execute_process(COMMAND ${FIXTURES} ${WORK}/data RESULT_VARIABLE rc)

@@ -105,8 +105,9 @@ class CharacterAdapter final : public PipelineAdapter {
       std::string known;
       for (std::size_t i = 0; i < all.size() && i < 20; ++i) known += " " + all[i].label;
       if (all.size() > 20) known += " ... (" + std::to_string(all.size()) + " in all)";
-      throw DataError("unknown item '" + spec + "': no " + hex + ".json or " + glyph::utf8_of(std::stol(hex, nullptr, 16)) +
-                      ".json in " + dir.string() + "; available:" + known);
+      throw DataError("unknown item '" + spec + "': no " + hex + ".json or " +
+                      glyph::utf8_of(std::stol(hex, nullptr, 16)) + ".json in " + dir.string() +
+                      "; available:" + known);
     }
     return character_item(dir, hex);
   }
