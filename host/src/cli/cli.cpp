@@ -131,6 +131,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                     "Stop after this many new runs, before the summary (0 = no limit)");
   bench->add_flag("-q,--quiet", a.bench.quiet, "No progress on stderr");
   bench->add_flag("--report", a.bench_report, "Also write DIR/report.html (inklearn report), even when stopped early");
+  study::add_bench_options(*bench, a.bench);
   add_plugin_path(bench, a);
 
   CLI::App* report_cmd = app.add_subcommand("report",
@@ -172,7 +173,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       a.bench.plugin_dirs = a.plugin_paths;
       if (!a.bench_data.empty()) a.bench.data = a.bench_data;
       a.bench.terminal = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
-      study::run_study(a.bench, out, err);
+      study::run_bench(a.bench, out, err);
       if (a.bench_report) {
         a.report_options.study_dir = a.bench.out;
         print_report(report::write_report(a.report_options), out, err);
