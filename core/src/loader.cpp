@@ -1,14 +1,21 @@
 // The only translation unit that includes Boost.DLL.
 #include "inklearn/core/loader.hpp"
 
+#include <dlfcn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
 #include "inklearn/core/errors.hpp"
+#include "manifest_check.hpp"
 
 namespace inklearn {
 
@@ -64,6 +71,94 @@ void PluginRegistry::add_directory(const std::filesystem::path& dir) {
   }
 }
 
+namespace {
+
+// A descriptor string: present and at most kMaxManifestText characters before its terminator.
+bool bounded_string(const char* text) {
+  return text != nullptr && strnlen(text, kMaxManifestText + 1) <= kMaxManifestText;
+}
+
+// Loads `path` and reads its manifest in a forked child first: a library that crashes (or exits)
+// in its static constructors or its manifest function takes down only the child, and the host
+// refuses it with the signal instead of dying. Whatever else is wrong is left to the real load,
+// which reports it with a better message. fork() is safe here because plugins are loaded before
+// any worker thread starts (the child only runs the dynamic loader and the manifest function).
+void probe_in_child(const std::string& path) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return;  // no process to spare: load in-process, unprotected
+  if (pid == 0) {
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle != nullptr)
+      if (auto* manifest = reinterpret_cast<ManifestFunction*>(::dlsym(handle, kManifestSymbol))) (void)manifest();
+    ::_exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return;
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = ::sigabbrev_np(sig);
+    throw PluginLoadError(path + ": crashed while loading (signal " + std::to_string(sig) + ", SIG" +
+                          (name != nullptr ? name : "?") +
+                          ", in its static constructors or manifest function); the host did not load it. "
+                          "Fix the plugin or remove it from the plugin path");
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+    throw PluginLoadError(path + ": ended the process while loading (exit status " +
+                          std::to_string(WEXITSTATUS(status)) +
+                          ", from its static constructors or manifest function); the host did not load it");
+}
+
+}  // namespace
+
+std::vector<const PluginDescriptor*> check_manifest(const PluginManifest* m, const std::string& path,
+                                                    const std::vector<PluginInfo>& loaded) {
+  if (m == nullptr) throw PluginLoadError(path + ": the manifest function returned null");
+  // abi_version is the first field: read it before anything else.
+  if (m->abi_version != kAbiVersion)
+    throw PluginLoadError(path + ": ABI version " + std::to_string(m->abi_version) + ", this host expects " +
+                          std::to_string(kAbiVersion) + "; rebuild the plugin against this inklearn");
+  if (m->count == 0 || m->plugins == nullptr) throw PluginLoadError(path + ": the manifest lists no plugins");
+  if (m->count > kMaxManifestPlugins)
+    throw PluginLoadError(path + ": the manifest claims " + std::to_string(m->count) + " plugins, at most " +
+                          std::to_string(kMaxManifestPlugins) + " are allowed (a corrupt manifest?)");
+  std::vector<const PluginDescriptor*> found;
+  for (std::uint32_t i = 0; i < m->count; ++i) {
+    const PluginDescriptor* d = m->plugins[i];
+    if (d == nullptr) throw PluginLoadError(path + ": manifest entry " + std::to_string(i) + " is null");
+    if (d->abi_version != kAbiVersion)
+      throw PluginLoadError(path + ": plugin " + std::to_string(i) + " has ABI version " +
+                            std::to_string(d->abi_version) + ", this host expects " + std::to_string(kAbiVersion));
+    if (!bounded_string(d->id) || *d->id == '\0' || !bounded_string(d->version) || !bounded_string(d->summary) ||
+        d->create == nullptr || !bounded_string(d->build_id) || (d->n_params > 0 && d->params == nullptr))
+      throw PluginLoadError(path +
+                            ": incomplete descriptor (id, version, summary, build id, params or factory missing, "
+                            "or a string longer than " +
+                            std::to_string(kMaxManifestText) + " characters)");
+    if (std::string(d->build_id) != core_build_id())
+      throw PluginLoadError(path + ": built with '" + d->build_id + "' but this inklearn core with '" +
+                            core_build_id() +
+                            "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
+    if (std::string(kind_name(d->kind)) == "unknown")
+      throw PluginLoadError(path + ": plugin '" + d->id + "' declares unknown kind " +
+                            std::to_string(static_cast<std::uint32_t>(d->kind)));
+    const std::string id = d->id;
+    for (const auto& p : loaded)
+      if (id == p.descriptor->id)
+        throw PluginLoadError(path + ": duplicate plugin id '" + id + "', already loaded from " + p.path +
+                              "; remove one of the two files or give one another id");
+    for (const PluginDescriptor* other : found)
+      if (id == other->id) throw PluginLoadError(path + ": duplicate plugin id '" + id + "' within this library");
+    try {
+      check_param_table(ParamTable{d->params, d->n_params});
+    } catch (const Error& e) {
+      throw PluginLoadError(path + ": plugin '" + id + "': " + e.what());
+    }
+    found.push_back(d);
+  }
+  return found;
+}
+
 void PluginRegistry::load_file(const std::filesystem::path& file) {
   const std::string path = std::filesystem::absolute(file).lexically_normal().string();
   for (const auto& p : plugins_)
@@ -71,6 +166,7 @@ void PluginRegistry::load_file(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw PluginLoadError(path + ": no such plugin file; check the path or INKLEARN_PLUGIN_PATH");
+  probe_in_child(path);
   auto library = std::make_shared<Library>();
   try {
     // The throwing overload: its message carries dlerror() (the error_code one does not, 1.74).
@@ -88,45 +184,8 @@ void PluginRegistry::load_file(const std::filesystem::path& file) {
   } catch (const std::exception& e) {
     throw PluginLoadError(path + ": reading the plugin manifest failed: " + e.what());
   }
-  if (m == nullptr) throw PluginLoadError(path + ": the manifest function returned null");
-  // abi_version is the first field: read it before anything else.
-  if (m->abi_version != kAbiVersion)
-    throw PluginLoadError(path + ": ABI version " + std::to_string(m->abi_version) + ", this host expects " +
-                          std::to_string(kAbiVersion) + "; rebuild the plugin against this inklearn");
-  if (m->count == 0 || m->plugins == nullptr) throw PluginLoadError(path + ": the manifest lists no plugins");
   std::vector<PluginInfo> found;
-  for (std::uint32_t i = 0; i < m->count; ++i) {
-    const PluginDescriptor* d = m->plugins[i];
-    if (d == nullptr) throw PluginLoadError(path + ": manifest entry " + std::to_string(i) + " is null");
-    if (d->abi_version != kAbiVersion)
-      throw PluginLoadError(path + ": plugin " + std::to_string(i) + " has ABI version " +
-                            std::to_string(d->abi_version) + ", this host expects " + std::to_string(kAbiVersion));
-    if (d->id == nullptr || *d->id == '\0' || d->version == nullptr || d->summary == nullptr || d->create == nullptr ||
-        d->build_id == nullptr || (d->n_params > 0 && d->params == nullptr))
-      throw PluginLoadError(path +
-                            ": incomplete descriptor (id, version, summary, build id, params or factory missing)");
-    if (std::string(d->build_id) != core_build_id())
-      throw PluginLoadError(path + ": built with '" + d->build_id + "' but this inklearn core with '" +
-                            core_build_id() +
-                            "'; Eigen types cross the boundary, so rebuild the plugin with the same toolchain");
-    if (std::string(kind_name(d->kind)) == "unknown")
-      throw PluginLoadError(path + ": plugin '" + d->id + "' declares unknown kind " +
-                            std::to_string(static_cast<std::uint32_t>(d->kind)));
-    auto duplicate = [&](const std::vector<PluginInfo>& list) -> const PluginInfo* {
-      for (const auto& p : list)
-        if (std::string(p.descriptor->id) == d->id) return &p;
-      return nullptr;
-    };
-    if (const PluginInfo* other = duplicate(plugins_) ? duplicate(plugins_) : duplicate(found))
-      throw PluginLoadError(path + ": duplicate plugin id '" + d->id + "', already loaded from " + other->path +
-                            "; remove one of the two files or give one another id");
-    try {
-      (void)params_schema(ParamTable{d->params, d->n_params});  // defaults must be JSON
-    } catch (const Error& e) {
-      throw PluginLoadError(path + ": plugin '" + d->id + "': " + e.what());
-    }
-    found.push_back({path, d});
-  }
+  for (const PluginDescriptor* d : check_manifest(m, path, plugins_)) found.push_back({path, d});
   for (auto& f : found) {
     plugins_.push_back(f);
     libraries_.push_back(library);  // parallel to plugins_

@@ -1,9 +1,13 @@
 #include "inklearn/core/params.hpp"
 
+#include <cmath>
+#include <cstring>
+#include <set>
 #include <sstream>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "manifest_check.hpp"
 
 namespace inklearn {
 namespace {
@@ -52,7 +56,61 @@ nlohmann::json value_schema(const ParamSpec& s) {
   return v;
 }
 
+// A C string of at most kMaxManifestText characters, or an error naming `what`.
+std::string bounded(const char* text, const std::string& what) {
+  if (text == nullptr) throw ConfigError("parameter table: " + what + " is missing (null)");
+  const std::size_t n = strnlen(text, kMaxManifestText + 1);
+  if (n > kMaxManifestText)
+    throw ConfigError("parameter table: " + what + " is longer than " + std::to_string(kMaxManifestText) +
+                      " characters (not a terminated string?)");
+  return std::string(text, n);
+}
+
+void check_bounds(const ParamSpec& s, const std::string& row) {
+  if (s.type != ParamType::kInteger && s.type != ParamType::kNumber) return;
+  constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
+  if (!std::isfinite(s.min) || !std::isfinite(s.max) || !(s.min <= s.max))
+    throw ConfigError("parameter table: " + row + " has bounds [" + std::to_string(s.min) + ", " +
+                      std::to_string(s.max) + "]; they must be finite with min <= max");
+  if (s.type == ParamType::kInteger && (std::fabs(s.min) > kMaxExactInteger || std::fabs(s.max) > kMaxExactInteger))
+    throw ConfigError("parameter table: " + row + " is an integer with bounds beyond +-2^53");
+}
+
 }  // namespace
+
+void check_param_table(const ParamTable& table) {
+  if (table.count > kMaxParams)
+    throw ConfigError("parameter table: " + std::to_string(table.count) + " rows, at most " +
+                      std::to_string(kMaxParams) + " are allowed");
+  if (table.count > 0 && table.specs == nullptr)
+    throw ConfigError("parameter table: " + std::to_string(table.count) + " rows declared but the table is null");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < table.count; ++i) {
+    const ParamSpec& s = table.specs[i];
+    const std::string name = bounded(s.name, "the name of row " + std::to_string(i + 1));
+    const std::string row = "'" + name + "' (row " + std::to_string(i + 1) + ")";
+    if (name.empty()) throw ConfigError("parameter table: row " + std::to_string(i + 1) + " has an empty name");
+    if (!names.insert(name).second) throw ConfigError("parameter table: " + row + " is declared twice");
+    const auto type = static_cast<std::uint32_t>(s.type);
+    if (type < static_cast<std::uint32_t>(ParamType::kInteger) || type > static_cast<std::uint32_t>(ParamType::kEnum))
+      throw ConfigError("parameter table: " + row + " has unknown type " + std::to_string(type));
+    check_bounds(s, row);
+    if (s.type == ParamType::kEnum && bounded(s.choices, "the choices of " + row).empty())
+      throw ConfigError("parameter table: " + row + " is an enum without choices");
+    if (s.doc != nullptr) (void)bounded(s.doc, "the doc of " + row);
+    const std::string text = bounded(s.default_json, "the default of " + row);
+    nlohmann::json value;
+    try {
+      value = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception&) {
+      throw ConfigError("parameter table: the default of " + row + " is not JSON: " + text);
+    }
+    const auto violations = validate_against_schema(value_schema(s), value);
+    if (!violations.empty())
+      throw ConfigError("parameter table: the default of " + row + " (" + text +
+                        ") breaks its own row: " + violations.front().message);
+  }
+}
 
 nlohmann::json params_schema(const ParamTable& table) {
   nlohmann::json props = nlohmann::json::object();
@@ -61,7 +119,7 @@ nlohmann::json params_schema(const ParamTable& table) {
     v["description"] = s.doc != nullptr ? s.doc : "";
     try {
       v["default"] = nlohmann::json::parse(s.default_json);
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {
       throw ConfigError(std::string("parameter table: default of '") + s.name + "' is not JSON: " + s.default_json);
     }
     props[s.name] = v;
@@ -136,7 +194,7 @@ void parse_param_assignment(const std::string& assignment, nlohmann::json& into)
   const std::string text = assignment.substr(eq + 1);
   try {
     into[key] = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {
     into[key] = text;
   }
 }

@@ -12,6 +12,7 @@ endfunction()
 
 inklearn_add_test(loader_tests SOURCES loader_test.cpp LIBS inklearn_core LABEL unit)
 target_compile_definitions(loader_tests PRIVATE INKLEARN_FIXTURE_DIR="${fixture_root}")
+target_include_directories(loader_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # manifest_check.hpp
 
 loader_fixture(fixture_good good)
 loader_fixture(fixture_good_copy dup)
@@ -31,3 +32,8 @@ file(WRITE ${fixture_root}/garbage/inklearn_plugin_garbage.so "this is not an EL
 add_test(NAME loader.plugins_export_only_the_manifest
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${INKLEARN_PLUGIN_DIR})
 set_tests_properties(loader.plugins_export_only_the_manifest PROPERTIES LABELS unit)
+
+# A library that crashes in its static constructor: rejected by the loader's child-process probe.
+inklearn_add_plugin(fixture_crash SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/crash_on_load.cpp)
+set_target_properties(fixture_crash PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${fixture_root}/crash EXCLUDE_FROM_ALL ON)
+add_dependencies(loader_tests fixture_crash)

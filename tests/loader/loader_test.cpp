@@ -1,9 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/loader.hpp"
+#include "manifest_check.hpp"
 
 using Catch::Matchers::Contains;
 using inklearn::PluginRegistry;
@@ -110,6 +113,60 @@ TEST_CASE("a file that is not a library is refused with the loader's reason") {
   reg.add_directory(kFixtures / "garbage");
   REQUIRE(reg.rejected().size() == 1);
   CHECK_THAT(reg.rejected()[0].reason, Contains("inklearn_plugin_garbage.so") && Contains("cannot load"));
+}
+
+TEST_CASE("a library that crashes in its static constructor is refused; the host lives on") {
+  PluginRegistry reg;
+  reg.add_directory(kFixtures / "crash");
+  reg.add_directory(kFixtures / "good");
+  REQUIRE(reg.rejected().size() == 1);
+  // SIGSEGV in the probe's child; under AddressSanitizer its SEGV handler ends the child instead.
+  CHECK_THAT(reg.rejected()[0].reason,
+             Contains("inklearn_plugin_fixture_crash.so") && (Contains("crashed while loading (signal 11, SIGSEGV") ||
+                                                              Contains("ended the process while loading")));
+  CHECK(reg.contains("single-gaussian"));
+  CHECK_FALSE(reg.contains("crash-on-load"));
+}
+
+TEST_CASE("manifests that lie are refused by check_manifest with the reason") {
+  using inklearn::ParamSpec;
+  using inklearn::ParamType;
+  static const ParamSpec good_row[] = {{"k", ParamType::kInteger, "3", 1, 10, nullptr, false, "k"}};
+  inklearn::PluginDescriptor d{inklearn::kAbiVersion,
+                               inklearn::PluginKind::kMixtureModel,
+                               "x",
+                               "1",
+                               "s",
+                               inklearn::core_build_id(),
+                               good_row,
+                               1,
+                               [](const inklearn::Params&) -> inklearn::Plugin* { return nullptr; }};
+  const inklearn::PluginDescriptor* list[] = {&d};
+  inklearn::PluginManifest m{inklearn::kAbiVersion, 1, list};
+  CHECK(inklearn::check_manifest(&m, "f.so", {}).size() == 1);
+  m.count = 100000;  // more than any library holds: refused before reading the entries
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}), Contains("claims 100000 plugins"));
+  m.count = 1;
+  d.n_params = 1u << 20;
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}), Contains("1048576 rows"));
+  static const ParamSpec bad_default[] = {{"k", ParamType::kInteger, "30", 1, 10, nullptr, false, "k"}};
+  d.params = bad_default;
+  d.n_params = 1;
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}),
+                    Contains("'k' (row 1)") && Contains("breaks its own row"));
+  static const ParamSpec nan_bounds[] = {{"k", ParamType::kNumber, "3", NAN, 10, nullptr, false, "k"}};
+  d.params = nan_bounds;
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}), Contains("must be finite"));
+  static const ParamSpec no_choices[] = {{"k", ParamType::kEnum, "\"a\"", 0, 0, nullptr, false, "k"}};
+  d.params = no_choices;
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}), Contains("choices of 'k' (row 1) is missing"));
+  static const ParamSpec unnamed[] = {{nullptr, ParamType::kBoolean, "true", 0, 0, nullptr, false, "k"}};
+  d.params = unnamed;
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}), Contains("name of row 1 is missing"));
+  const std::string long_id(5000, 'x');
+  d.params = good_row;
+  d.id = long_id.c_str();
+  CHECK_THROWS_WITH(inklearn::check_manifest(&m, "f.so", {}), Contains("longer than 4096"));
 }
 
 TEST_CASE("an ABI mismatch is refused before any plugin code runs") {
