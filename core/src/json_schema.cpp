@@ -1,8 +1,11 @@
 #include "inklearn/core/json_schema.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
@@ -107,11 +110,38 @@ void require_valid(const nlohmann::json& schema, const nlohmann::json& document,
 }
 
 nlohmann::json read_json_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a folder, not a JSON file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file (does it exist and is it readable?)");
+  // JSON lets an object repeat a key and nlohmann keeps the last one silently; a config saying
+  // "seed" twice is ambiguous, so it is refused, naming the key and the keys of its parents.
+  std::vector<std::set<std::string>> seen;
+  std::vector<std::string> parents;
+  const auto refuse_duplicates = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      seen.emplace_back();
+      parents.emplace_back();
+    } else if (event == Event::object_end) {
+      seen.pop_back();
+      parents.pop_back();
+    } else if (event == Event::key) {
+      const std::string key = parsed.get<std::string>();
+      if (!seen.back().insert(key).second) {
+        std::string where;
+        for (std::size_t i = 0; i + 1 < parents.size(); ++i) where += "/" + parents[i];
+        throw ConfigError(path + ": not valid JSON for inklearn: the key \"" + key +
+                          "\" appears twice in the object at " +
+                          (where.empty() ? std::string("the top level") : where) + "; keep one");
+      }
+      parents.back() = key;
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/false);
-  } catch (const nlohmann::json::parse_error& e) {
+    return nlohmann::json::parse(in, refuse_duplicates, true, /*ignore_comments=*/false);
+  } catch (const nlohmann::json::exception& e) {
     throw ConfigError(path + ": not valid JSON: " + e.what());
   }
 }
