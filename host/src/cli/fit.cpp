@@ -70,8 +70,11 @@ FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, Progre
     for (const auto& p : registry.plugins())
       if (p.descriptor->kind == PluginKind::kMixtureModel)
         known += std::string(known.empty() ? " " : ", ") + p.descriptor->id;
+    std::string rejected;  // a file that failed to load may be the plugin meant
+    for (const auto& r : registry.rejected()) rejected += "\n  " + r.path + ": " + r.reason;
     throw ConfigError("--plugin: unknown plugin '" + options.plugin_id +
-                      "'; loaded mixture-model plugins:" + (known.empty() ? " none (see `inklearn plugins`)" : known));
+                      "'; loaded mixture-model plugins:" + (known.empty() ? " none (see `inklearn plugins`)" : known) +
+                      (rejected.empty() ? "" : "; rejected files:" + rejected));
   }
   const auto plugin = registry.create_as<MixtureModel>(options.plugin_id, options.params, "--param");
   const ParamTable table{plugin->descriptor()->params, plugin->descriptor()->n_params};

@@ -39,8 +39,15 @@ bool parse_double(const std::string& text, double& value) {
 }  // namespace
 
 Eigen::MatrixXd read_points_csv(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw DataError(file.string() + ": is a folder, not a point file (comma-separated numbers)");
   std::ifstream in(file);
   if (!in) throw DataError(file.string() + ": cannot open the point file (does it exist and is it readable?)");
+  return read_points_csv(in, file.string());
+}
+
+Eigen::MatrixXd read_points_csv(std::istream& in, const std::string& name) {
   std::vector<double> values;
   std::size_t columns = 0;
   std::size_t rows = 0;
@@ -51,7 +58,7 @@ Eigen::MatrixXd read_points_csv(const std::filesystem::path& file) {
     ++line_no;
     if (trim(line).empty()) continue;
     const auto fields = split_fields(line);
-    const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
+    const std::string where = name + ":" + std::to_string(line_no) + ": ";
     std::vector<double> row(fields.size(), 0.0);
     std::vector<bool> parsed(fields.size(), false);
     bool any_number = false;
@@ -77,8 +84,7 @@ Eigen::MatrixXd read_points_csv(const std::filesystem::path& file) {
     values.insert(values.end(), row.begin(), row.end());
     ++rows;
   }
-  if (rows == 0)
-    throw DataError(file.string() + ": no data rows (expected comma-separated numbers, one point per line)");
+  if (rows == 0) throw DataError(name + ": no data rows (expected comma-separated numbers, one point per line)");
   Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(columns));
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t c = 0; c < columns; ++c)

@@ -1,5 +1,7 @@
 #include "io/image.hpp"
 
+#include <cstring>
+#include <fstream>
 #include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
@@ -22,12 +24,31 @@ cv::Mat over_white(const cv::Mat& colour, const cv::Mat& alpha) {
   return out;
 }
 
+std::uint32_t big_endian(const unsigned char* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
+}
+
 }  // namespace
+
+void check_image_header(const std::filesystem::path& file) {
+  // PNG: an 8-byte signature, then the IHDR chunk (length, "IHDR", width, height, ...).
+  unsigned char head[24] = {};
+  std::ifstream in(file, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return;
+  static const unsigned char kSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(head, kSignature, sizeof kSignature) != 0 || std::memcmp(head + 12, "IHDR", 4) != 0) return;
+  const std::uint64_t width = big_endian(head + 16), height = big_endian(head + 20);
+  if (width * height > kMaxImagePixels)
+    throw DataError(file.string() + ": the PNG header declares " + std::to_string(width) + " x " +
+                    std::to_string(height) + " pixels, more than the " + std::to_string(kMaxImagePixels) +
+                    " (8192 x 8192) an input image may have");
+}
 
 LoadedImage load_gray_image(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw DataError(name + ": no such image file");
+  check_image_header(file);
   cv::Mat m;
   try {
     m = cv::imread(name, cv::IMREAD_UNCHANGED);

@@ -1,6 +1,7 @@
 #pragma once
 // Reading images for the image-quality metrics (used by `inklearn compare` and `inklearn bench`):
 // any PNG/JPEG/... OpenCV reads, converted to the 8-bit gray GrayImage every metric takes.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -14,6 +15,14 @@ struct LoadedImage {
   GrayImage image;
   std::vector<std::string> notes;  ///< e.g. "16-bit gray converted to 8-bit (value / 257)"
 };
+
+/// Most pixels an input image may declare: 2^26 (e.g. 8192 x 8192). OpenCV would allocate up to
+/// 2^30 pixels for a few bytes of header before finding out the file holds no such data.
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
+
+/// Refuses, before any decoding, a PNG whose header declares more than kMaxImagePixels pixels
+/// (other formats are left to OpenCV's own limit). \throws DataError naming `file` and the size.
+void check_image_header(const std::filesystem::path& file);
 
 /// Reads `file` and converts it to 8-bit gray: 16-bit samples are divided by 257 (rounded),
 /// colour is converted with ITU-R BT.601 weights (OpenCV's BGR2GRAY), an alpha channel is

@@ -78,6 +78,9 @@ class PathParser {
     const char* first = d_.data() + pos_;
     const auto [ptr, ec] = std::from_chars(first, d_.data() + d_.size(), value);
     if (ec != std::errc() || !std::isfinite(value)) fail(std::string("expected a finite number for '") + command + "'");
+    if (std::fabs(value) > kMaxCoordinate)
+      fail("the coordinate " + std::string(first, ptr) + " is far outside the 1024-unit em box (limit +-" +
+           std::to_string(static_cast<int>(kMaxCoordinate)) + ")");
     pos_ += static_cast<std::size_t>(ptr - first);
     return value;
   }
@@ -106,6 +109,9 @@ Eigen::MatrixXd parse_median(const nlohmann::json& m, const std::string& where) 
     out(static_cast<Eigen::Index>(i), 1) = p[1].get<double>();
   }
   if (!out.allFinite()) throw DataError(where + ": a median point is not finite");
+  if (out.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw DataError(where + ": a median point is far outside the 1024-unit em box (limit +-" +
+                    std::to_string(static_cast<int>(kMaxCoordinate)) + ")");
   return out;
 }
 
@@ -122,6 +128,9 @@ Glyph parse_glyph(const nlohmann::json& doc, const std::string& source) {
   const auto& strokes = doc.at("strokes");
   const auto& medians = doc.at("medians");
   if (strokes.empty()) throw DataError(source + ": the document has no strokes");
+  if (strokes.size() > kMaxStrokes)
+    throw DataError(source + ": the document has " + std::to_string(strokes.size()) +
+                    " strokes; a character has at most " + std::to_string(kMaxStrokes));
   if (strokes.size() != medians.size())
     throw DataError(source + ": " + std::to_string(strokes.size()) + " strokes but " + std::to_string(medians.size()) +
                     " medians");
@@ -154,7 +163,7 @@ Glyph load_glyph(const std::filesystem::path& file) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw DataError(file.string() + ": not valid JSON (" + e.what() + ")");
   }
   return parse_glyph(doc, file.string());

@@ -2,6 +2,7 @@
 /// \file csv.hpp
 /// Plain numeric CSV: reading point sets (`inklearn fit --data`) and writing result tables.
 #include <filesystem>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ namespace inklearn::host {
 /// \throws DataError naming the file and the line: missing file, no data rows, a ragged row, a
 /// field that is not a number, NaN or infinity.
 Eigen::MatrixXd read_points_csv(const std::filesystem::path& file);
+/// The same from a stream; `name` stands for the file in the messages.
+Eigen::MatrixXd read_points_csv(std::istream& in, const std::string& name);
 
 /// Formats `value` with the shortest text that reads back to the same double.
 std::string format_number(double value);

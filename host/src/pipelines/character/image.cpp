@@ -7,6 +7,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/glyph/glyph.hpp"
+#include "io/image.hpp"
 #include "pipelines/character/character.hpp"
 
 namespace inklearn::host::character {
@@ -29,6 +30,7 @@ cv::Mat to_mat(const GrayImage& g) {
 }  // namespace
 
 InputImage read_image(const std::filesystem::path& file) {
+  check_image_header(file);
   cv::Mat m;
   try {
     m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
@@ -72,6 +74,12 @@ InputImage read_image(const std::filesystem::path& file) {
   } else if (m.channels() != 1) {
     throw DataError(file.string() + ": unsupported image with " + std::to_string(m.channels()) + " channels");
   }
+  double darkest = 0, lightest = 0;
+  cv::minMaxLoc(m, &darkest, &lightest);
+  if (m.total() > 1 && lightest < 128)
+    throw DataError(file.string() +
+                    ": the image is all ink (no pixel lighter than mid-gray, so no paper to tell the "
+                    "strokes from); is it inverted?");
   in.image = from_mat(m);
   return in;
 }

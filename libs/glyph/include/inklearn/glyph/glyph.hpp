@@ -28,6 +28,12 @@ namespace inklearn::glyph {
 
 inline constexpr double kEmSize = 1024.0;  ///< width and height of the em box
 inline constexpr double kEmTop = 900.0;    ///< y of the em box's top edge (y points up)
+/// Most strokes a character document may have (the most complex CJK characters have about 60):
+/// a document with more is refused rather than learnt stroke by stroke for hours.
+inline constexpr std::size_t kMaxStrokes = 128;
+/// Largest coordinate magnitude (em units) a path or median may use: 100 em boxes. Farther points
+/// are corrupt data, and flattening their curves to pixel tolerance would take very long.
+inline constexpr double kMaxCoordinate = 102400.0;
 
 /// One command of an SVG path, absolute coordinates. `points` holds the control points followed
 /// by the end point: 1 used for kMove/kLine, 2 for kQuad, 3 for kCubic, 0 for kClose.
@@ -54,7 +60,8 @@ Path parse_svg_path(const std::string& d, const std::string& where = "path");
 
 /// Parses a hanzi-writer-data document ({"strokes": [...], "medians": [...], "radStrokes": [...]}).
 /// \throws DataError naming `source` for missing or mistyped keys, bad paths, a median with
-/// fewer than 2 points, non-finite numbers, or a stroke/median count mismatch.
+/// fewer than 2 points, non-finite numbers, a stroke/median count mismatch, or more than
+/// kMaxStrokes strokes.
 Glyph parse_glyph(const nlohmann::json& doc, const std::string& source = "glyph");
 
 /// Reads and parses a document file. \throws DataError when it cannot be read or parsed.
