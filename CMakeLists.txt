@@ -16,7 +16,7 @@ option(INKLEARN_WERROR "Treat warnings as errors (scripts/build.sh turns it on f
 option(INKLEARN_BUILD_TESTS "Build the Catch2 test suites" ON)
 option(INKLEARN_BUILD_BENCH "Build the benchmarks in bench/" ON)
 # -Wno-restrict: GCC 12 false positive in std::string concatenation at -O2 (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-restrict $<$<BOOL:${INKLEARN_WERROR}>:-Werror>)
+add_compile_options(-Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${INKLEARN_WERROR}>:-Werror>)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

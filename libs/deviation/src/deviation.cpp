@@ -221,8 +221,9 @@ DeviationOptions DeviationOptions::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw ConfigError("deviation analysis options must be a JSON object");
   for (const auto& [key, value] : j.items()) {
     const std::string where = "deviation option '" + key + "'";
+    const nlohmann::json& given = value;  // clang 14 cannot capture a structured binding
     auto bad = [&](const char* expected) {
-      return ConfigError(where + " must be " + expected + ", got " + value.dump());
+      return ConfigError(where + " must be " + expected + ", got " + given.dump());
     };
     if (key == "l2_source") {
       const std::string v = string_option(key, value);
