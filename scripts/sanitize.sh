@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Sanitizer builds and runs (docs/reliability.md), each in its own build folder, reusing build.sh:
+#   scripts/sanitize.sh asan [CTEST_ARGS...]   the whole tree with AddressSanitizer + UBSan
+#                                              (-fno-sanitize-recover=all) in build-asan/, then the
+#                                              complete CTest suite (or the CTEST_ARGS selection)
+#   scripts/sanitize.sh tsan [CTEST_ARGS...]   the program, its plugins and the e2e helpers with
+#                                              ThreadSanitizer in build-tsan/, then the study tests
+#                                              (`inklearn bench --jobs N` runs N threads)
+# Reports abort the test that caused them; the suppression files in scripts/sanitizers/ hold only
+# third-party reports, each with its reason. Exit status: ctest's.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+mode=${1:?usage: scripts/sanitize.sh asan|tsan [CTEST_ARGS...]}
+shift
+supp=$root/scripts/sanitizers
+common="-O1 -g1 -fno-omit-frame-pointer"
+case "$mode" in
+  asan)
+    build=${INKLEARN_ASAN_BUILD_DIR:-$root/build-asan}
+    # No NDEBUG: Eigen's index assertions and libstdc++'s checked accessors find what ASan cannot
+    # see inside one allocation.
+    flags="$common -D_GLIBCXX_ASSERTIONS -fsanitize=address,undefined -fno-sanitize-recover=all"
+    link="-fsanitize=address,undefined"
+    targets=()
+    default_tests=()
+    export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:halt_on_error=1"
+    export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
+    ;;
+  tsan)
+    build=${INKLEARN_TSAN_BUILD_DIR:-$root/build-tsan}
+    flags="$common -fsanitize=thread"
+    link="-fsanitize=thread"
+    targets=(--target inklearn_app --target inklearn_lasa_fixtures --target inklearn_png_check --target host_tests)
+    default_tests=(-R "^e2e\\.bench_|^host_tests\\.study")
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+    ;;
+  *)
+    echo "sanitize.sh: unknown mode '$mode' (asan or tsan)" >&2
+    exit 2
+    ;;
+esac
+start=$(date +%s)
+INKLEARN_BUILD_DIR=$build bash "$root/scripts/build.sh" "${targets[@]}" \
+  -DCMAKE_CXX_FLAGS_RELEASE="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link" \
+  -DCMAKE_SHARED_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link"
+built=$(date +%s)
+[ $# -gt 0 ] || set -- "${default_tests[@]}"
+set +e
+ctest --test-dir "$build" -j2 --output-on-failure --timeout 900 "$@"
+rc=$?
+set -e
+echo "sanitize.sh $mode: build $((built - start)) s, tests $(($(date +%s) - built)) s, ctest exit $rc"
+exit $rc
