@@ -41,3 +41,12 @@ foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres 
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/character_driver.cmake)
   set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120)
 endforeach()
+
+# The catalogue of bad inputs (bad_inputs.py, docs/bad-inputs.md): every case a clear error, a
+# non-zero exit, no crash, no hang, no partial results; the table it writes must equal the doc.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME e2e.bad_inputs
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py --inklearn $<TARGET_FILE:inklearn>
+          --source ${PROJECT_SOURCE_DIR} --fixtures ${CMAKE_BINARY_DIR}/test-plugins
+          --work ${CMAKE_CURRENT_BINARY_DIR}/work/bad_inputs --doc ${PROJECT_SOURCE_DIR}/docs/bad-inputs.md)
+set_tests_properties(e2e.bad_inputs PROPERTIES LABELS e2e TIMEOUT 900)
