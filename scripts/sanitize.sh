@@ -3,6 +3,9 @@
 #   scripts/sanitize.sh asan [CTEST_ARGS...]   the whole tree with AddressSanitizer + UBSan
 #                                              (-fno-sanitize-recover=all) in build-asan/, then the
 #                                              complete CTest suite (or the CTEST_ARGS selection)
+#   scripts/sanitize.sh asan-subset [...]     the same build limited to the program, its plugins and
+#                                              the core, loader, host and fuzz-replay tests, then those
+#                                              tests and e2e.bad_inputs (the part CI can afford)
 #   scripts/sanitize.sh tsan [CTEST_ARGS...]   the program, its plugins and the e2e helpers with
 #                                              ThreadSanitizer in build-tsan/, then the study tests
 #                                              (`inklearn bench --jobs N` runs N threads)
@@ -10,12 +13,12 @@
 # third-party reports, each with its reason. Exit status: ctest's.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-mode=${1:?usage: scripts/sanitize.sh asan|tsan [CTEST_ARGS...]}
+mode=${1:?usage: scripts/sanitize.sh asan|asan-subset|tsan [CTEST_ARGS...]}
 shift
 supp=$root/scripts/sanitizers
 common="-O1 -g1 -fno-omit-frame-pointer"
 case "$mode" in
-  asan)
+  asan | asan-subset)
     build=${INKLEARN_ASAN_BUILD_DIR:-$root/build-asan}
     # No NDEBUG: Eigen's index assertions and libstdc++'s checked accessors find what ASan cannot
     # see inside one allocation.
@@ -23,6 +26,13 @@ case "$mode" in
     link="-fsanitize=address,undefined"
     targets=()
     default_tests=()
+    if [ "$mode" = asan-subset ]; then
+      for t in inklearn_app loader_tests core_tests host_tests inklearn_png_check inklearn_lasa_fixtures \
+        replay_config replay_hanzi replay_csv replay_lasa replay_image replay_manifest; do
+        targets+=(--target "$t")
+      done
+      default_tests=(-R "^(core_tests|loader_tests|host_tests|fuzz|loader)\\.|^e2e\\.bad_inputs\$")
+    fi
     export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:halt_on_error=1"
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
@@ -36,7 +46,7 @@ case "$mode" in
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
     ;;
   *)
-    echo "sanitize.sh: unknown mode '$mode' (asan or tsan)" >&2
+    echo "sanitize.sh: unknown mode '$mode' (asan, asan-subset or tsan)" >&2
     exit 2
     ;;
 esac

@@ -2,11 +2,13 @@
 #include "inklearn/core/loader.hpp"
 
 #include <dlfcn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -87,6 +89,10 @@ void probe_in_child(const std::string& path) {
   const pid_t pid = ::fork();
   if (pid < 0) return;  // no process to spare: load in-process, unprotected
   if (pid == 0) {
+    // Die of the signal itself (not a sanitizer's or debugger's handler), without a core file.
+    const rlimit no_core{0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
+    for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(sig, SIG_DFL);
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle != nullptr)
       if (auto* manifest = reinterpret_cast<ManifestFunction*>(::dlsym(handle, kManifestSymbol))) (void)manifest();

@@ -120,10 +120,8 @@ TEST_CASE("a library that crashes in its static constructor is refused; the host
   reg.add_directory(kFixtures / "crash");
   reg.add_directory(kFixtures / "good");
   REQUIRE(reg.rejected().size() == 1);
-  // SIGSEGV in the probe's child; under AddressSanitizer its SEGV handler ends the child instead.
   CHECK_THAT(reg.rejected()[0].reason,
-             Contains("inklearn_plugin_fixture_crash.so") && (Contains("crashed while loading (signal 11, SIGSEGV") ||
-                                                              Contains("ended the process while loading")));
+             Contains("inklearn_plugin_fixture_crash.so") && Contains("crashed while loading (signal 11, SIGSEGV"));
   CHECK(reg.contains("single-gaussian"));
   CHECK_FALSE(reg.contains("crash-on-load"));
 }
