@@ -51,9 +51,11 @@ case "$mode" in
     ;;
 esac
 start=$(date +%s)
+# Warnings are not errors here: GCC warns differently at -O1 with instrumentation (false
+# maybe-uninitialized in libstdc++ regex); the ordinary build keeps -Werror.
 INKLEARN_BUILD_DIR=$build bash "$root/scripts/build.sh" "${targets[@]}" \
   -DCMAKE_CXX_FLAGS_RELEASE="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link" \
-  -DCMAKE_SHARED_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link"
+  -DCMAKE_SHARED_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link" -DINKLEARN_WERROR=OFF
 built=$(date +%s)
 [ $# -gt 0 ] || set -- "${default_tests[@]}"
 set +e
