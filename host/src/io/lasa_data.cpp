@@ -46,9 +46,25 @@ const double* double_field(matvar_t* demo, const char* name, std::size_t rows, s
   return static_cast<const double*>(f->data);
 }
 
+// matio reads a struct's fields and a cell's elements through its data pointer and field names
+// without checking them; a corrupt file can leave either null (found by fuzzing). True when the
+// container holds `slots` element pointers and, for a struct, every field name.
+bool container_intact(const matvar_t* v, std::size_t slots) {
+  if (v->data == nullptr || v->nbytes < slots * sizeof(matvar_t*)) return false;
+  if (v->class_type != MAT_C_STRUCT) return true;
+  char* const* names = Mat_VarGetStructFieldnames(v);
+  const unsigned n = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(v));
+  if (names == nullptr && n > 0) return false;
+  for (unsigned i = 0; i < n; ++i)
+    if (names[i] == nullptr) return false;
+  return true;
+}
+
 LasaDemo read_demo(matvar_t* cell, const std::string& where) {
   if (cell == nullptr || cell->class_type != MAT_C_STRUCT || element_count(cell) != 1)
     throw DataError(where + ": must be a 1 x 1 struct with fields pos and t");
+  if (!container_intact(cell, Mat_VarGetNumberOfFields(cell)))
+    throw DataError(where + ": the struct is damaged (its fields cannot be read)");
   std::size_t n_pos = 0;
   std::size_t n_t = 0;
   const double* pos = double_field(cell, "pos", 2, n_pos, where);
@@ -99,6 +115,8 @@ LasaShape read_lasa_shape(const fs::path& mat_file) {
     throw DataError(file + ": 'demos' must be a cell array of structs, it is " + dims_of(demos.get()) +
                     " of another class");
   const std::size_t n = element_count(demos.get());
+  if (!container_intact(demos.get(), n))
+    throw DataError(file + ": the cell array 'demos' is damaged (no element data)");
   LasaShape shape;
   shape.name = mat_file.stem().string();
   shape.file = mat_file;
