@@ -26,7 +26,7 @@ if(Python3_FOUND)
 endif()
 option(INKLEARN_BUILD_PYTHON "Build the Python module inklearn into build/python" ${pybind11_FOUND})
 # -Wno-restrict: GCC 12 false positive in std::string concatenation at -O2 (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-restrict $<$<BOOL:${INKLEARN_WERROR}>:-Werror>)
+add_compile_options(-Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${INKLEARN_WERROR}>:-Werror>)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -67,3 +67,11 @@ foreach(case water sixty lasa_gaps)
   set_tests_properties(e2e.report_${case} PROPERTIES LABELS e2e TIMEOUT 240 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
 endforeach()
 set_tests_properties(e2e.report_sixty PROPERTIES TIMEOUT 900)  # it runs the 180 runs first
+# The catalogue of bad inputs (bad_inputs.py, docs/bad-inputs.md): every case a clear error, a
+# non-zero exit, no crash, no hang, no partial results; the table it writes must equal the doc.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME e2e.bad_inputs
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py --inklearn $<TARGET_FILE:inklearn>
+          --source ${PROJECT_SOURCE_DIR} --fixtures ${CMAKE_BINARY_DIR}/test-plugins
+          --work ${CMAKE_CURRENT_BINARY_DIR}/work/bad_inputs --doc ${PROJECT_SOURCE_DIR}/docs/bad-inputs.md)
+set_tests_properties(e2e.bad_inputs PROPERTIES LABELS e2e TIMEOUT 900)
