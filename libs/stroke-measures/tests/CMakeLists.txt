@@ -1,0 +1,1 @@
+inklearn_add_test(stroke_measures_tests SOURCES stroke_measures_test.cpp LIBS inklearn_stroke_measures)
