@@ -36,7 +36,7 @@ target_include_directories(inklearn_host_lib
 target_compile_definitions(inklearn_host_lib PRIVATE INKLEARN_HOST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inklearn_host_lib
   PUBLIC inklearn_core CLI11::CLI11
-  PUBLIC inklearn_glyph inklearn_time_encoding inklearn_deviation
+  PUBLIC inklearn_glyph inklearn_time_encoding inklearn_deviation inklearn_stroke_measures
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs ${MATIO_LIBRARY})
 
 add_executable(inklearn src/cli/main.cpp)

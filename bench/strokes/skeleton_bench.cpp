@@ -3,13 +3,14 @@
 /// stroke_metrics.hpp for the matching and the metrics).
 ///
 ///   skeleton_bench [--data DIR] [--images DIR] [--every N] [--params JSON] [--match PX]
-///                  [--summary FILE.md] [--overlay DIR]
+///                  [--prior] [--summary FILE.md] [--overlay DIR]
 ///
 /// DIR (default: the installed hanzi-writer-data package) holds the documents (<hex>.json or
 /// <char>.json), --images (default: DIR) the <hex>.png images, e.g. renders of render_check --out
 /// (a character without one is rendered from its outlines at 256 x 256); only the image is given
-/// to the extractor; --every N takes every N-th character (by code point) for a sample of a large
-/// set. One JSON line per character, then a summary line; --summary also writes the
+/// to the extractor (with --prior also the document, as the prior); --every N takes every N-th
+/// character (by code point) for a sample of a large set. One JSON line per character, then a
+/// summary line; --summary also writes the
 /// figures as a Markdown table; --overlay draws each character's extracted medians (numbered in
 /// writing order, a dot at the start) over its image, 3x enlarged, as <hex>.png for inspection.
 #include <chrono>
@@ -61,11 +62,13 @@ int main(int argc, char** argv) {
   std::string data = inklearn::glyph::package_dir().string(), images, params = "{}", summary, overlay;
   double match = 10.0;
   int every = 1;
+  bool prior = false;
   app.add_option("--data", data, "folder of <hex>.json or <char>.json (default: the installed hanzi-writer-data)");
   app.add_option("--images", images, "folder of <hex>.png (default: --data; absent: rendered from the outlines)");
   app.add_option("--every", every, "take every N-th character")->check(CLI::Range(1, 1000000));
   app.add_option("--params", params, "skeleton parameters as a JSON object");
   app.add_option("--match", match, "Chamfer distance (px) below which a pair of strokes is a match");
+  app.add_flag("--prior", prior, "give the extractor the document as its prior (stroke data)");
   app.add_option("--summary", summary, "write a Markdown summary to this file");
   app.add_option("--overlay", overlay, "write <hex>.png overlays of the extracted medians into this folder");
   CLI11_PARSE(app, argc, argv);
@@ -101,7 +104,9 @@ int main(int argc, char** argv) {
       for (const auto& med : truth_px.medians) truth.push_back(g::to_sample_frame(med));
 
       const auto t0 = std::chrono::steady_clock::now();
-      const inklearn::StrokeSet s = extractor->extract({image, nullptr, png.string()}, inklearn::RunContext{});
+      nlohmann::json doc;  // null: no prior
+      if (prior) std::ifstream(file.json) >> doc;
+      const inklearn::StrokeSet s = extractor->extract({image, doc, png.string()}, inklearn::RunContext{});
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!overlay.empty()) write_overlay(fs::path(overlay) / (file.hex + ".png"), m, s);
       std::vector<Eigen::MatrixXd> pred;
@@ -139,6 +144,7 @@ int main(int argc, char** argv) {
       {"task", "skeleton_summary"},
       {"data", data},
       {"params", nlohmann::json::parse(params)},
+      {"prior", prior},
       {"characters", chars},
       {"errors", errors},
       {"count_accuracy", ratio(count_ok, chars)},

@@ -9,15 +9,24 @@
 //       image centre) and its ink IoU with generalised.png; for every stroke, the distance of the
 //       DMP reproduction's last point from the learnt trajectory's last point, relative to the
 //       learnt trajectory's length. Prints them; exits 1 when a bound is missed.
+//   inklearn_character_check truth DOC SIZE DIR
+//       writes the ground truth of DOC (a hanzi-writer-data document) rendered at SIZE x SIZE, in
+//       the format of data.ground_truth (docs/configs.md): labels.png (16-bit, 0 = paper, k + 1 =
+//       stroke k at pixel centres inside stroke k's outline, the later stroke where two overlap),
+//       medians.json (the medians in image pixels) and reversed1.json (the same with the first
+//       median reversed: a stroke written backwards).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "inklearn/glyph/glyph.hpp"
 #include "inklearn/host/csv.hpp"
 
 namespace fs = std::filesystem;
@@ -68,6 +77,29 @@ void fixtures(const fs::path& dir, const fs::path& source) {
   write(dir / "gray16.png", wide);
 }
 
+void truth(const fs::path& doc, int size, const fs::path& dir) {
+  fs::create_directories(dir);
+  const inklearn::glyph::PixelGlyph g = inklearn::glyph::to_pixels(inklearn::glyph::load_glyph(doc), size, size);
+  cv::Mat labels(size, size, CV_16UC1, cv::Scalar(0));
+  for (std::size_t k = 0; k < g.outlines.size(); ++k) {
+    const std::vector<std::uint8_t> in = inklearn::glyph::inside_mask(g.outlines[k], size, size);
+    for (int r = 0; r < size; ++r)
+      for (int c = 0; c < size; ++c)
+        if (in[static_cast<std::size_t>(r * size + c)])
+          labels.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>(k + 1);
+  }
+  write(dir / "labels.png", labels);
+  nlohmann::json medians = nlohmann::json::array();
+  for (const auto& m : g.medians) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < m.rows(); ++i) pts.push_back({m(i, 0), m(i, 1)});
+    medians.push_back(pts);
+  }
+  std::ofstream(dir / "medians.json") << nlohmann::json{{"medians", medians}}.dump() << "\n";
+  std::reverse(medians[0].begin(), medians[0].end());
+  std::ofstream(dir / "reversed1.json") << nlohmann::json{{"medians", medians}}.dump() << "\n";
+}
+
 int check(const fs::path& dir, double min_iou, double min_half_iou, double max_end_error) {
   const cv::Mat demo = read_gray(dir / "demonstration.png"), sim = read_gray(dir / "simulated.png"),
                 gen = read_gray(dir / "generalised.png");
@@ -108,10 +140,15 @@ int main(int argc, char** argv) {
       fixtures(argv[2], argv[3]);
       return 0;
     }
+    if (cmd == "truth" && argc == 5) {
+      truth(argv[2], std::stoi(argv[3]), argv[4]);
+      return 0;
+    }
     if (cmd == "check" && argc == 9 && std::string(argv[3]) == "--min-iou" &&
         std::string(argv[5]) == "--min-half-iou" && std::string(argv[7]) == "--max-end-error")
       return check(argv[2], std::stod(argv[4]), std::stod(argv[6]), std::stod(argv[8]));
     std::cerr << "usage: inklearn_character_check fixtures DIR SOURCE_PNG\n"
+                 "       inklearn_character_check truth DOC SIZE DIR\n"
                  "       inklearn_character_check check RESULTS --min-iou A --min-half-iou B --max-end-error C\n";
     return 2;
   } catch (const std::exception& e) {

@@ -11,15 +11,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/metric.hpp"
 
 namespace inklearn::host::study {
 
 /// One thing a variant runs on.
 struct Item {
-  std::string key;             ///< file-safe and unique ("6c34", "CShape"): run folders, runs.jsonl
-  std::string label;           ///< as a person names it ("水", "CShape")
-  std::filesystem::path file;  ///< the item's main input file (an image, a .mat file)
+  std::string key;              ///< file-safe and unique ("6c34", "CShape"): run folders, runs.jsonl
+  std::string label;            ///< as a person names it ("水", "CShape")
+  std::filesystem::path file;   ///< the item's main input file (an image, a .mat file)
+  std::filesystem::path image;  ///< from the study's image folder ("images"): the image to learn from; "" = none
 };
 
 /// A metric a pipeline's run reports by itself (not a metric plugin).
@@ -55,6 +57,12 @@ class PipelineAdapter {
   /// \throws DataError "unknown item ..." listing what is available.
   virtual Item find_item(const std::string& spec, const std::filesystem::path& data_dir,
                          const std::filesystem::path& study_dir) const = 0;
+  /// `item` with its image from the study's image folder (study "images", docs/studies.md).
+  /// \throws DataError when the folder has no image for it; the default: the pipeline takes none.
+  virtual Item with_image(Item item, const std::filesystem::path& images_dir) const {
+    (void)images_dir;
+    throw DataError("the " + pipeline() + " pipeline takes no image folder (item " + item.label + ")");
+  }
   /// `config` (a pipeline config document) set up to run on `item` only.
   virtual nlohmann::json apply_item(nlohmann::json config, const Item& item,
                                     const std::filesystem::path& data_dir) const = 0;

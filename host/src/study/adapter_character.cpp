@@ -1,6 +1,7 @@
 // Studies on the "character" pipeline: items are characters of a hanzi folder (hanzi-writer-data
-// <hex>.json + <hex>.png, named by code point) or image files; a run reports its metrics in
-// summary.json (the image metrics, ink IoU, DMP errors) and writes demonstration.png and
+// <hex>.json + <hex>.png, named by code point; the images may come from a separate folder, the
+// study's "images") or image files; a run reports its metrics in summary.json (the image
+// metrics, ink IoU, DMP errors, the stroke-level measures) and writes demonstration.png and
 // simulated.png, the pair the metric plugins compare.
 #include <algorithm>
 #include <cctype>
@@ -22,6 +23,14 @@ const std::vector<ReportedMetric>& character_metrics() {
       {"generalised_ink_iou", MetricDirection::kHigherIsBetter, "ink IoU of the half-size generalisation"},
       {"dmp_max_relative_error", MetricDirection::kLowerIsBetter, "largest DMP reproduction error / stroke length"},
       {"dmp_max_relative_end_error", MetricDirection::kLowerIsBetter, "largest DMP end-point error / stroke length"},
+      {"stroke_count_right", MetricDirection::kHigherIsBetter, "1 when the extracted stroke count is the prior's"},
+      {"stroke_order_right", MetricDirection::kHigherIsBetter, "share of strokes in the reference's order"},
+      {"stroke_direction_right", MetricDirection::kHigherIsBetter, "share of strokes running the reference's way"},
+      {"median_dtw_px", MetricDirection::kLowerIsBetter, "median DTW of learnt trajectories to their medians, px"},
+      {"turning_ratio", MetricDirection::kLowerIsBetter, "turning per length of the learnt trajectories / medians'"},
+      {"dmp_turning_ratio", MetricDirection::kLowerIsBetter, "turning per length of the DMP reproductions / medians'"},
+      {"ink_on_right_stroke", MetricDirection::kHigherIsBetter, "share of ink samples on the true stroke"},
+      {"true_median_dtw_px", MetricDirection::kLowerIsBetter, "median DTW of learnt trajectories to true medians, px"},
   };
   return m;
 }
@@ -111,6 +120,18 @@ class CharacterAdapter final : public PipelineAdapter {
     return character_item(dir, hex);
   }
 
+  Item with_image(Item item, const fs::path& images_dir) const override {
+    if (item.key.rfind("image-", 0) == 0) return item;  // an image file item is its own image
+    for (const std::string& stem : {item.key, item.label})
+      if (fs::is_regular_file(images_dir / (stem + ".png"))) {
+        item.image = images_dir / (stem + ".png");
+        item.file = item.image;
+        return item;
+      }
+    throw DataError(images_dir.string() + ": no image of " + item.label + " (looked for " + item.key + ".png and " +
+                    item.label + ".png)");
+  }
+
   nlohmann::json apply_item(nlohmann::json config, const Item& item, const fs::path& dir) const override {
     nlohmann::json data = nlohmann::json::object();
     if (config.contains("data") && config["data"].contains("render_size"))
@@ -120,6 +141,7 @@ class CharacterAdapter final : public PipelineAdapter {
     } else {
       data["hanzi_dir"] = dir.string();
       data["character"] = item.key;
+      if (!item.image.empty()) data["image"] = item.image.string();
     }
     config["data"] = data;
     return config;

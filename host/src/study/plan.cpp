@@ -259,8 +259,10 @@ nlohmann::json Plan::identity() const {
   for (const auto& i : items) items_json.push_back(i.key);
   for (const auto& v : variants) variants_json.push_back({{"name", v.name}, {"config", v.config}});
   for (const auto& m : metrics) metrics_json.push_back({{"id", m.id}, {"params", m.params}});
-  return {{"pipeline", pipeline->name()}, {"data_dir", data_dir.string()}, {"items", items_json},
-          {"variants", variants_json},    {"metrics", metrics_json},       {"seeds", seeds}};
+  nlohmann::json id = {{"pipeline", pipeline->name()}, {"data_dir", data_dir.string()}, {"items", items_json},
+                       {"variants", variants_json},    {"metrics", metrics_json},       {"seeds", seeds}};
+  if (!images_dir.empty()) id["images_dir"] = images_dir.string();  // absent before image folders existed
+  return id;
 }
 
 Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_override,
@@ -309,6 +311,17 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
   std::error_code ec;
   if (!fs::is_directory(plan.data_dir, ec)) check.fail(data_pointer, plan.data_dir.string() + ": no such folder");
   plan.items = make_items(plan.study.at("items"), *plan.adapter, plan.data_dir, data_pointer, study_dir, check);
+  if (plan.study.contains("images")) {
+    plan.images_dir = (study_dir / plan.study["images"].get<std::string>()).lexically_normal();
+    if (!fs::is_directory(plan.images_dir, ec)) check.fail("/images", plan.images_dir.string() + ": no such folder");
+    for (auto& item : plan.items) {
+      try {
+        item = plan.adapter->with_image(item, plan.images_dir);
+      } catch (const DataError& e) {
+        check.fail("/images", e.what());
+      }
+    }
+  }
 
   LoadedConfig for_paths;
   for_paths.dir = base.dir;

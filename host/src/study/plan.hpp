@@ -45,6 +45,7 @@ struct Plan {
   nlohmann::json study;  ///< the study document with defaults filled
   std::string name;
   std::filesystem::path data_dir;
+  std::filesystem::path images_dir;  ///< study "images": the items' images ("" = none)
   const Pipeline* pipeline = nullptr;
   const PipelineAdapter* adapter = nullptr;
   std::unique_ptr<PluginRegistry> registry;  ///< loaded once for the whole study

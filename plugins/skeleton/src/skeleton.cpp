@@ -1,9 +1,10 @@
 /// \file skeleton.cpp
-/// Plugin "skeleton": strokes from a character image alone (no stroke data). Binarise (Otsu),
+/// Plugin "skeleton": strokes from a character image alone (stroke data optional). Binarise (Otsu),
 /// thin (OpenCV ximgproc: Zhang-Suen or Guo-Hall), build the skeleton graph and prune its spurs
 /// (graph.hpp), join branches through junctions by direction continuity (join.hpp), order and
 /// direct the strokes by the writing rules of method.md §1 (rules.hpp), and give each ink pixel to
 /// the stroke nearest to it within the ink. A stroke's median is its skeleton chain, smoothed.
+/// With stroke data (a prior), order and direction come from its medians instead (prior.hpp).
 /// See README.md for the parameters and the measured accuracy.
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/plugin.hpp"
 #include "join.hpp"
+#include "prior.hpp"
 #include "rules.hpp"
 
 namespace inklearn::skeleton {
@@ -75,6 +77,13 @@ constexpr ParamSpec kParams[] = {
      "its thicker end."},
     {"smooth", ParamType::kInteger, "2", 0, 100, nullptr, false,
      "Half-width (pixels) of the moving average that smooths the median (0: the raw chain)."},
+    {"prior", ParamType::kEnum, "\"use\"", 0, 0, "use|ignore", false,
+     "With stroke data (the character's hanzi-writer-data entry): \"use\" takes order and direction "
+     "from its medians (fitted to the ink's bounding box, matched by DTW) and joins a leftover piece "
+     "lying along a matched median to its stroke; \"ignore\" keeps the writing rules."},
+    {"prior_join_gap", ParamType::kNumber, "2", 0, 100, nullptr, false,
+     "With the prior: a leftover chain is joined to the stroke of the median it lies along when "
+     "their ends are at most this many stroke widths apart."},
 };
 
 struct Settings {
@@ -92,6 +101,8 @@ struct Settings {
   bool order_crossings = true;
   bool direction_thickness = true;
   int smooth = 2;
+  bool use_prior = true;
+  double prior_join_gap = 2.0;  // stroke widths
 };
 
 /// Ink mask (255 = ink) of the image.
@@ -209,6 +220,10 @@ class Skeleton final : public StrokeExtractor {
     const std::vector<std::size_t> order = writing_order(chains, s_.row_tolerance * width, s_.order_crossings, width);
     std::vector<std::vector<cv::Point>> ordered;
     for (std::size_t i : order) ordered.push_back(std::move(chains[i]));
+    const bool prior = s_.use_prior && !input.stroke_data.is_null();
+    if (prior)
+      ordered = order_by_prior(std::move(ordered), fit_prior_medians(input.stroke_data, ink, input.source),
+                               s_.prior_join_gap * width);
 
     const std::vector<int> label = assign_pixels(ink, ordered);
     StrokeSet out{image.width, image.height, {}};
@@ -231,7 +246,8 @@ class Skeleton final : public StrokeExtractor {
     }
     ctx.report("skeleton", 1.0,
                std::to_string(out.strokes.size()) + " strokes, stroke width " + std::to_string(width) + " px, " +
-                   std::to_string(graph.nodes.size()) + " graph nodes");
+                   std::to_string(graph.nodes.size()) + " graph nodes" +
+                   (prior ? ", order and direction from the prior" : ""));
     return out;
   }
 
@@ -294,6 +310,8 @@ Plugin* create(const Params& p) {
   s.order_crossings = p.string("order") == "crossings";
   s.direction_thickness = p.string("direction") == "thickness";
   s.smooth = static_cast<int>(p.integer("smooth"));
+  s.use_prior = p.string("prior") == "use";
+  s.prior_join_gap = p.number("prior_join_gap");
   return new Skeleton(s);
 }
 
@@ -301,7 +319,7 @@ const PluginDescriptor kDescriptor{
     kAbiVersion,
     PluginKind::kStrokeExtractor,
     "skeleton",
-    "1.0.0",
+    "1.1.0",
     "Strokes from the image alone: thinning, skeleton graph, joins by direction, writing-rule order",
     INKLEARN_BUILD_ID,
     kParams,

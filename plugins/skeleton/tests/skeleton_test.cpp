@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -26,11 +27,25 @@ GrayImage load_png(const std::string& name) {
   return GrayImage{m.cols, m.rows, std::vector<std::uint8_t>(m.datastart, m.dataend)};
 }
 
-StrokeSet extract(const GrayImage& image, const nlohmann::json& params = nlohmann::json::object()) {
+StrokeSet extract(const GrayImage& image, const nlohmann::json& params = nlohmann::json::object(),
+                  const nlohmann::json& prior = nullptr) {
   inklearn::PluginRegistry registry;
   registry.load_file(inklearn::test::plugin_file("skeleton"));
   const auto x = registry.create_as<inklearn::StrokeExtractor>("skeleton", params);
-  return x->extract({image, nullptr, "test image"}, inklearn::RunContext{});
+  return x->extract({image, prior, "test image"}, inklearn::RunContext{});
+}
+
+nlohmann::json load_doc(const std::string& name) {
+  std::ifstream in(std::string(INKLEARN_SOURCE_DIR) + "/tests/data/hanzi/" + name);
+  REQUIRE(in.good());
+  return nlohmann::json::parse(in);
+}
+
+// The document's median k in the sample frame of a 256 x 256 image (em box -> pixels - 0.5).
+Eigen::RowVector2d prior_point(const nlohmann::json& doc, std::size_t k, bool end) {
+  const nlohmann::json& m = doc["medians"][k];
+  const nlohmann::json& p = end ? m.back() : m.front();
+  return {p[0].get<double>() * 0.25 - 0.5, (900.0 - p[1].get<double>()) * 0.25 - 0.5};
 }
 
 GrayImage blank(int w, int h, std::uint8_t value = 255) {
@@ -102,6 +117,43 @@ TEST_CASE("the plain UKai image of 水 (no stroke data) gives directed strokes c
   // Writing order: the tops of the strokes' boxes do not go up by more than the row tolerance.
   for (std::size_t k = 1; k < s.strokes.size(); ++k)
     CHECK(s.strokes[k].median.col(1).minCoeff() >= s.strokes[k - 1].median.col(1).minCoeff() - 8 - 2);
+}
+
+TEST_CASE("with the prior, the UKai 水 comes out in the prior's order and direction") {
+  const GrayImage water = load_png("ukai_6c34.png");
+  const nlohmann::json doc = load_doc("6c34.json");
+  const StrokeSet plain = extract(water, {{"threshold", 128}});
+  const StrokeSet s = extract(water, {{"threshold", 128}}, doc);
+  REQUIRE(s.strokes.size() == 4);
+  CHECK(samples(s) == ink_pixels(water, 128));
+  // Stroke k starts nearer the prior's start k than its end k, and nearer start k than any other
+  // start: the UKai glyph is not the prior's, so the bound is loose (25 px of 256).
+  for (std::size_t k = 0; k < 4; ++k) {
+    INFO("stroke " << k + 1);
+    const Eigen::MatrixXd& m = s.strokes[k].median;
+    const Eigen::RowVector2d a = m.row(0), b = m.row(m.rows() - 1);
+    CHECK((a - prior_point(doc, k, false)).norm() < 25);
+    CHECK((b - prior_point(doc, k, true)).norm() < 25);
+    CHECK((a - prior_point(doc, k, false)).norm() < (a - prior_point(doc, k, true)).norm());
+  }
+  // Without it the rules swap the 横撇 and the short 撇 (docs/stroke-extraction.md).
+  REQUIRE(plain.strokes.size() == 4);
+  CHECK((plain.strokes[1].median.row(0) - s.strokes[2].median.row(0)).norm() < 3);
+  // "ignore" keeps the rules.
+  CHECK(extract(water, {{"threshold", 128}, {"prior", "ignore"}}, doc).strokes[1].median == plain.strokes[1].median);
+}
+
+TEST_CASE("a prior written the other way turns the stroke around") {
+  const GrayImage one = load_png("4e00.png");
+  nlohmann::json doc = load_doc("4e00.json");
+  const StrokeSet forward = extract(one, {{"threshold", 128}}, doc);
+  REQUIRE(forward.strokes.size() == 1);
+  CHECK(travel(forward.strokes[0].median).x() > 150);
+  std::reverse(doc["medians"][0].begin(), doc["medians"][0].end());
+  const StrokeSet backward = extract(one, {{"threshold", 128}}, doc);
+  REQUIRE(backward.strokes.size() == 1);
+  CHECK(travel(backward.strokes[0].median).x() < -150);  // right to left, as the (reversed) prior
+  CHECK_THROWS_AS(extract(one, {}, nlohmann::json{{"medians", 1}}), inklearn::DataError);
 }
 
 TEST_CASE("a flat stroke rising to the right starts at its thick end (提 up-right, flat 撇 down-left)") {

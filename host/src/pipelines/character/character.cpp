@@ -67,7 +67,7 @@ CharacterResult learn_character(const Options& o, const Plugins& plugins, const 
   CharacterResult r;
   for (const auto& stage : kLearningStages) r.seconds.wall[stage] = r.seconds.cpu[stage] = 0.0;
   StageClock clock(r.seconds);
-  nlohmann::json stroke_data;  // null: none
+  nlohmann::json& stroke_data = r.stroke_data;  // null: none
   if (!o.stroke_data.empty()) stroke_data = read_json_file(o.stroke_data.string());
   if (o.image.empty()) {
     r.demonstration = render_outlines(stroke_data, o.render_size, o.stroke_data.string());

@@ -44,12 +44,21 @@ enum class JointModel {
   kTimeSlices,  ///< (t, u, v) moments of K equal time slices (+ EM iterations), method.md §4.1
 };
 
+/// Ground truth of the demonstration (config "data.ground_truth", docs/formats.md): a stroke
+/// label image (0 = paper, k + 1 = stroke k of the writing order) and the true medians.
+struct GroundTruth {
+  std::filesystem::path labels;   ///< empty: none
+  std::filesystem::path medians;  ///< empty: none
+};
+
 /// Everything the pipeline reads from a resolved config (docs/configs.md, "character").
 struct Options {
   std::filesystem::path image;        ///< empty: rendered from the stroke data's outlines
+  bool image_is_render = false;       ///< the image is the hanzi folder's render of the stroke data
   std::filesystem::path stroke_data;  ///< empty: none (e.g. the skeleton extractor)
-  int render_size = 256;              ///< side of the image rendered from outlines
-  std::string label;                  ///< the character or the image's file name, for titles
+  GroundTruth ground_truth;
+  int render_size = 256;  ///< side of the image rendered from outlines
+  std::string label;      ///< the character or the image's file name, for titles
 
   ComponentRule components;
   TimeEncodingOptions time_encoding;
@@ -88,6 +97,9 @@ struct InputImage {
 /// converted to gray (alpha composited over white paper), each with a note.
 /// \throws DataError for a missing, unreadable or corrupt file, or an unsupported pixel type.
 InputImage read_image(const std::filesystem::path& file);
+/// Reads a stroke label image (one channel, 8 or 16 bits) of width x height as ints.
+/// \throws DataError for a missing or unreadable file, another pixel type or another size.
+std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height);
 /// Renders the outlines of a hanzi-writer-data document at size x size (core's glyph rasteriser).
 GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std::string& source);
 /// Writes an 8-bit gray PNG. \throws DataError when it cannot be written.
@@ -169,6 +181,7 @@ struct SkippedStroke {
 /// The whole learnt character and its renderings.
 struct CharacterResult {
   GrayImage demonstration;
+  nlohmann::json stroke_data;  ///< the prior (hanzi-writer-data document), null when there is none
   std::vector<std::string> notes;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::vector<StrokeResult> strokes;
@@ -205,6 +218,12 @@ Mixture joint_model(JointModel model, const Eigen::MatrixXd& samples, const FitR
 /// metrics.json document (docs/formats.md). A metric that cannot be computed on these images
 /// (e.g. too small for VIF) is recorded as unavailable with the reason.
 nlohmann::json evaluate(CharacterResult& result, const Options& options, const Plugins& plugins);
+
+/// The stroke-level measures (metrics.json "strokes", docs/formats.md): stroke count against
+/// the prior, order and direction against the reference medians (true medians, else the prior's),
+/// distance to the extractor's median, turning per length, and with ground truth the share of
+/// ink samples on the right stroke. \throws DataError for unreadable ground-truth files.
+nlohmann::json stroke_measures(const CharacterResult& result, const Options& options);
 
 /// Writes the images, metrics.json and the per-stroke files into `out` (docs/formats.md,
 /// "character results"; everything but summary.json).

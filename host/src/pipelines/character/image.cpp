@@ -76,6 +76,28 @@ InputImage read_image(const std::filesystem::path& file) {
   return in;
 }
 
+std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height) {
+  cv::Mat m;
+  try {
+    m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw DataError(file.string() + ": cannot read the label image: " + e.what());
+  }
+  if (m.empty()) throw DataError(file.string() + ": cannot read the label image (missing, not an image, or corrupt)");
+  if (m.channels() != 1 || (m.depth() != CV_16U && m.depth() != CV_8U))
+    throw DataError(file.string() +
+                    ": a stroke label image is one channel of 8 or 16 bits (0 = paper, k + 1 = stroke k)");
+  if (m.cols != width || m.rows != height)
+    throw DataError(file.string() + ": the label image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                    ", the demonstration " + std::to_string(width) + "x" + std::to_string(height));
+  cv::Mat labels;
+  m.convertTo(labels, CV_32S);
+  std::vector<int> out(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  for (int r = 0; r < height; ++r)
+    std::memcpy(&out[static_cast<std::size_t>(r) * width], labels.ptr<int>(r), sizeof(int) * width);
+  return out;
+}
+
 GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std::string& source) {
   const glyph::Glyph g = glyph::parse_glyph(stroke_data, source);
   return glyph::rasterise(glyph::to_pixels(g, size, size));

@@ -83,7 +83,8 @@ nlohmann::json evaluate(CharacterResult& r, const Options& options, const Plugin
             {"reference", "generalised_reference.png"},
             {"test", "generalised.png"},
             {"ink_iou", r.generalised_ink_iou}}},
-          {"dmp", dmp_errors(r)}};
+          {"dmp", dmp_errors(r)},
+          {"strokes", stroke_measures(r, options)}};
 }
 
 }  // namespace inklearn::host::character

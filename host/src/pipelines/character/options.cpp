@@ -28,6 +28,10 @@ std::pair<std::string, std::string> character_names(const std::string& spec) {
   return {hex, glyph::utf8_of(std::stol(hex, nullptr, 16))};
 }
 
+void require_file(const std::string& pointer, const fs::path& path) {
+  if (!fs::is_regular_file(path)) throw DataError(pointer + ": " + path.string() + " does not exist or is not a file");
+}
+
 void resolve_data(const LoadedConfig& config, Options& o) {
   const nlohmann::json& data = config.resolved.at("data");
   o.render_size = data.at("render_size").get<int>();
@@ -40,17 +44,35 @@ void resolve_data(const LoadedConfig& config, Options& o) {
     if (o.stroke_data.empty())
       throw DataError("/data/character: no stroke data for '" + utf8 + "' (U+" + hex + ") in " + dir.string() +
                       " (looked for " + hex + ".json and " + utf8 + ".json)");
+    if (data.contains("image")) {  // a separate image (e.g. a person's writing) instead of the render
+      o.image = relative_to(config.dir, data["image"].get<std::string>());
+      require_file("/data/image", o.image);
+    }
     for (const std::string& stem : {hex, utf8})
-      if (o.image.empty() && fs::is_regular_file(dir / (stem + ".png"))) o.image = dir / (stem + ".png");
+      if (o.image.empty() && fs::is_regular_file(dir / (stem + ".png"))) {
+        o.image = dir / (stem + ".png");
+        o.image_is_render = true;
+      }
     o.label = utf8;
     return;
   }
   if (data.contains("image")) o.image = relative_to(config.dir, data["image"].get<std::string>());
   if (data.contains("stroke_data")) o.stroke_data = relative_to(config.dir, data["stroke_data"].get<std::string>());
   for (const auto& [key, path] : {std::pair{"image", o.image}, std::pair{"stroke_data", o.stroke_data}})
-    if (!path.empty() && !fs::is_regular_file(path))
-      throw DataError(std::string("/data/") + key + ": " + path.string() + " does not exist or is not a file");
+    if (!path.empty()) require_file(std::string("/data/") + key, path);
   o.label = (o.image.empty() ? o.stroke_data : o.image).stem().string();
+}
+
+void resolve_ground_truth(const LoadedConfig& config, Options& o) {
+  const nlohmann::json& data = config.resolved.at("data");
+  if (!data.contains("ground_truth")) return;
+  const nlohmann::json& gt = data["ground_truth"];
+  for (const auto& [key, path] :
+       {std::pair{"labels", &o.ground_truth.labels}, std::pair{"medians", &o.ground_truth.medians}})
+    if (gt.contains(key)) {
+      *path = relative_to(config.dir, gt[key].get<std::string>());
+      require_file(std::string("/data/ground_truth/") + key, *path);
+    }
 }
 
 ComponentRule parse_components(const nlohmann::json& c) {
@@ -78,6 +100,7 @@ Options parse_options(const LoadedConfig& config, const std::string& regressor_i
   Options o;
   o.seed = c.at("seed").get<std::uint64_t>();
   resolve_data(config, o);
+  resolve_ground_truth(config, o);
 
   const nlohmann::json& ch = c.at("character");
   o.components = parse_components(ch.at("components"));

@@ -134,6 +134,37 @@ void write_stroke(const StrokeResult& s, const Plugins& plugins, std::uint64_t s
   out.write_json(dir + "stroke.json", stroke_document(s));
 }
 
+// The stroke-level headline metrics (docs/formats.md, summary.json), null with a reason in
+// `unavailable` when the run cannot give them.
+void stroke_headline(const nlohmann::json& m, nlohmann::json& headline, nlohmann::json& unavailable) {
+  const nlohmann::json& gt = m.at("ground_truth");
+  const nlohmann::json none;
+  const nlohmann::json count = m.at("count_right");
+  const std::pair<const char*, nlohmann::json> values[] = {
+      {"stroke_count_right", count.is_boolean() ? nlohmann::json(count.get<bool>() ? 1 : 0) : none},
+      {"stroke_order_right", m.at("order_right")},
+      {"stroke_direction_right", m.at("direction_right")},
+      {"median_dtw_px", m.at("median_dtw_px")},
+      {"turning_ratio", m.at("turning").at("learnt_ratio")},
+      {"dmp_turning_ratio", m.at("turning").at("dmp_ratio")},
+      {"ink_on_right_stroke", gt.is_object() ? gt.value("on_right_stroke", none) : none},
+      {"true_median_dtw_px", gt.is_object() ? gt.value("true_median_dtw_px", none) : none}};
+  for (const auto& [id, v] : values) {
+    headline[id] = v;
+    if (!v.is_null()) continue;
+    const std::string key = id;
+    if (key == "ink_on_right_stroke" || key == "true_median_dtw_px")
+      unavailable[id] = gt.is_object()
+                            ? "the ground truth gives no " +
+                                  std::string(key == "ink_on_right_stroke" ? "stroke labels" : "true medians")
+                            : "no ground truth (data.ground_truth)";
+    else if (key == "turning_ratio" || key == "dmp_turning_ratio" || key == "median_dtw_px")
+      unavailable[id] = "the medians do not turn (straight medians)";
+    else
+      unavailable[id] = "no prior (stroke data) to compare the strokes with";
+  }
+}
+
 }  // namespace
 
 std::string stroke_folder(int index) {
@@ -163,6 +194,7 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
   headline["generalised_ink_iou"] = r.generalised_ink_iou;
   headline["dmp_max_relative_error"] = metrics.at("dmp").at("max_relative_error");
   headline["dmp_max_relative_end_error"] = metrics.at("dmp").at("max_relative_end_error");
+  stroke_headline(metrics.at("strokes"), headline, unavailable);
   nlohmann::json components = nlohmann::json::array(), skipped = nlohmann::json::array();
   int total = 0, curved = 0;
   for (const auto& s : r.strokes) {
@@ -182,6 +214,7 @@ void write_summary(const CharacterResult& r, const Options& o, const Plugins& pl
         {{"label", o.label},
          {"image", o.image.string()},
          {"stroke_data", o.stroke_data.string()},
+         {"ground_truth", {{"labels", o.ground_truth.labels.string()}, {"medians", o.ground_truth.medians.string()}}},
          {"width", r.demonstration.width},
          {"height", r.demonstration.height},
          {"notes", r.notes}}},
