@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/core/json_schema.hpp"
 #include "inklearn/glyph/glyph.hpp"
 #include "inklearn/stroke_measures/stroke_measures.hpp"
 #include "pipelines/character/character.hpp"
