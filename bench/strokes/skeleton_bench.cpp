@@ -3,12 +3,14 @@
 /// stroke_metrics.hpp for the matching and the metrics).
 ///
 ///   skeleton_bench [--data DIR] [--images DIR] [--every N] [--params JSON] [--match PX]
-///                  [--prior] [--summary FILE.md] [--overlay DIR]
+///                  [--prior] [--align] [--summary FILE.md] [--overlay DIR]
 ///
 /// DIR (default: the installed hanzi-writer-data package) holds the documents (<hex>.json or
 /// <char>.json), --images (default: DIR) the <hex>.png images, e.g. renders of render_check --out
 /// (a character without one is rendered from its outlines at 256 x 256); only the image is given
-/// to the extractor (with --prior also the document, as the prior); --every N takes every N-th
+/// to the extractor (with --prior also the document, as the prior); --align fits the true medians
+/// to the ink by their outlines' bounding box (for images not rendered from the document, e.g.
+/// font_images.py's: the truth is then only roughly placed); --every N takes every N-th
 /// character (by code point) for a sample of a large set. One JSON line per character, then a
 /// summary line; --summary also writes the
 /// figures as a Markdown table; --overlay draws each character's extracted medians (numbered in
@@ -31,6 +33,7 @@
 #include "inklearn/core/loader.hpp"
 #include "inklearn/glyph/glyph.hpp"
 #include "inklearn/glyph/package.hpp"
+#include "inklearn/stroke_measures/stroke_measures.hpp"
 #include "stroke_metrics.hpp"
 
 namespace fs = std::filesystem;
@@ -62,12 +65,13 @@ int main(int argc, char** argv) {
   std::string data = inklearn::glyph::package_dir().string(), images, params = "{}", summary, overlay;
   double match = 10.0;
   int every = 1;
-  bool prior = false;
+  bool prior = false, align = false;
   app.add_option("--data", data, "folder of <hex>.json or <char>.json (default: the installed hanzi-writer-data)");
   app.add_option("--images", images, "folder of <hex>.png (default: --data; absent: rendered from the outlines)");
   app.add_option("--every", every, "take every N-th character")->check(CLI::Range(1, 1000000));
   app.add_option("--params", params, "skeleton parameters as a JSON object");
   app.add_option("--match", match, "Chamfer distance (px) below which a pair of strokes is a match");
+  app.add_flag("--align", align, "fit the true medians to the ink's bounding box (images in another font)");
   app.add_flag("--prior", prior, "give the extractor the document as its prior (stroke data)");
   app.add_option("--summary", summary, "write a Markdown summary to this file");
   app.add_option("--overlay", overlay, "write <hex>.png overlays of the extracted medians into this folder");
@@ -102,6 +106,16 @@ int main(int argc, char** argv) {
       const g::PixelGlyph truth_px = g::to_pixels(g::load_glyph(file.json), m.cols, m.rows);
       std::vector<Eigen::MatrixXd> truth;
       for (const auto& med : truth_px.medians) truth.push_back(g::to_sample_frame(med));
+      if (align) {
+        Eigen::AlignedBox2d outlines, ink;
+        for (const auto& o : truth_px.outlines) outlines.extend(o.bounds);
+        outlines.translate(Eigen::Vector2d(-0.5, -0.5));
+        for (int y = 0; y < m.rows; ++y)
+          for (int x = 0; x < m.cols; ++x)
+            if (m.at<std::uint8_t>(y, x) < 128) ink.extend(Eigen::Vector2d(x, y));
+        const auto map = inklearn::stroke_measures::BoxMap::fit(outlines, ink);
+        for (auto& t : truth) t = map.apply(t);
+      }
 
       const auto t0 = std::chrono::steady_clock::now();
       nlohmann::json doc;  // null: no prior
@@ -145,6 +159,7 @@ int main(int argc, char** argv) {
       {"data", data},
       {"params", nlohmann::json::parse(params)},
       {"prior", prior},
+      {"align", align},
       {"characters", chars},
       {"errors", errors},
       {"count_accuracy", ratio(count_ok, chars)},

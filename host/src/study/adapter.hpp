@@ -18,9 +18,9 @@ namespace inklearn::host::study {
 
 /// One thing a variant runs on.
 struct Item {
-  std::string key;              ///< file-safe and unique ("6c34", "CShape"): run folders, runs.jsonl
-  std::string label;            ///< as a person names it ("水", "CShape")
-  std::filesystem::path file;   ///< the item's main input file (an image, a .mat file)
+  std::string key;                ///< file-safe and unique ("6c34", "CShape"): run folders, runs.jsonl
+  std::string label;              ///< as a person names it ("水", "CShape")
+  std::filesystem::path file;     ///< the item's main input file (an image, a .mat file)
   std::filesystem::path image{};  ///< from the study's image folder ("images"): the image to learn from; "" = none
 };
 
