@@ -54,11 +54,16 @@ TEST_CASE("prior-register: another hand's 水 and 我 get the prior's strokes, i
       CHECK(right_stroke_share(s, truth) >= 0.95);
       for (std::size_t k = 0; k < s.strokes.size(); ++k) {
         INFO("stroke " << k + 1);
-        // The registered median starts where the true one starts and ends where it ends.
         const Eigen::MatrixXd& m = s.strokes[k].median;
         const Eigen::MatrixXd t = inklearn::glyph::to_sample_frame(truth.medians[k]);
-        CHECK((m.row(0) - t.row(0)).norm() < 6.0);
-        CHECK((m.row(m.rows() - 1) - t.row(t.rows() - 1)).norm() < 6.0);
+        // Written the way the true median runs: its ends pair start with start and end with end.
+        const Eigen::RowVector2d m0 = m.row(0), m1 = m.row(m.rows() - 1), t0 = t.row(0), t1 = t.row(t.rows() - 1);
+        CHECK((m0 - t0).norm() + (m1 - t1).norm() < (m0 - t1).norm() + (m1 - t0).norm());
+        // On the true median: mean distance of the registered median's points to it.
+        double sum = 0.0;
+        for (Eigen::Index i = 0; i < m.rows(); ++i)
+          sum += inklearn::glyph::distance_to_polyline(t, m.row(i).transpose());
+        CHECK(sum / static_cast<double>(m.rows()) < 3.0);
       }
       CHECK(s.details.at("confidence").at("score").get<double>() >= 0.85);
     }
