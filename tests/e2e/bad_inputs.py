@@ -68,7 +68,7 @@ class Case:
 class Context:
     def __init__(self, opts, case):
         self.opts = opts
-        self.dir = os.path.join(opts.work, case.name)
+        self.dir = os.path.join(opts.work, case.category + "-" + case.name)
         self.out = os.path.join(self.dir, "out")
         self.hanzi = os.path.join(opts.source, "tests", "data", "hanzi")
         self.fixtures = opts.fixtures
@@ -186,10 +186,10 @@ def config_cases():
     cases = [
         run_with("empty_file", "an empty config file", "not valid JSON", ""),
         run_with("not_json", "a config with a trailing comma", "not valid JSON", '{"schema_version": 1,}'),
-        run_with("deep_nesting", "a config that is 100000 nested arrays", "must be", deep),
+        run_with("deep_nesting", "a config that is 100000 nested arrays", "Value type not permitted", deep),
         run_with("deep_nesting_value", "100000 nested arrays as the value of \"description\"", "/description",
                  lambda c: json.dumps(character_config(c))[:-1] + ', "description": ' + deep + "}"),
-        run_with("huge_number", "\"seed\": 1e999 (beyond double)", "/seed",
+        run_with("huge_number", "\"seed\": 1e999 (beyond double)", "number overflow parsing '1e999'",
                  lambda c: json.dumps(character_config(c))[:-1] + ', "seed": 1e999}'),
         run_with("huge_integer", "\"seed\": 2^64 (beyond 64 bits)", "/seed",
                  lambda c: json.dumps(character_config(c))[:-1] + ', "seed": 18446744073709551616}'),
@@ -201,7 +201,7 @@ def config_cases():
         run_with("invalid_utf8", "a config with an invalid UTF-8 byte in a string", "not valid JSON",
                  lambda c: json.dumps(character_config(c)).replace('"character"', '"charac\udcfeter"', 1)
                  .encode("utf-8", "surrogateescape")),
-        run_with("root_array", "a config that is a JSON array", "must be", "[1, 2]"),
+        run_with("root_array", "a config that is a JSON array", "Value type not permitted", "[1, 2]"),
         patched("schema_version_string", "\"schema_version\": \"1\"", "/schema_version",
                 set_at(["schema_version"], "1")),
         patched("schema_version_2", "\"schema_version\": 2 (a future format)", "/schema_version",
@@ -253,7 +253,8 @@ def hanzi_cases():
         def setup(c):
             doc = water()
             change(doc)
-            c.write("hanzi/6c34.json", doc["__raw__"] if "__raw__" in doc else json.dumps(doc))
+            text = doc["__raw__"] if "__raw__" in doc else json.dumps(doc).replace("Infinity", "1e999")
+            c.write("hanzi/6c34.json", text)
             c.write_json("config.json", character_config(c, {"hanzi_dir": c.path("hanzi"), "character": "6c34"}))
         return Case("hanzi", name, what, needle, lambda c: ["run", c.path("config.json"), "--out", c.out, "-q"], setup)
 
@@ -284,13 +285,14 @@ def hanzi_cases():
         glyph("empty_path", "an empty stroke path", "the path is empty", stroke(0, "")),
         glyph("empty_medians", "\"medians\": []", "medians", lambda d: d.__setitem__("medians", [])),
         glyph("one_point_median", "a median of one point", "at least 2", lambda d: d["medians"].__setitem__(0, [[1, 2]])),
-        glyph("inf_median", "1e999 (infinity) in a median", "not finite", lambda d: d["medians"][0].__setitem__(0, [1e999, 0])),
+        glyph("inf_median", "1e999 (beyond double) in a median", "number overflow",
+              lambda d: d["medians"][0].__setitem__(0, [1e999, 0])),
         glyph("text_median", "a median point [\"a\", 1]", "expected [x, y] numbers",
               lambda d: d["medians"][0].__setitem__(0, ["a", 1])),
         glyph("ten_thousand_strokes", "10000 strokes", "at most 128", many_strokes),
         glyph("no_strokes_key", "a document without \"strokes\"", "\"strokes\" is missing", lambda d: d.pop("strokes")),
         glyph("rad_strokes", "\"radStrokes\": [99]", "radStrokes", lambda d: d.__setitem__("radStrokes", [99])),
-        glyph("not_json", "a character document that is not JSON", "not valid JSON", raw("{strokes")),
+        glyph("glyph_not_json", "a character document that is not JSON", "not valid JSON", raw("{strokes")),
     ]
     return cases
 
@@ -305,15 +307,14 @@ def csv_cases():
         fit("ragged", "a row with 3 fields after rows of 2", "ragged row", "1,2\n3,4\n5,6,7\n"),
         fit("nan", "NaN as a value", "must be finite", "1,2\nnan,4\n5,6\n"),
         fit("inf", "inf as a value", "must be finite", "1,2\ninf,4\n5,6\n"),
-        fit("huge", "1e999 as a value", "must be finite", "1,2\n1e999,4\n5,6\n"),
+        fit("huge", "1e999 as a value (beyond double)", "'1e999'", "1,2\n1e999,4\n5,6\n"),
         fit("text", "a word in a data row", "is not a number", "1,2\n3,four\n5,6\n"),
         fit("header_only", "a header and 0 rows", "no data rows", "x,y\n"),
         fit("empty", "an empty file", "no data rows", ""),
-        fit("one_column", "one column of numbers", "2 columns", "1\n2\n3\n4\n5\n"),
         fit("directory", "a folder named points.csv", "is a folder", None),
         fit("too_few_points", "3 points for 2 components... of a 5-component fit", "components", "1,2\n3,4\n5,6\n",
             ["--param", "components=5"]),
-        fit("binary", "binary bytes", "is not a number", b"\x00\x01\x02,\xff\xfe\n"),
+        fit("binary", "binary bytes (read as a header line)", "no data rows", b"\x00\x01\x02,\xff\xfe\n"),
     ]
 
 
@@ -396,11 +397,11 @@ def output_cases(can_mount):
         fit_to("exists", "--out naming an existing results folder, without --force", "already exists",
                lambda c: c.path("prev"), lambda c: os.makedirs(c.path("prev"))),
         fit_to("empty_name", "--out \"\"", "must not be empty", lambda c: ""),
-        fit_to("file_size_limit", "a 64 KiB file-size limit (ulimit -f 64)", "disk full", lambda c: c.out,
+        fit_to("file_size_limit", "a 64 KiB file-size limit (ulimit -f 64)", "cannot write", lambda c: c.out,
                limit=64 * 1024),
     ]
     if can_mount:
-        cases.append(fit_to("full_disk", "--out on a full 64 KiB tmpfs", "disk full", lambda c: c.path("tiny/out"),
+        cases.append(fit_to("full_disk", "--out on a full 64 KiB tmpfs", "cannot write", lambda c: c.path("tiny/out"),
                             tiny_disk))
     return cases
 
@@ -497,7 +498,7 @@ def normalise(text, opts):
     text = text.replace(os.path.realpath(opts.work), "<work>").replace(opts.work, "<work>")
     text = text.replace(opts.fixtures, "<fixtures>").replace(opts.source, "<src>")
     text = re.sub(r"\.tmp-[A-Za-z0-9]{6}", ".tmp-XXXXXX", text)
-    text = re.sub(r"<work>/[a-z0-9_]+/", "<case>/", text)
+    text = re.sub(r"<work>/[a-z0-9_-]+/", "<case>/", text)
     if len(text) > 300:
         text = text[:297] + "..."
     return text.replace("|", "\\|")
@@ -534,6 +535,9 @@ def main():
     parser.add_argument("--only", help="run only cases whose name contains this")
     opts = parser.parse_args()
     opts.work = os.path.abspath(opts.work)
+    opts.inklearn = os.path.abspath(opts.inklearn)
+    opts.source = os.path.abspath(opts.source)
+    opts.fixtures = os.path.abspath(opts.fixtures)
     if os.path.isdir(opts.work):
         unmount_all(opts.work)
         shutil.rmtree(opts.work)

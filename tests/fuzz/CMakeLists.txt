@@ -17,7 +17,7 @@ set(fuzz_libs_config inklearn_core)
 set(fuzz_libs_hanzi inklearn_glyph)
 set(fuzz_libs_csv inklearn_core)
 set(fuzz_libs_lasa inklearn_core ${MATIO_LIBRARY})
-set(fuzz_libs_image inklearn_glyph inklearn_deviation opencv_core opencv_imgproc opencv_imgcodecs)
+set(fuzz_libs_image inklearn_glyph inklearn_deviation inklearn_time_encoding opencv_core opencv_imgproc opencv_imgcodecs)
 set(fuzz_libs_manifest inklearn_core)
 
 foreach(t config hanzi csv lasa image manifest)
