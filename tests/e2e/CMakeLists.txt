@@ -35,7 +35,7 @@ endforeach()
 add_executable(inklearn_character_check character_check_main.cpp)
 target_link_libraries(inklearn_character_check PRIVATE inklearn_host_lib opencv_core opencv_imgcodecs opencv_imgproc)
 foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres character_skeleton character_swaps
-             character_inputs character_bad_inputs character_validate character_stroke_measures)
+             character_inputs character_bad_inputs character_validate character_stroke_measures character_lxgw)
   add_test(NAME e2e.${case}
     COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn>
             -DCHECK=$<TARGET_FILE:inklearn_character_check> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>

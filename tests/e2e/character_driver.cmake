@@ -89,6 +89,30 @@ elseif(CASE STREQUAL "character_skeleton")  # a plain image: strokes, order and 
     message(FATAL_ERROR "UKai 水: ${n} strokes learnt by ${extractor}")
   endif()
 
+elseif(CASE STREQUAL "character_lxgw")  # 水 in LXGW WenKai: the prior registered to a font it was not drawn from
+  run_config(${SOURCE_DIR}/configs/water-lxgw.json ${WORK}/results 0.80 0.75)
+  json_get(n ${WORK}/results/summary.json strokes learnt)
+  json_get(extractor ${WORK}/results/summary.json variant stroke_extractor)
+  if(NOT n EQUAL 4 OR NOT extractor STREQUAL "prior-register")
+    message(FATAL_ERROR "LXGW 水: ${n} strokes learnt by ${extractor}")
+  endif()
+  expect_number(${WORK}/results/metrics.json GREATER_EQUAL 0.88 image ssim value)
+  expect_number(${WORK}/results/summary.json GREATER_EQUAL 0.72 extraction confidence score)
+  expect_number(${WORK}/results/metrics.json EQUAL 1 strokes order_right)
+  expect_number(${WORK}/results/metrics.json EQUAL 1 strokes direction_right)
+  expect_png(${WORK}/results/figures/strokes.png 900 800 5)
+  # The same image with the prior of another character (墨), and a prior without medians: refused.
+  file(COPY ${WORK}/results/demonstration.png DESTINATION ${WORK}/in)
+  input_config(${WORK}/wrong.json "{\"hanzi_dir\": \"${HANZI}\", \"character\": \"58a8\", \"image\": \"${WORK}/in/demonstration.png\"}" prior-register)
+  inklearn(r run ${WORK}/wrong.json --out ${WORK}/wrong)
+  expect_fail(r "does not")
+  expect_no_results(${WORK}/wrong)
+  file(WRITE ${WORK}/in/nomedians.json "{\"strokes\": [\"M 100 100 L 900 100 L 900 200 Z\"], \"medians\": []}")
+  input_config(${WORK}/nomedians.json "{\"image\": \"${WORK}/in/demonstration.png\", \"stroke_data\": \"${WORK}/in/nomedians.json\"}" prior-register)
+  inklearn(r run ${WORK}/nomedians.json --out ${WORK}/nomedians)
+  expect_fail(r "median")
+  expect_no_results(${WORK}/nomedians)
+
 elseif(CASE STREQUAL "character_swaps")  # the whole run swapped by editing the config only
   file(READ ${SOURCE_DIR}/configs/default.json base)
   string(JSON base SET "${base}" data hanzi_dir "\"${HANZI}\"")
