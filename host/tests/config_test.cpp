@@ -47,7 +47,9 @@ TEST_CASE("config: every example config validates, and its plugins resolve when 
     const Pipeline& p = find_pipeline(c.resolved.at("pipeline"));
     if (has_lasa_plugins(*registry)) {
       const auto slots = resolve_slots(p, c, *registry);
-      CHECK(slots.size() == p.slots().size());
+      std::size_t expected = 0;  // every required slot, and the optional ones the config names
+      for (const auto& spec : p.slots()) expected += !spec.optional || c.resolved.contains(spec.key) ? 1 : 0;
+      CHECK(slots.size() == expected);
       CHECK(inklearn::validate_against_schema(schema("config"), c.resolved).empty());  // still a valid config
     }
     ++count;

@@ -2,8 +2,10 @@
 // would write them (ground truth known), 水 in LXGW WenKai, and the refusals.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
@@ -52,6 +54,7 @@ TEST_CASE("prior-register: another hand's 水 and 我 get the prior's strokes, i
       const StrokeSet s = extract({truth.image, doc, hex});
       REQUIRE(s.strokes.size() == g.strokes.size());
       CHECK(right_stroke_share(s, truth) >= 0.95);
+      std::vector<double> distance;  // per stroke: mean distance of the registered median to the true one
       for (std::size_t k = 0; k < s.strokes.size(); ++k) {
         INFO("stroke " << k + 1);
         const Eigen::MatrixXd& m = s.strokes[k].median;
@@ -59,12 +62,15 @@ TEST_CASE("prior-register: another hand's 水 and 我 get the prior's strokes, i
         // Written the way the true median runs: its ends pair start with start and end with end.
         const Eigen::RowVector2d m0 = m.row(0), m1 = m.row(m.rows() - 1), t0 = t.row(0), t1 = t.row(t.rows() - 1);
         CHECK((m0 - t0).norm() + (m1 - t1).norm() < (m0 - t1).norm() + (m1 - t0).norm());
-        // On the true median: mean distance of the registered median's points to it.
+        // Near the true median: mean distance of the registered median's points to it.
         double sum = 0.0;
         for (Eigen::Index i = 0; i < m.rows(); ++i)
           sum += inklearn::glyph::distance_to_polyline(t, m.row(i).transpose());
-        CHECK(sum / static_cast<double>(m.rows()) < 3.0);
+        distance.push_back(sum / static_cast<double>(m.rows()));
+        CHECK(distance.back() < 6.0);
       }
+      std::sort(distance.begin(), distance.end());
+      CHECK(distance[distance.size() / 2] < 3.0);  // the issue's measure: the median over strokes
       CHECK(s.details.at("confidence").at("score").get<double>() >= 0.85);
     }
   }

@@ -44,7 +44,9 @@ StrokeSet extract(const Options& o, const Plugins& plugins, const GrayImage& ima
                   const RunContext& ctx) {
   auto extractor = plugins.registry->create_as<StrokeExtractor>(plugins.extractor.id, plugins.extractor.params,
                                                                 "/stroke_extractor/params");
-  const std::string source = o.image.empty() ? o.stroke_data.string() + " (rendered)" : o.image.string();
+  const std::string source = !o.image.empty() ? o.image.string()
+                             : o.font.empty() ? o.stroke_data.string() + " (rendered)"
+                                              : o.label + " in " + o.font.filename().string();
   StrokeSet set = extractor->extract(StrokeInput{image, stroke_data, source}, ctx);
   if (set.strokes.empty()) throw DataError(source + ": " + extractor->label() + " found no strokes");
   return set;

@@ -92,7 +92,7 @@ Reference reference_of(const CharacterResult& r, const Options& o, const Prior& 
                        const std::vector<Eigen::MatrixXd>& true_medians) {
   if (!true_medians.empty()) return {true_medians, "true medians"};
   if (prior.medians.empty()) return {};
-  if (o.image.empty() || o.image_is_render) return {prior.medians, "prior"};  // rendered from the prior
+  if ((o.image.empty() && o.font.empty()) || o.image_is_render) return {prior.medians, "prior"};  // rendered from the prior
   const Eigen::AlignedBox2d ink = ink_box(r.demonstration);
   if (ink.isEmpty() || prior.outline_box.isEmpty()) return {prior.medians, "prior"};
   const sm::BoxMap map = sm::BoxMap::fit(prior.outline_box, ink);
