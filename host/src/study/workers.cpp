@@ -1,5 +1,6 @@
 // Worker processes of a study (see workers.hpp).
 #include "study/workers.hpp"
+#include "io/posix.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -40,17 +41,6 @@ struct Slot {
   Clock::time_point last;
   bool timed_out = false;
 };
-
-bool write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
 
 // The address space the process has mapped now (bytes), from /proc/self/statm.
 std::uint64_t mapped_bytes() {
