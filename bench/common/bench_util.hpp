@@ -17,6 +17,18 @@ struct Timing {
   int reps = 0;
 };
 
+/// Min, median and max of measured seconds (at least one).
+inline Timing summarise(std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  Timing r;
+  r.reps = static_cast<int>(t.size());
+  r.min_s = t.front();
+  r.max_s = t.back();
+  const std::size_t n = t.size();
+  r.median_s = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+  return r;
+}
+
 template <class F>
 Timing time_it(F&& body, int reps, int warmup = 1) {
   for (int i = 0; i < warmup; ++i) body();
@@ -27,14 +39,7 @@ Timing time_it(F&& body, int reps, int warmup = 1) {
     body();
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(t.begin(), t.end());
-  Timing r;
-  r.reps = reps;
-  r.min_s = t.front();
-  r.max_s = t.back();
-  const std::size_t n = t.size();
-  r.median_s = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-  return r;
+  return summarise(std::move(t));
 }
 
 /// Prints `fields` plus the timing as one JSON line and flushes.

@@ -12,21 +12,6 @@
 #include "bench_util.hpp"
 #include "run_support.hpp"
 
-namespace {
-
-inklearn::bench::Timing timing(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  inklearn::bench::Timing t;
-  t.reps = static_cast<int>(v.size());
-  t.min_s = v.front();
-  t.max_s = v.back();
-  const std::size_t n = v.size();
-  t.median_s = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  return t;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"Per-stage times of the character pipeline (JSON lines)"};
   std::string config = std::string(INKLEARN_SOURCE_DIR) + "/configs/default.json";
@@ -59,7 +44,7 @@ int main(int argc, char** argv) {
                                {"variant", variant},
                                {"stage", stage},
                                {"clock", clock_name}},
-                              timing(values));
+                              inklearn::bench::summarise(values));
   } catch (const std::exception& e) {
     std::cerr << "character_bench: " << e.what() << "\n";
     return 2;

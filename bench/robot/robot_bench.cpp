@@ -14,20 +14,7 @@
 
 namespace {
 
-using inklearn::bench::Timing;
-
-Timing timing(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  Timing t;
-  t.reps = static_cast<int>(v.size());
-  t.min_s = v.front();
-  t.max_s = v.back();
-  const std::size_t n = v.size();
-  t.median_s = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  return t;
-}
-
-double median(std::vector<double> v) { return timing(std::move(v)).median_s; }
+double median(std::vector<double> v) { return inklearn::bench::summarise(std::move(v)).median_s; }
 
 }  // namespace
 
@@ -75,11 +62,11 @@ int main(int argc, char** argv) {
                  {"goal_s", 0.5},
                  {"cpu_per_simulated_s", median(per_sim)},
                  {"steps_per_cpu_s", median(steps_per_s)}});
-    inklearn::bench::emit(line, timing(cpu));
+    inklearn::bench::emit(line, inklearn::bench::summarise(cpu));
     if (!cpu_half.empty()) {
       nlohmann::json half = base;
       half.update({{"task", "execute"}, {"writing", "generalised"}, {"simulated_s", simulated_half}});
-      inklearn::bench::emit(half, timing(cpu_half));
+      inklearn::bench::emit(half, inklearn::bench::summarise(cpu_half));
     }
   } catch (const std::exception& e) {
     std::cerr << "robot_bench: " << e.what() << "\n";
