@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
 
+#include "compiled_schema.hpp"
 #include "inklearn/core/errors.hpp"
 
 namespace inklearn {
@@ -66,21 +68,24 @@ SchemaViolation readable(SchemaViolation v) {
 
 }  // namespace
 
-std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schema_json,
-                                                     const nlohmann::json& document) {
-  valijson::Schema schema;
+CompiledSchema::CompiledSchema(const nlohmann::json& schema) : schema_(std::make_unique<valijson::Schema>()) {
   valijson::SchemaParser parser;
-  valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_json);
+  valijson::adapters::NlohmannJsonAdapter schema_adapter(schema);
   try {
-    parser.populateSchema(schema_adapter, schema);
+    parser.populateSchema(schema_adapter, *schema_);
   } catch (const std::exception& e) {
     throw ConfigError(std::string("invalid JSON Schema: ") + e.what());
   }
+}
+
+CompiledSchema::~CompiledSchema() = default;
+
+std::vector<SchemaViolation> CompiledSchema::validate(const nlohmann::json& document) const {
   valijson::Validator validator;
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter doc_adapter(document);
   std::vector<SchemaViolation> out;
-  if (!validator.validate(schema, doc_adapter, &results)) {
+  if (!validator.validate(*schema_, doc_adapter, &results)) {
     valijson::ValidationResults::Error error;
     std::vector<SchemaViolation> enclosing;
     while (results.popError(error)) {
@@ -96,9 +101,8 @@ std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schem
   return out;
 }
 
-void require_valid(const nlohmann::json& schema, const nlohmann::json& document, const std::string& what,
-                   const std::string& pointer_prefix) {
-  const auto violations = validate_against_schema(schema, document);
+void throw_if_invalid(const std::vector<SchemaViolation>& violations, const std::string& what,
+                      const std::string& pointer_prefix) {
   if (violations.empty()) return;
   std::ostringstream msg;
   msg << what << " is invalid:";
@@ -107,6 +111,16 @@ void require_valid(const nlohmann::json& schema, const nlohmann::json& document,
     msg << "\n  " << (ptr.empty() ? "/" : ptr) << ": " << v.message;
   }
   throw ConfigError(msg.str());
+}
+
+std::vector<SchemaViolation> validate_against_schema(const nlohmann::json& schema_json,
+                                                     const nlohmann::json& document) {
+  return CompiledSchema(schema_json).validate(document);
+}
+
+void require_valid(const nlohmann::json& schema, const nlohmann::json& document, const std::string& what,
+                   const std::string& pointer_prefix) {
+  throw_if_invalid(validate_against_schema(schema, document), what, pointer_prefix);
 }
 
 nlohmann::json read_json_file(const std::string& path) {

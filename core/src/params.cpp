@@ -2,9 +2,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
+#include "compiled_schema.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
 #include "manifest_check.hpp"
@@ -130,8 +134,62 @@ nlohmann::json params_schema(const ParamTable& table) {
           {"properties", props}};
 }
 
+namespace {
+
+// What Params::resolve needs of a table, built once per distinct table: its schema parsed by
+// valijson and its defaults parsed from their JSON text.
+struct ResolvedTable {
+  CompiledSchema schema;
+  nlohmann::json defaults;
+  explicit ResolvedTable(const ParamTable& table) : schema(params_schema(table)), defaults(nlohmann::json::object()) {
+    for (const auto& s : table) defaults[s.name] = nlohmann::json::parse(s.default_json);
+  }
+};
+
+// The table's whole content as a key. Not its address: a library unloaded and another loaded
+// may reuse the address with another table.
+std::string table_key(const ParamTable& table) {
+  std::string key;
+  const auto add_text = [&key](const char* text) {
+    if (text != nullptr) key += text;
+    key += '\0';
+  };
+  const auto add_bytes = [&key](const auto& value) { key.append(reinterpret_cast<const char*>(&value), sizeof value); };
+  for (const auto& s : table) {
+    add_text(s.name);
+    add_text(s.default_json);
+    add_text(s.choices);
+    add_text(s.doc);
+    add_bytes(s.type);
+    add_bytes(s.min);
+    add_bytes(s.max);
+    add_bytes(s.allow_auto);
+  }
+  return key;
+}
+
+// Process-wide, shared by every thread; bounded (a host loads a few dozen tables at most, so the
+// bound only matters for a program that builds tables on the fly).
+std::shared_ptr<const ResolvedTable> resolved_table(const ParamTable& table) {
+  constexpr std::size_t kMaxCached = 256;
+  static std::mutex mutex;
+  static std::unordered_map<std::string, std::shared_ptr<const ResolvedTable>> cache;
+  std::string key = table_key(table);
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  }
+  auto made = std::make_shared<const ResolvedTable>(table);  // outside the lock: it may throw
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= kMaxCached) cache.clear();
+  return cache.try_emplace(std::move(key), std::move(made)).first->second;
+}
+
+}  // namespace
+
 Params Params::resolve(const ParamTable& table, const nlohmann::json& values, const std::string& where) {
-  nlohmann::json given = values.is_null() ? nlohmann::json::object() : values;
+  const nlohmann::json empty = nlohmann::json::object();
+  const nlohmann::json& given = values.is_null() ? empty : values;
   if (!given.is_object())
     throw ConfigError((where.empty() ? std::string("/") : where) + ": parameters must be a JSON object");
   // Unknown keys first, with the list of known ones: the most common mistake is a typo.
@@ -145,10 +203,11 @@ Params Params::resolve(const ParamTable& table, const nlohmann::json& values, co
       throw ConfigError(msg.str());
     }
   }
-  require_valid(params_schema(table), given, "parameters", where);
+  const auto resolved = resolved_table(table);
+  throw_if_invalid(resolved->schema.validate(given), "parameters", where);
   Params p;
-  for (const auto& s : table)
-    p.values_[s.name] = given.contains(s.name) ? given[s.name] : nlohmann::json::parse(s.default_json);
+  p.values_ = resolved->defaults;
+  for (const auto& [key, value] : given.items()) p.values_[key] = value;
   return p;
 }
 
