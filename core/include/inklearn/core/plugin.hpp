@@ -17,7 +17,9 @@
 namespace inklearn {
 
 /// 2: the executor kind (kinds/executor.hpp) was added.
-inline constexpr std::uint32_t kAbiVersion = 2;
+/// 3: the headers compile with clang too (the attribute order of rethrow_as_core_error); no
+///    layout changed, but a plugin built against 2 is refused like any other mismatch.
+inline constexpr std::uint32_t kAbiVersion = 3;
 inline constexpr const char* kManifestSymbol = "inklearn_plugin_manifest_v1";
 
 /// The kinds of plugin slot a pipeline has.
@@ -99,7 +101,7 @@ class INKLEARN_CORE_EXPORT Plugin {
 template <class F>
 decltype(auto) plugin_firewall(const Plugin& plugin, const char* entry, F&& body);
 
-INKLEARN_CORE_EXPORT [[noreturn]] void rethrow_as_core_error(const Plugin& plugin, const char* entry);
+[[noreturn]] INKLEARN_CORE_EXPORT void rethrow_as_core_error(const Plugin& plugin, const char* entry);
 
 template <class F>
 decltype(auto) plugin_firewall(const Plugin& plugin, const char* entry, F&& body) {
