@@ -70,3 +70,19 @@ TEST_CASE("schema violations report nested JSON pointers") {
   REQUIRE_FALSE(v.empty());
   CHECK(v.front().pointer == "/a/1");
 }
+
+TEST_CASE("a table changed in place is validated by its new content, not by what was cached for its address") {
+  ParamSpec specs[] = {
+      {"k", ParamType::kInteger, "3", 1, 10, nullptr, false, "count"},
+  };
+  const inklearn::ParamTable table{specs, 1};
+  CHECK(inklearn::Params::resolve(table, nullptr).integer("k") == 3);
+  CHECK_THROWS_AS(inklearn::Params::resolve(table, {{"k", 20}}), inklearn::ConfigError);
+  // The same memory now holds another table (as when a library is unloaded and another one is
+  // loaded at its address): other default, other bounds.
+  specs[0] = {"k", ParamType::kInteger, "7", 1, 100, nullptr, false, "count"};
+  CHECK(inklearn::Params::resolve(table, nullptr).integer("k") == 7);
+  CHECK(inklearn::Params::resolve(table, {{"k", 20}}).integer("k") == 20);
+  CHECK_THROWS_WITH(inklearn::Params::resolve(table, {{"k", 200}}, "/p"),
+                    Catch::Matchers::Contains("/p/k") && Catch::Matchers::Contains("100"));
+}
