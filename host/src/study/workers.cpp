@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <deque>
 #include <exception>
 #include <list>
+#include <string_view>
 
 #include "inklearn/core/errors.hpp"
 
@@ -28,16 +30,23 @@ using Clock = std::chrono::steady_clock;
 
 // A stretch of one group still to run: tasks [from, end) of groups[group].
 struct Segment {
-  std::size_t group, from, end;
+  std::uint64_t group, from, end;
 };
+
+// The lines a worker sends between its rows (not JSON, so never taken for a row): after each
+// segment, whether it takes another one or ends (to give back what its runs left mapped).
+constexpr const char* kReadyLine = "#ready\n";
+constexpr const char* kRetiringLine = "#retiring\n";
 
 // A running worker and what it has reported so far.
 struct Slot {
   pid_t pid = -1;
-  int fd = -1;
+  int fd = -1;            // a socket both ways: segments to the worker, its rows back
+  bool busy = false;      // running `seg` (rows before `next` have arrived)
+  bool retiring = false;  // takes no more segments: its end is awaited
   Segment seg{};
-  std::size_t next = 0;  // index of the run in progress (the rows before it have arrived)
-  std::string buffer;    // bytes of a row not yet complete
+  std::uint64_t next = 0;  // index of the run in progress
+  std::string buffer;      // bytes of a line not yet complete
   Clock::time_point last;
   bool timed_out = false;
 };
@@ -53,26 +62,52 @@ std::uint64_t mapped_bytes() {
   return pages * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
 }
 
-// The child: its limits, then its runs, each row one line on `fd`. Never returns.
-[[noreturn]] void child_main(int fd, const std::vector<Task>& tasks, const Segment& seg, const WorkerLimits& limits,
+// The next segment from the parent; false when it has no more (its end of the socket shut).
+bool read_segment(int fd, Segment& seg) {
+  char* at = reinterpret_cast<char*>(&seg);
+  std::size_t left = sizeof seg;
+  while (left > 0) {
+    const ssize_t n = ::read(fd, at, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    at += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// The child: its limits, then the segments the parent sends, each run's row one line on `fd`,
+// each segment on a fit cache of its own (so what a run gives never depends on which worker ran
+// the group before). Never returns.
+[[noreturn]] void child_main(int fd, const std::vector<std::vector<Task>>& groups, const WorkerLimits& limits,
                              const WorkerCalls& calls) {
   std::signal(SIGPIPE, SIG_DFL);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed study takes its workers with it
   if (::getppid() == 1) ::_exit(5);    // ... also when it died before the line above
   const rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);  // a crashing plugin leaves no core file per run
-  if (limits.run_memory_mb > 0) {
-    const rlim_t cap = mapped_bytes() + (static_cast<rlim_t>(limits.run_memory_mb) << 20);
-    const rlimit as{cap, cap};
+  const std::uint64_t budget = limits.run_memory_mb << 20;
+  const std::uint64_t baseline = mapped_bytes();
+  if (budget > 0) {
+    const rlimit as{baseline + budget, baseline + budget};
     ::setrlimit(RLIMIT_AS, &as);
   }
   int status = 0;
   try {
-    FitCache fits;
-    for (std::size_t i = seg.from; i < seg.end && status == 0; ++i) {
-      const std::string line =
-          calls.run(tasks[i], fits).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-      if (!write_all(fd, line)) status = 3;
+    Segment seg{};
+    while (status == 0 && read_segment(fd, seg)) {
+      FitCache fits;
+      const std::vector<Task>& tasks = groups.at(seg.group);
+      for (std::uint64_t i = seg.from; i < seg.end && status == 0; ++i) {
+        const std::string line =
+            calls.run(tasks.at(i), fits).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+        if (!write_all(fd, line)) status = 3;
+      }
+      // A worker whose runs left more than half of the per-run budget mapped makes way for a
+      // fresh one, so what a plugin leaks never counts against a later run's limit.
+      const bool retire = budget > 0 && mapped_bytes() > baseline + budget / 2;
+      if (status == 0 && !write_all(fd, retire ? kRetiringLine : kReadyLine)) status = 3;
+      if (retire) break;
     }
   } catch (...) {
     status = 4;
@@ -104,6 +139,8 @@ std::string death_reason(int status, const Slot& s, const WorkerLimits& limits) 
   return "the worker process ended before reporting this run";
 }
 
+// Up to `jobs` long-lived workers, each forked once and given segments one at a time; a worker
+// is forked again only when one died (or retired) and work is left.
 class Pool {
  public:
   Pool(const std::vector<std::vector<Task>>& groups, const WorkerLimits& limits, const WorkerCalls& calls)
@@ -123,19 +160,20 @@ class Pool {
 
   void run() {
     while (!queue_.empty() || !slots_.empty()) {
+      assign_idle();
       while (slots_.size() < static_cast<std::size_t>(std::max(limits_.jobs, 1)) && !queue_.empty()) {
-        start(queue_.front());
-        queue_.pop_front();
+        start();
+        assign_idle();
       }
       wait_for_events();
     }
   }
 
  private:
-  void start(const Segment& seg) {
+  void start() {
     int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0)
-      throw DataError(std::string("cannot create a pipe for a worker process: ") + std::strerror(errno));
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
+      throw DataError(std::string("cannot create a socket for a worker process: ") + std::strerror(errno));
     std::fflush(nullptr);
     const pid_t pid = ::fork();
     if (pid < 0) {
@@ -146,16 +184,36 @@ class Pool {
     if (pid == 0) {
       ::close(fds[0]);
       for (const Slot& s : slots_) ::close(s.fd);
-      child_main(fds[1], groups_[seg.group], seg, limits_, calls_);
+      child_main(fds[1], groups_, limits_, calls_);
     }
     ::close(fds[1]);
     Slot s;
     s.pid = pid;
     s.fd = fds[0];
-    s.seg = seg;
-    s.next = seg.from;
-    s.last = Clock::now();
     slots_.push_back(std::move(s));
+  }
+
+  // Gives each idle worker the next segment; with none left, tells the idle ones to end.
+  void assign_idle() {
+    for (Slot& s : slots_) {
+      if (s.busy || s.retiring) continue;
+      if (queue_.empty()) {
+        ::shutdown(s.fd, SHUT_WR);  // the worker reads the end, exits, and its socket closes
+        s.retiring = true;
+        continue;
+      }
+      const Segment seg = queue_.front();
+      const char* bytes = reinterpret_cast<const char*>(&seg);
+      if (::send(s.fd, bytes, sizeof seg, MSG_NOSIGNAL) != static_cast<ssize_t>(sizeof seg)) {
+        s.retiring = true;  // it has died: its socket's end is near, the segment waits for another
+        continue;
+      }
+      queue_.pop_front();
+      s.busy = true;
+      s.seg = seg;
+      s.next = seg.from;
+      s.last = Clock::now();
+    }
   }
 
   int poll_timeout_ms() const {
@@ -163,7 +221,7 @@ class Pool {
     double soonest = 1e9;
     const auto now = Clock::now();
     for (const Slot& s : slots_)
-      if (!s.timed_out)
+      if (s.busy && !s.timed_out)
         soonest = std::min(soonest, limits_.run_seconds - std::chrono::duration<double>(now - s.last).count());
     if (soonest >= 1e9) return -1;
     return static_cast<int>(std::clamp(soonest * 1000.0 + 1.0, 0.0, 3.6e6));
@@ -180,9 +238,9 @@ class Pool {
       Slot& s = *it;
       bool ended = false;
       if (n > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) != 0) ended = drain(s);
-      if (!ended && !s.timed_out && limits_.run_seconds > 0 &&
+      if (!ended && s.busy && !s.timed_out && limits_.run_seconds > 0 &&
           std::chrono::duration<double>(Clock::now() - s.last).count() >= limits_.run_seconds) {
-        ::kill(s.pid, SIGKILL);  // its pipe then closes, and finish() records the run
+        ::kill(s.pid, SIGKILL);  // its socket then closes, and finish() records the run
         s.timed_out = true;
       }
       if (ended) {
@@ -194,7 +252,7 @@ class Pool {
     }
   }
 
-  // Reads what the worker sent; passes on its complete rows. True at the end of its pipe.
+  // Reads what the worker sent; passes on its complete rows. True at the end of its socket.
   bool drain(Slot& s) {
     char chunk[65536];
     const ssize_t n = ::read(s.fd, chunk, sizeof chunk);
@@ -203,9 +261,15 @@ class Pool {
     s.buffer.append(chunk, static_cast<std::size_t>(n));
     std::size_t start = 0, end;
     while ((end = s.buffer.find('\n', start)) != std::string::npos) {
-      nlohmann::json row = nlohmann::json::parse(s.buffer.substr(start, end - start), nullptr, false);
+      const std::string_view line(s.buffer.data() + start, end + 1 - start);
       start = end + 1;
-      if (row.is_discarded() || !row.is_object()) {  // cannot happen short of memory corruption
+      if (line == kReadyLine || line == kRetiringLine) {
+        s.busy = false;
+        s.retiring = line == kRetiringLine;
+        continue;
+      }
+      nlohmann::json row = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);
+      if (row.is_discarded() || !row.is_object() || !s.busy) {  // cannot happen short of memory corruption
         ::kill(s.pid, SIGKILL);
         continue;
       }
@@ -217,14 +281,14 @@ class Pool {
     return false;
   }
 
-  // The worker's pipe is closed: collect it; a run it did not report failed with the reason.
+  // The worker's socket is closed: collect it; a run it did not report failed with the reason.
   void finish(Slot& s) {
     ::close(s.fd);
     s.fd = -1;
     int status = 0;
     while (::waitpid(s.pid, &status, 0) < 0 && errno == EINTR) {}
     s.pid = -1;
-    if (s.next >= s.seg.end) return;
+    if (!s.busy || s.next >= s.seg.end) return;
     const std::vector<Task>& tasks = groups_[s.seg.group];
     calls_.done(calls_.failed(tasks[s.next], death_reason(status, s, limits_),
                               std::chrono::duration<double>(Clock::now() - s.last).count()));

@@ -1,8 +1,9 @@
 #pragma once
-// Worker processes of a study (docs/studies.md, "Worker processes"): each group of runs (runs
-// sharing fits) is run by a child process forked from the study's process, so a plugin that
-// segfaults, aborts, exhausts its memory limit or never returns costs only the run it was in.
-// The child sends each finished run's row over a pipe; the parent alone writes runs.jsonl.
+// Worker processes of a study (docs/studies.md, "Worker processes"): the groups of runs (runs
+// sharing fits) are run by `jobs` child processes forked from the study's process, each taking
+// one group after another, so a plugin that segfaults, aborts, exhausts its memory limit or never
+// returns costs only the run it was in (and a new child is forked for what is left). A child
+// sends each finished run's row over a socket; the parent alone writes runs.jsonl.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -36,11 +37,12 @@ struct WorkerCalls {
   std::function<void(const nlohmann::json&)> done;
 };
 
-/// Runs `groups` (each one after another in one worker, on one fit cache), `limits.jobs` worker
-/// processes at a time. A worker that dies takes only its current run with it: that run gets a
-/// failed row naming the signal, the time limit or the exit status, and the rest of its group
-/// goes on in a new worker. \throws what `done` throws (runs.jsonl cannot be written), after
-/// stopping the workers; DataError when no process can be started.
+/// Runs `groups` (each one after another in one worker, on a fit cache of its own) on at most
+/// `limits.jobs` worker processes, each forked once and given group after group. A worker that
+/// dies takes only its current run with it: that run gets a failed row naming the signal, the
+/// time limit or the exit status, and the rest of its group goes on in a new worker. A worker
+/// whose address space has grown by more than half the memory limit is replaced after its group. \throws what `done`
+/// throws (runs.jsonl cannot be written), after stopping the workers; DataError when no process can be started.
 void run_in_workers(const std::vector<std::vector<Task>>& groups, const WorkerLimits& limits, const WorkerCalls& calls);
 
 }  // namespace inklearn::host::study
