@@ -32,6 +32,147 @@ class Pixels {
   const cv::Mat& m_;
 };
 
+// build_graph in its steps, on the per-pixel state they share: which pixels are interior to a
+// branch (two neighbours), the node each other pixel belongs to, and which interior pixels a
+// traced branch has passed.
+class GraphBuilder {
+ public:
+  explicit GraphBuilder(const cv::Mat& skeleton)
+      : px_(skeleton),
+        w_(skeleton.cols),
+        h_(skeleton.rows),
+        node_of_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_), -1),
+        interior_(node_of_.size(), 0),
+        visited_(node_of_.size(), 0) {}
+
+  Graph build() {
+    mark_interior();
+    group_nodes();
+    trace_branches();
+    trace_loops();
+    return std::move(g_);
+  }
+
+ private:
+  int index(cv::Point p) const { return p.y * w_ + p.x; }
+
+  // Classify pixels: those with two neighbours are interior to a branch.
+  void mark_interior() {
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        if (!px_.on(x, y)) continue;
+        const std::size_t deg = px_.neighbours({x, y}).size();
+        if (deg == 2) interior_[static_cast<std::size_t>(index({x, y}))] = 1;
+      }
+  }
+
+  // Every other pixel is a node: an end point alone, junction pixels that touch (8-connected)
+  // grouped into one.
+  void group_nodes() {
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        const cv::Point p(x, y);
+        if (!px_.on(p) || interior_[static_cast<std::size_t>(index(p))] ||
+            node_of_[static_cast<std::size_t>(index(p))] >= 0)
+          continue;
+        add_node(p);
+      }
+  }
+
+  // The node of pixel p, with the junction pixels it touches when it is a junction.
+  void add_node(cv::Point p) {
+    Node n;
+    n.junction = px_.neighbours(p).size() >= 3;
+    std::vector<cv::Point> stack{p};
+    node_of_[static_cast<std::size_t>(index(p))] = static_cast<int>(g_.nodes.size());
+    while (!stack.empty()) {
+      const cv::Point q = stack.back();
+      stack.pop_back();
+      n.pixels.push_back(q);
+      if (!n.junction) continue;
+      for (int k = 0; k < 8; ++k) {
+        const cv::Point r(q.x + kDx[k], q.y + kDy[k]);
+        if (!px_.on(r) || interior_[static_cast<std::size_t>(index(r))] ||
+            node_of_[static_cast<std::size_t>(index(r))] >= 0)
+          continue;
+        if (px_.neighbours(r).size() < 3) continue;
+        node_of_[static_cast<std::size_t>(index(r))] = static_cast<int>(g_.nodes.size());
+        stack.push_back(r);
+      }
+    }
+    cv::Point2d c(0, 0);
+    for (const cv::Point& q : n.pixels) c += cv::Point2d(q);
+    n.centre = c * (1.0 / static_cast<double>(n.pixels.size()));
+    g_.nodes.push_back(std::move(n));
+  }
+
+  // Trace a chain from node pixel `start` through its neighbour `first`.
+  Branch trace(cv::Point start, cv::Point first) {
+    Branch b;
+    b.from = node_of_[static_cast<std::size_t>(index(start))];
+    b.pixels = {start, first};
+    cv::Point prev = start, cur = first;
+    while (interior_[static_cast<std::size_t>(index(cur))]) {
+      visited_[static_cast<std::size_t>(index(cur))] = 1;
+      cv::Point next = cur;
+      for (const cv::Point& q : px_.neighbours(cur))
+        if (q != prev) next = q;
+      if (next == cur ||
+          (visited_[static_cast<std::size_t>(index(next))] && interior_[static_cast<std::size_t>(index(next))]))
+        break;  // cannot happen on a consistent skeleton; guards against endless walks
+      prev = cur;
+      cur = next;
+      b.pixels.push_back(cur);
+    }
+    b.to = node_of_[static_cast<std::size_t>(index(cur))];
+    return b;
+  }
+
+  // The branches leaving each node: traced chains, and two-pixel branches between adjacent nodes.
+  void trace_branches() {
+    for (std::size_t n = 0; n < g_.nodes.size(); ++n) {
+      for (const cv::Point& p : g_.nodes[n].pixels) {
+        for (const cv::Point& q : px_.neighbours(p)) {
+          const int qi = index(q);
+          if (interior_[static_cast<std::size_t>(qi)]) {
+            if (!visited_[static_cast<std::size_t>(qi)]) g_.branches.push_back(trace(p, q));
+          } else if (node_of_[static_cast<std::size_t>(qi)] != static_cast<int>(n) && index(p) < qi) {
+            g_.branches.push_back({{p, q}, static_cast<int>(n), node_of_[static_cast<std::size_t>(qi)]});
+          }
+        }
+      }
+    }
+  }
+
+  // What is left unvisited are closed loops of interior pixels.
+  void trace_loops() {
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        const cv::Point p(x, y);
+        if (!interior_[static_cast<std::size_t>(index(p))] || visited_[static_cast<std::size_t>(index(p))]) continue;
+        Branch b;
+        cv::Point prev = p, cur = p;
+        do {
+          visited_[static_cast<std::size_t>(index(cur))] = 1;
+          b.pixels.push_back(cur);
+          cv::Point next = cur;
+          for (const cv::Point& q : px_.neighbours(cur))
+            if (q != prev && !visited_[static_cast<std::size_t>(index(q))]) next = q;
+          prev = cur;
+          cur = next;
+        } while (cur != prev);
+        b.pixels.push_back(p);  // closed
+        g_.branches.push_back(std::move(b));
+      }
+  }
+
+  const Pixels px_;
+  const int w_, h_;
+  std::vector<int> node_of_;
+  std::vector<char> interior_, visited_;
+  Graph g_;
+};
+
 }  // namespace
 
 std::vector<int> Graph::degree() const {
@@ -43,105 +184,7 @@ std::vector<int> Graph::degree() const {
   return d;
 }
 
-Graph build_graph(const cv::Mat& skeleton) {
-  const Pixels px(skeleton);
-  const int w = skeleton.cols, h = skeleton.rows;
-  auto index = [w](cv::Point p) { return p.y * w + p.x; };
-  std::vector<int> node_of(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
-  std::vector<char> interior(node_of.size(), 0), visited(node_of.size(), 0);
-
-  // Classify pixels; group junction pixels that touch (8-connected) into one node.
-  Graph g;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!px.on(x, y)) continue;
-      const std::size_t deg = px.neighbours({x, y}).size();
-      if (deg == 2) interior[static_cast<std::size_t>(index({x, y}))] = 1;
-    }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const cv::Point p(x, y);
-      if (!px.on(p) || interior[static_cast<std::size_t>(index(p))] || node_of[static_cast<std::size_t>(index(p))] >= 0)
-        continue;
-      Node n;
-      n.junction = px.neighbours(p).size() >= 3;
-      std::vector<cv::Point> stack{p};
-      node_of[static_cast<std::size_t>(index(p))] = static_cast<int>(g.nodes.size());
-      while (!stack.empty()) {
-        const cv::Point q = stack.back();
-        stack.pop_back();
-        n.pixels.push_back(q);
-        if (!n.junction) continue;
-        for (int k = 0; k < 8; ++k) {
-          const cv::Point r(q.x + kDx[k], q.y + kDy[k]);
-          if (!px.on(r) || interior[static_cast<std::size_t>(index(r))] ||
-              node_of[static_cast<std::size_t>(index(r))] >= 0)
-            continue;
-          if (px.neighbours(r).size() < 3) continue;
-          node_of[static_cast<std::size_t>(index(r))] = static_cast<int>(g.nodes.size());
-          stack.push_back(r);
-        }
-      }
-      cv::Point2d c(0, 0);
-      for (const cv::Point& q : n.pixels) c += cv::Point2d(q);
-      n.centre = c * (1.0 / static_cast<double>(n.pixels.size()));
-      g.nodes.push_back(std::move(n));
-    }
-
-  // Trace a chain from node pixel `start` through its neighbour `first`.
-  auto trace = [&](cv::Point start, cv::Point first) {
-    Branch b;
-    b.from = node_of[static_cast<std::size_t>(index(start))];
-    b.pixels = {start, first};
-    cv::Point prev = start, cur = first;
-    while (interior[static_cast<std::size_t>(index(cur))]) {
-      visited[static_cast<std::size_t>(index(cur))] = 1;
-      cv::Point next = cur;
-      for (const cv::Point& q : px.neighbours(cur))
-        if (q != prev) next = q;
-      if (next == cur ||
-          (visited[static_cast<std::size_t>(index(next))] && interior[static_cast<std::size_t>(index(next))]))
-        break;  // cannot happen on a consistent skeleton; guards against endless walks
-      prev = cur;
-      cur = next;
-      b.pixels.push_back(cur);
-    }
-    b.to = node_of[static_cast<std::size_t>(index(cur))];
-    return b;
-  };
-  for (std::size_t n = 0; n < g.nodes.size(); ++n) {
-    for (const cv::Point& p : g.nodes[n].pixels) {
-      for (const cv::Point& q : px.neighbours(p)) {
-        const int qi = index(q);
-        if (interior[static_cast<std::size_t>(qi)]) {
-          if (!visited[static_cast<std::size_t>(qi)]) g.branches.push_back(trace(p, q));
-        } else if (node_of[static_cast<std::size_t>(qi)] != static_cast<int>(n) && index(p) < qi) {
-          g.branches.push_back({{p, q}, static_cast<int>(n), node_of[static_cast<std::size_t>(qi)]});
-        }
-      }
-    }
-  }
-  // What is left unvisited are closed loops of interior pixels.
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const cv::Point p(x, y);
-      if (!interior[static_cast<std::size_t>(index(p))] || visited[static_cast<std::size_t>(index(p))]) continue;
-      Branch b;
-      cv::Point prev = p, cur = p;
-      do {
-        visited[static_cast<std::size_t>(index(cur))] = 1;
-        b.pixels.push_back(cur);
-        cv::Point next = cur;
-        for (const cv::Point& q : px.neighbours(cur))
-          if (q != prev && !visited[static_cast<std::size_t>(index(q))]) next = q;
-        prev = cur;
-        cur = next;
-      } while (cur != prev);
-      b.pixels.push_back(p);  // closed
-      g.branches.push_back(std::move(b));
-    }
-  return g;
-}
+Graph build_graph(const cv::Mat& skeleton) { return GraphBuilder(skeleton).build(); }
 
 Graph prune_spurs(cv::Mat& skeleton, double min_length) {
   for (int pass = 0; pass < 50; ++pass) {
