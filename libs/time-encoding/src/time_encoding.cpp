@@ -138,6 +138,175 @@ Eigen::Vector2d principal_direction(const Eigen::Ref<const Eigen::MatrixXd>& sam
   return dir.dot(chord) < 0.0 ? Eigen::Vector2d(-dir) : dir;
 }
 
+// encode_time in its steps, on the state they share: the samples of each component, the sign that
+// orients its L1 along the stroke, the range [lmin, lmax] of its oriented L1, the start of its
+// clock (t = start + oriented L1 - lmin), and the shift and scale of the times.
+class Encoder {
+ public:
+  Encoder(const Eigen::Ref<const Eigen::MatrixXd>& samples, const Eigen::Ref<const Eigen::MatrixXd>& median,
+          const Mixture& mixture, const AxisCoordinates& axes, const TimeEncodingOptions& options)
+      : samples_(samples),
+        median_(median),
+        mixture_(mixture),
+        axes_(axes),
+        options_(options),
+        K_(static_cast<std::size_t>(mixture.size())) {}
+
+  TimeEncoding encode() {
+    out_.median_arc = median_arc_length(samples_, median_, &out_.diagnostics.median_length);
+    // The samples of each component.
+    members_.resize(K_);
+    for (Eigen::Index n = 0; n < samples_.rows(); ++n)
+      members_[static_cast<std::size_t>(axes_.component[n])].push_back(n);
+    order_components(sort_keys());
+    measure_l1_ranges();
+    start_clocks();
+    time_samples();
+    fill_timeline();
+    return std::move(out_);
+  }
+
+ private:
+  // Sort key and axis sign per component.
+  std::vector<double> sort_keys() {
+    const Eigen::VectorXd& s = out_.median_arc;
+    std::vector<double> key(K_, 0.0);
+    sign_.assign(K_, 1.0);
+    const Eigen::Vector2d principal = options_.ordering == ComponentOrdering::kPrincipal
+                                          ? principal_direction(samples_, median_)
+                                          : Eigen::Vector2d::Zero();
+    for (std::size_t k = 0; k < K_; ++k) {
+      const auto& idx = members_[k];
+      if (idx.empty()) continue;
+      if (options_.ordering == ComponentOrdering::kPrincipal) {
+        key[k] = principal.dot(mixture_.components()[k].mean.head<2>());
+        sign_[k] = mixture_.components()[k].rotation.row(0).dot(principal) < 0.0 ? -1.0 : 1.0;
+        continue;
+      }
+      double mean_s = 0.0, mean_l = 0.0;
+      for (Eigen::Index n : idx) mean_s += s[n], mean_l += axes_.l1[n];
+      mean_s /= static_cast<double>(idx.size());
+      mean_l /= static_cast<double>(idx.size());
+      double cov = 0.0;
+      for (Eigen::Index n : idx) cov += (s[n] - mean_s) * (axes_.l1[n] - mean_l);
+      key[k] = mean_s;
+      sign_[k] = cov < 0.0 ? -1.0 : 1.0;
+    }
+    return key;
+  }
+
+  // The components with samples, by their sort keys.
+  void order_components(const std::vector<double>& key) {
+    ComponentTimeline& tl = out_.timeline;
+    for (std::size_t k = 0; k < K_; ++k)
+      if (!members_[k].empty()) tl.order.push_back(static_cast<int>(k));
+    std::stable_sort(tl.order.begin(), tl.order.end(),
+                     [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
+  }
+
+  // Oriented L1 range per component.
+  void measure_l1_ranges() {
+    lmin_.assign(K_, 0.0);
+    lmax_.assign(K_, 0.0);
+    for (int k : out_.timeline.order) {
+      const auto kk = static_cast<std::size_t>(k);
+      lmin_[kk] = std::numeric_limits<double>::infinity();
+      lmax_[kk] = -std::numeric_limits<double>::infinity();
+      for (Eigen::Index n : members_[kk]) {
+        lmin_[kk] = std::min(lmin_[kk], sign_[kk] * axes_.l1[n]);
+        lmax_[kk] = std::max(lmax_[kk], sign_[kk] * axes_.l1[n]);
+      }
+    }
+  }
+
+  // Start of each component's clock: t = start + (oriented L1 - lmin).
+  void start_clocks() {
+    const Eigen::VectorXd& s = out_.median_arc;
+    const std::vector<int>& order = out_.timeline.order;
+    start_.assign(K_, 0.0);
+    for (std::size_t i = 1; i < order.size(); ++i) {
+      const auto a = static_cast<std::size_t>(order[i - 1]), b = static_cast<std::size_t>(order[i]);
+      const Eigen::MatrixXd border =
+          border_samples(samples_, s, border_arc(s, members_[a], members_[b]), members_[a], members_[b]);
+      const Eigen::VectorXd la = l1_on_component(mixture_.components()[a], border);
+      const Eigen::VectorXd lb = l1_on_component(mixture_.components()[b], border);
+      std::vector<double> gap(static_cast<std::size_t>(border.rows()));
+      for (Eigen::Index r = 0; r < border.rows(); ++r)
+        gap[static_cast<std::size_t>(r)] = (start_[a] + sign_[a] * la[r] - lmin_[a]) - (sign_[b] * lb[r] - lmin_[b]);
+      const double continuous = median_of(gap);
+      switch (options_.offsets) {
+        case TimeOffsets::kContinuous:
+          start_[b] = continuous;
+          break;
+        case TimeOffsets::kCumulative:
+          start_[b] = start_[a] + lmax_[a] - lmin_[a];
+          break;
+        case TimeOffsets::kPaper:
+          start_[b] = lmax_[a];
+          break;
+      }
+      out_.diagnostics.border_jump.push_back(continuous - start_[b]);
+    }
+  }
+
+  // Per-sample time, shifted so the earliest sample is at 0, then optionally normalised.
+  void time_samples() {
+    out_.time.resize(samples_.rows());
+    for (int k : out_.timeline.order) {
+      const auto kk = static_cast<std::size_t>(k);
+      for (Eigen::Index n : members_[kk]) out_.time[n] = start_[kk] + sign_[kk] * axes_.l1[n] - lmin_[kk];
+    }
+    shift_ = out_.time.minCoeff();
+    out_.time.array() -= shift_;
+    const double raw_duration = out_.time.maxCoeff();
+    scale_ = options_.duration > 0.0 && raw_duration > 0.0 ? options_.duration / raw_duration : 1.0;
+    out_.time *= scale_;
+    for (double& jump : out_.diagnostics.border_jump) jump *= scale_;
+    out_.diagnostics.duration = out_.time.maxCoeff();
+  }
+
+  // Per component: interval, L1 origin, direction and the time marginal; the samples per component.
+  void fill_timeline() {
+    ComponentTimeline& tl = out_.timeline;
+    tl.start.assign(K_, 0.0);
+    tl.span.assign(K_, 0.0);
+    tl.l1_origin.assign(K_, 0.0);
+    tl.direction.assign(K_, 1.0);
+    tl.time_mean.assign(K_, 0.0);
+    tl.time_var.assign(K_, options_.min_time_var * scale_ * scale_);
+    out_.diagnostics.samples_per_component.assign(K_, 0);
+    for (std::size_t k = 0; k < K_; ++k) {
+      const auto& idx = members_[k];
+      out_.diagnostics.samples_per_component[k] = static_cast<int>(idx.size());
+      if (idx.empty()) {
+        ++out_.diagnostics.empty_components;
+        continue;
+      }
+      tl.start[k] = (start_[k] - shift_) * scale_;
+      tl.span[k] = (lmax_[k] - lmin_[k]) * scale_;
+      tl.l1_origin[k] = sign_[k] * lmin_[k];
+      tl.direction[k] = sign_[k] / scale_;
+      double mean = 0.0, var = 0.0;
+      for (Eigen::Index n : idx) mean += out_.time[n];
+      mean /= static_cast<double>(idx.size());
+      for (Eigen::Index n : idx) var += (out_.time[n] - mean) * (out_.time[n] - mean);
+      tl.time_mean[k] = mean;
+      tl.time_var[k] = std::max(var / static_cast<double>(idx.size()), options_.min_time_var * scale_ * scale_);
+    }
+  }
+
+  const Eigen::Ref<const Eigen::MatrixXd>& samples_;
+  const Eigen::Ref<const Eigen::MatrixXd>& median_;
+  const Mixture& mixture_;
+  const AxisCoordinates& axes_;
+  const TimeEncodingOptions& options_;
+  const std::size_t K_;
+  TimeEncoding out_;
+  std::vector<std::vector<Eigen::Index>> members_;
+  std::vector<double> sign_, lmin_, lmax_, start_;
+  double shift_ = 0.0, scale_ = 1.0;
+};
+
 }  // namespace
 
 TimeEncodingOptions TimeEncodingOptions::from_json(const nlohmann::json& j) {
@@ -179,121 +348,7 @@ TimeEncoding encode_time(const Eigen::Ref<const Eigen::MatrixXd>& samples,
                          const Eigen::Ref<const Eigen::MatrixXd>& median, const Mixture& mixture,
                          const AxisCoordinates& axes, const TimeEncodingOptions& options) {
   check_inputs(samples, median, mixture, axes);
-  const int n_k = mixture.size();
-  const auto K = static_cast<std::size_t>(n_k);
-  TimeEncoding out;
-  out.median_arc = median_arc_length(samples, median, &out.diagnostics.median_length);
-  const Eigen::VectorXd& s = out.median_arc;
-
-  std::vector<std::vector<Eigen::Index>> members(K);
-  for (Eigen::Index n = 0; n < samples.rows(); ++n) members[static_cast<std::size_t>(axes.component[n])].push_back(n);
-
-  // Sort key and axis sign per component.
-  std::vector<double> key(K, 0.0), sign(K, 1.0);
-  const Eigen::Vector2d principal = options.ordering == ComponentOrdering::kPrincipal
-                                        ? principal_direction(samples, median)
-                                        : Eigen::Vector2d::Zero();
-  for (std::size_t k = 0; k < K; ++k) {
-    const auto& idx = members[k];
-    if (idx.empty()) continue;
-    if (options.ordering == ComponentOrdering::kPrincipal) {
-      key[k] = principal.dot(mixture.components()[k].mean.head<2>());
-      sign[k] = mixture.components()[k].rotation.row(0).dot(principal) < 0.0 ? -1.0 : 1.0;
-      continue;
-    }
-    double mean_s = 0.0, mean_l = 0.0;
-    for (Eigen::Index n : idx) mean_s += s[n], mean_l += axes.l1[n];
-    mean_s /= static_cast<double>(idx.size());
-    mean_l /= static_cast<double>(idx.size());
-    double cov = 0.0;
-    for (Eigen::Index n : idx) cov += (s[n] - mean_s) * (axes.l1[n] - mean_l);
-    key[k] = mean_s;
-    sign[k] = cov < 0.0 ? -1.0 : 1.0;
-  }
-  ComponentTimeline& tl = out.timeline;
-  for (int k = 0; k < n_k; ++k)
-    if (!members[static_cast<std::size_t>(k)].empty()) tl.order.push_back(k);
-  std::stable_sort(tl.order.begin(), tl.order.end(),
-                   [&](int a, int b) { return key[static_cast<std::size_t>(a)] < key[static_cast<std::size_t>(b)]; });
-
-  // Oriented L1 range per component.
-  std::vector<double> lmin(K, 0.0), lmax(K, 0.0);
-  for (int k : tl.order) {
-    const auto kk = static_cast<std::size_t>(k);
-    lmin[kk] = std::numeric_limits<double>::infinity();
-    lmax[kk] = -std::numeric_limits<double>::infinity();
-    for (Eigen::Index n : members[kk]) {
-      lmin[kk] = std::min(lmin[kk], sign[kk] * axes.l1[n]);
-      lmax[kk] = std::max(lmax[kk], sign[kk] * axes.l1[n]);
-    }
-  }
-
-  // Start of each component's clock: t = start + (oriented L1 - lmin).
-  std::vector<double> start(K, 0.0);
-  for (std::size_t i = 1; i < tl.order.size(); ++i) {
-    const auto a = static_cast<std::size_t>(tl.order[i - 1]), b = static_cast<std::size_t>(tl.order[i]);
-    const Eigen::MatrixXd border =
-        border_samples(samples, s, border_arc(s, members[a], members[b]), members[a], members[b]);
-    const Eigen::VectorXd la = l1_on_component(mixture.components()[a], border);
-    const Eigen::VectorXd lb = l1_on_component(mixture.components()[b], border);
-    std::vector<double> gap(static_cast<std::size_t>(border.rows()));
-    for (Eigen::Index r = 0; r < border.rows(); ++r)
-      gap[static_cast<std::size_t>(r)] = (start[a] + sign[a] * la[r] - lmin[a]) - (sign[b] * lb[r] - lmin[b]);
-    const double continuous = median_of(gap);
-    switch (options.offsets) {
-      case TimeOffsets::kContinuous:
-        start[b] = continuous;
-        break;
-      case TimeOffsets::kCumulative:
-        start[b] = start[a] + lmax[a] - lmin[a];
-        break;
-      case TimeOffsets::kPaper:
-        start[b] = lmax[a];
-        break;
-    }
-    out.diagnostics.border_jump.push_back(continuous - start[b]);
-  }
-
-  // Per-sample time, shifted so the earliest sample is at 0, then optionally normalised.
-  out.time.resize(samples.rows());
-  for (int k : tl.order) {
-    const auto kk = static_cast<std::size_t>(k);
-    for (Eigen::Index n : members[kk]) out.time[n] = start[kk] + sign[kk] * axes.l1[n] - lmin[kk];
-  }
-  const double shift = out.time.minCoeff();
-  out.time.array() -= shift;
-  const double raw_duration = out.time.maxCoeff();
-  const double scale = options.duration > 0.0 && raw_duration > 0.0 ? options.duration / raw_duration : 1.0;
-  out.time *= scale;
-  for (double& jump : out.diagnostics.border_jump) jump *= scale;
-  out.diagnostics.duration = out.time.maxCoeff();
-
-  tl.start.assign(K, 0.0);
-  tl.span.assign(K, 0.0);
-  tl.l1_origin.assign(K, 0.0);
-  tl.direction.assign(K, 1.0);
-  tl.time_mean.assign(K, 0.0);
-  tl.time_var.assign(K, options.min_time_var * scale * scale);
-  out.diagnostics.samples_per_component.assign(K, 0);
-  for (std::size_t k = 0; k < K; ++k) {
-    const auto& idx = members[k];
-    out.diagnostics.samples_per_component[k] = static_cast<int>(idx.size());
-    if (idx.empty()) {
-      ++out.diagnostics.empty_components;
-      continue;
-    }
-    tl.start[k] = (start[k] - shift) * scale;
-    tl.span[k] = (lmax[k] - lmin[k]) * scale;
-    tl.l1_origin[k] = sign[k] * lmin[k];
-    tl.direction[k] = sign[k] / scale;
-    double mean = 0.0, var = 0.0;
-    for (Eigen::Index n : idx) mean += out.time[n];
-    mean /= static_cast<double>(idx.size());
-    for (Eigen::Index n : idx) var += (out.time[n] - mean) * (out.time[n] - mean);
-    tl.time_mean[k] = mean;
-    tl.time_var[k] = std::max(var / static_cast<double>(idx.size()), options.min_time_var * scale * scale);
-  }
-  return out;
+  return Encoder(samples, median, mixture, axes, options).encode();
 }
 
 Mixture joint_time_mixture(const Mixture& spatial, const ComponentTimeline& timeline) {
