@@ -142,6 +142,97 @@ nlohmann::json ink_labels(const CharacterResult& r, const std::vector<int>& labe
           {"ink_covered", ink ? number_or_null(static_cast<double>(hit) / ink) : nullptr}};
 }
 
+// What the per-stroke measures add up to over the character.
+struct Tally {
+  std::vector<double> dtws, true_dtws;
+  double turn[3] = {0, 0, 0}, len[3] = {0, 0, 0};  // learnt, dmp, median: total turning and length
+  int order_right = 0, direction_right = 0;
+};
+
+// Turning of the learnt, DMP and median trajectories of stroke s; adds their turning and length
+// to the tally's totals.
+Smoothness smoothness_of(const StrokeResult& s, Tally& t) {
+  const Eigen::MatrixXd* polys[3] = {&s.learnt.position, &s.reproduction.position, &s.stroke.median};
+  Smoothness out;
+  double* rates[3] = {&out.learnt, &out.dmp, &out.median};
+  for (int k = 0; k < 3; ++k) {
+    *rates[k] = sm::turning_per_100px(*polys[k]);
+    const double lk = sm::length(*polys[k]);
+    t.turn[k] += *rates[k] * lk / 100.0;
+    t.len[k] += lk;
+  }
+  return out;
+}
+
+// The measures of learnt stroke s (metrics.json "strokes.strokes[]"), `match` being the index of
+// its reference median or -1; adds them to the tally.
+nlohmann::json stroke_entry(const StrokeResult& s, int match, const Reference& ref,
+                            const std::vector<Eigen::MatrixXd>& truth, Tally& t) {
+  const Eigen::MatrixXd& l = s.learnt.position;
+  const Smoothness sm_ = smoothness_of(s, t);
+  const double d = dtw_px(l, s.stroke.median);
+  t.dtws.push_back(d);
+  nlohmann::json e = {{"stroke", s.index + 1},
+                      {"median_dtw_px", d},
+                      {"median_frechet_px", sm::discrete_frechet(sm::resample(l, kDistanceSpacing),
+                                                                 sm::resample(s.stroke.median, kDistanceSpacing))},
+                      {"turning",
+                       {{"learnt", sm_.learnt},
+                        {"dmp", sm_.dmp},
+                        {"median", sm_.median},
+                        {"learnt_ratio", number_or_null(ratio(sm_.learnt, sm_.median))},
+                        {"dmp_ratio", number_or_null(ratio(sm_.dmp, sm_.median))}}},
+                      {"reference_stroke", nullptr},
+                      {"order_right", nullptr},
+                      {"direction_right", nullptr},
+                      {"reference_dtw_px", nullptr}};
+  if (match >= 0) {
+    const Eigen::MatrixXd& m = ref.medians[static_cast<std::size_t>(match)];
+    const bool in_order = match == s.index, forward = sm::same_direction(l, m);
+    t.order_right += in_order;
+    t.direction_right += forward;
+    e["reference_stroke"] = match + 1;
+    e["order_right"] = in_order;
+    e["direction_right"] = forward;
+    e["reference_dtw_px"] = dtw_px(l, m);
+  }
+  if (!truth.empty()) {
+    const bool has = static_cast<std::size_t>(s.index) < truth.size();
+    const double td = has ? dtw_px(l, truth[static_cast<std::size_t>(s.index)]) : std::nan("");
+    if (has) t.true_dtws.push_back(td);
+    e["true_median_dtw_px"] = number_or_null(td);
+  }
+  return e;
+}
+
+// The character's measures over its strokes (without the ground truth), `per_stroke` holding
+// each stroke's.
+nlohmann::json character_entry(const CharacterResult& r, const Prior& prior, const Reference& ref, const Tally& t,
+                               const nlohmann::json& per_stroke) {
+  const auto n = static_cast<double>(r.strokes.size());
+  const std::size_t extracted = r.strokes.size() + r.skipped.size();
+  const bool have_ref = !ref.medians.empty();
+  const double rate[3] = {ratio(100.0 * t.turn[0], t.len[0]), ratio(100.0 * t.turn[1], t.len[1]),
+                          ratio(100.0 * t.turn[2], t.len[2])};
+  return {{"reference", have_ref ? nlohmann::json(ref.kind) : nlohmann::json(nullptr)},
+          {"prior_strokes", prior.medians.empty() ? nlohmann::json(nullptr) : nlohmann::json(prior.medians.size())},
+          {"extracted", extracted},
+          {"learnt", r.strokes.size()},
+          {"count_right",
+           prior.medians.empty() ? nlohmann::json(nullptr) : nlohmann::json(extracted == prior.medians.size())},
+          {"order_right", have_ref ? number_or_null(t.order_right / n) : nullptr},
+          {"direction_right", have_ref ? number_or_null(t.direction_right / n) : nullptr},
+          {"median_dtw_px", number_or_null(median_of(t.dtws))},
+          {"turning",
+           {{"learnt", number_or_null(rate[0])},
+            {"dmp", number_or_null(rate[1])},
+            {"median", number_or_null(rate[2])},
+            {"learnt_ratio", number_or_null(ratio(rate[0], rate[2]))},
+            {"dmp_ratio", number_or_null(ratio(rate[1], rate[2]))}}},
+          {"ground_truth", nullptr},
+          {"strokes", per_stroke}};
+}
+
 }  // namespace
 
 nlohmann::json stroke_measures(const CharacterResult& r, const Options& o) {
@@ -152,82 +243,14 @@ nlohmann::json stroke_measures(const CharacterResult& r, const Options& o) {
   const Reference ref = reference_of(r, o, prior, truth);
   const std::vector<int> match =
       ref.medians.empty() ? std::vector<int>(r.strokes.size(), -1) : match_strokes(r, ref.medians);
+  Tally t;
   nlohmann::json per_stroke = nlohmann::json::array();
-  std::vector<double> dtws, true_dtws;
-  double turn[3] = {0, 0, 0}, len[3] = {0, 0, 0};  // learnt, dmp, median: total turning and length
-  int order_right = 0, direction_right = 0;
-  for (std::size_t i = 0; i < r.strokes.size(); ++i) {
-    const StrokeResult& s = r.strokes[i];
-    const Eigen::MatrixXd& l = s.learnt.position;
-    const Eigen::MatrixXd* polys[3] = {&l, &s.reproduction.position, &s.stroke.median};
-    Smoothness sm_;
-    double* rates[3] = {&sm_.learnt, &sm_.dmp, &sm_.median};
-    for (int k = 0; k < 3; ++k) {
-      *rates[k] = sm::turning_per_100px(*polys[k]);
-      const double lk = sm::length(*polys[k]);
-      turn[k] += *rates[k] * lk / 100.0;
-      len[k] += lk;
-    }
-    const double d = dtw_px(l, s.stroke.median);
-    dtws.push_back(d);
-    nlohmann::json e = {{"stroke", s.index + 1},
-                        {"median_dtw_px", d},
-                        {"median_frechet_px", sm::discrete_frechet(sm::resample(l, kDistanceSpacing),
-                                                                   sm::resample(s.stroke.median, kDistanceSpacing))},
-                        {"turning",
-                         {{"learnt", sm_.learnt},
-                          {"dmp", sm_.dmp},
-                          {"median", sm_.median},
-                          {"learnt_ratio", number_or_null(ratio(sm_.learnt, sm_.median))},
-                          {"dmp_ratio", number_or_null(ratio(sm_.dmp, sm_.median))}}},
-                        {"reference_stroke", nullptr},
-                        {"order_right", nullptr},
-                        {"direction_right", nullptr},
-                        {"reference_dtw_px", nullptr}};
-    if (match[i] >= 0) {
-      const Eigen::MatrixXd& m = ref.medians[static_cast<std::size_t>(match[i])];
-      const bool in_order = match[i] == s.index, forward = sm::same_direction(l, m);
-      order_right += in_order;
-      direction_right += forward;
-      e["reference_stroke"] = match[i] + 1;
-      e["order_right"] = in_order;
-      e["direction_right"] = forward;
-      e["reference_dtw_px"] = dtw_px(l, m);
-    }
-    if (!truth.empty()) {
-      const bool has = static_cast<std::size_t>(s.index) < truth.size();
-      const double td = has ? dtw_px(l, truth[static_cast<std::size_t>(s.index)]) : std::nan("");
-      if (has) true_dtws.push_back(td);
-      e["true_median_dtw_px"] = number_or_null(td);
-    }
-    per_stroke.push_back(e);
-  }
-  const auto n = static_cast<double>(r.strokes.size());
-  const std::size_t extracted = r.strokes.size() + r.skipped.size();
-  const bool have_ref = !ref.medians.empty();
-  const double rate[3] = {ratio(100.0 * turn[0], len[0]), ratio(100.0 * turn[1], len[1]),
-                          ratio(100.0 * turn[2], len[2])};
-  nlohmann::json out = {
-      {"reference", have_ref ? nlohmann::json(ref.kind) : nlohmann::json(nullptr)},
-      {"prior_strokes", prior.medians.empty() ? nlohmann::json(nullptr) : nlohmann::json(prior.medians.size())},
-      {"extracted", extracted},
-      {"learnt", r.strokes.size()},
-      {"count_right",
-       prior.medians.empty() ? nlohmann::json(nullptr) : nlohmann::json(extracted == prior.medians.size())},
-      {"order_right", have_ref ? number_or_null(order_right / n) : nullptr},
-      {"direction_right", have_ref ? number_or_null(direction_right / n) : nullptr},
-      {"median_dtw_px", number_or_null(median_of(dtws))},
-      {"turning",
-       {{"learnt", number_or_null(rate[0])},
-        {"dmp", number_or_null(rate[1])},
-        {"median", number_or_null(rate[2])},
-        {"learnt_ratio", number_or_null(ratio(rate[0], rate[2]))},
-        {"dmp_ratio", number_or_null(ratio(rate[1], rate[2]))}}},
-      {"ground_truth", nullptr},
-      {"strokes", per_stroke}};
+  for (std::size_t i = 0; i < r.strokes.size(); ++i)
+    per_stroke.push_back(stroke_entry(r.strokes[i], match[i], ref, truth, t));
+  nlohmann::json out = character_entry(r, prior, ref, t, per_stroke);
   if (!o.ground_truth.labels.empty() || !truth.empty()) {
     nlohmann::json gt = {{"true_strokes", truth.empty() ? nlohmann::json(nullptr) : nlohmann::json(truth.size())},
-                         {"true_median_dtw_px", number_or_null(median_of(true_dtws))}};
+                         {"true_median_dtw_px", number_or_null(median_of(t.true_dtws))}};
     if (!o.ground_truth.labels.empty()) gt.update(ink_labels(r, read_label_image(o.ground_truth.labels, w, h)));
     out["ground_truth"] = gt;
   }
