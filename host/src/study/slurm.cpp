@@ -195,41 +195,43 @@ void wait_for(const std::vector<std::string>& jobs, const std::string& summary_j
   }
 }
 
-}  // namespace
+// The runs still to do (neither recorded in `done` nor running now) and the tasks they are packed into.
+struct Packing {
+  int cpus = 1;  // per task
+  std::size_t todo = 0, total = 0, per_task = 1;
+  std::vector<std::vector<RunKey>> tasks;
+};
 
-void require_slurm(const std::string& partition) { read_cluster(partition); }
-
-void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& dir, const std::set<RunKey>& done,
-                     std::ostream& out, std::ostream& err) {
-  const Cluster cluster = read_cluster(o.partition);
-  refuse_if_queued(dir);
+Packing pack_runs(const StudyOptions& o, const Plan& plan, const fs::path& dir, const std::set<RunKey>& done,
+                  const Cluster& cluster) {
   std::set<RunKey> skip = done;
   for (const RunKey& k : running_now(plan, dir)) skip.insert(k);
-  const int cpus = o.cpus_per_task > 0 ? o.cpus_per_task : o.jobs;
-  std::size_t todo = 0, total = 0;
-  for (const auto& group : study_groups(plan)) total += group.size();
-  todo = total - std::min(total, skip.size());
+  Packing p;
+  p.cpus = o.cpus_per_task > 0 ? o.cpus_per_task : o.jobs;
+  for (const auto& group : study_groups(plan)) p.total += group.size();
+  p.todo = p.total - std::min(p.total, skip.size());
   // Packing: one task per share of the cluster's CPUs (a task takes `cpus`), unless asked.
-  const std::size_t slots = std::max<std::size_t>(1, cluster.cpus / static_cast<std::size_t>(cpus));
-  const std::size_t per_task =
-      o.runs_per_task > 0 ? o.runs_per_task : std::max<std::size_t>(1, (todo + slots - 1) / slots);
-  const std::vector<std::vector<RunKey>> tasks = pack(plan, skip, per_task);
-  if (tasks.empty()) {
-    out << "slurm: nothing to submit: every run is recorded in " << (dir / "runs.jsonl").string() << "\n";
-    return;
-  }
-  const std::size_t max_array =
-      std::min(o.max_array > 0 ? o.max_array : cluster.max_array_size, cluster.max_array_size);
-  if (tasks.size() + 1 > cluster.max_job_count)
-    throw ConfigError("--slurm: " + std::to_string(tasks.size()) + " tasks exceed the cluster's MaxJobCount of " +
-                      std::to_string(cluster.max_job_count) + "; pack more runs per task (--runs-per-task)");
+  const std::size_t slots = std::max<std::size_t>(1, cluster.cpus / static_cast<std::size_t>(p.cpus));
+  p.per_task = o.runs_per_task > 0 ? o.runs_per_task : std::max<std::size_t>(1, (p.todo + slots - 1) / slots);
+  p.tasks = pack(plan, skip, p.per_task);
+  return p;
+}
 
-  const fs::path sdir = dir / "slurm";
-  std::error_code ec;
-  fs::create_directories(sdir / "logs", ec);
+// Submission k of the study: its folder DIR/slurm, its manifest, and what its jobs share (the
+// command line, sbatch's options).
+struct Submission {
   int k = 1;
-  while (fs::exists(sdir / ("submission-" + std::to_string(k) + ".json"), ec)) ++k;
-  const fs::path manifest = sdir / ("submission-" + std::to_string(k) + ".json");
+  fs::path sdir, manifest;
+  std::string common;
+  std::vector<std::string> base;
+
+  fs::path script(const std::string& part) const {
+    return sdir / ("submission-" + std::to_string(k) + "-" + part + ".sh");
+  }
+};
+
+// Writes the manifest of submission k: the runs of each task, which a job reads with --slurm-task.
+void write_manifest(const fs::path& manifest, int k, const std::vector<std::vector<RunKey>>& tasks) {
   nlohmann::json doc = {{"format", "inklearn.slurm-submission"},
                         {"format_version", 1},
                         {"submission", k},
@@ -239,55 +241,105 @@ void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& di
     for (const auto& key : t) runs.push_back(key_json(key));
     doc["tasks"].push_back(runs);
   }
-  {
-    std::ofstream m(manifest);
-    m << doc.dump() << "\n";
-    if (!m.flush()) throw DataError(manifest.string() + ": cannot write the manifest");
-  }
-  const std::string common = common_command(o, dir);
-  std::vector<std::string> base = {"sbatch", "--parsable", "--job-name", "inklearn-" + plan.name};
-  if (!o.partition.empty()) base.insert(base.end(), {"--partition", o.partition});
-  if (!o.time_limit.empty()) base.insert(base.end(), {"--time", o.time_limit});
+  std::ofstream m(manifest);
+  m << doc.dump() << "\n";
+  if (!m.flush()) throw DataError(manifest.string() + ": cannot write the manifest");
+}
+
+// A new submission in DIR/slurm (numbered after the manifests there) with its manifest written.
+Submission new_submission(const StudyOptions& o, const Plan& plan, const fs::path& dir,
+                          const std::vector<std::vector<RunKey>>& tasks) {
+  Submission s;
+  s.sdir = dir / "slurm";
+  std::error_code ec;
+  fs::create_directories(s.sdir / "logs", ec);
+  while (fs::exists(s.sdir / ("submission-" + std::to_string(s.k) + ".json"), ec)) ++s.k;
+  s.manifest = s.sdir / ("submission-" + std::to_string(s.k) + ".json");
+  write_manifest(s.manifest, s.k, tasks);
+  s.common = common_command(o, dir);
+  s.base = {"sbatch", "--parsable", "--job-name", "inklearn-" + plan.name};
+  if (!o.partition.empty()) s.base.insert(s.base.end(), {"--partition", o.partition});
+  if (!o.time_limit.empty()) s.base.insert(s.base.end(), {"--time", o.time_limit});
+  return s;
+}
+
+// Submits the tasks as job arrays of at most `max_array` tasks, one script each; returns their job ids.
+std::vector<std::string> submit_arrays(const Submission& s, const Packing& p, std::size_t max_array) {
   std::vector<std::string> jobs;
-  for (std::size_t first = 0, a = 1; first < tasks.size(); first += max_array, ++a) {
-    const std::size_t count = std::min(max_array, tasks.size() - first);
-    const fs::path script = sdir / ("submission-" + std::to_string(k) + "-array-" + std::to_string(a) + ".sh");
-    write_script(script, "exec " + common + " --resume --jobs " + std::to_string(cpus) + " --slurm-task " +
-                             quote(manifest.string()) + ":$((" + std::to_string(first) + " + SLURM_ARRAY_TASK_ID))");
-    std::vector<std::string> argv = base;
-    argv.insert(argv.end(), {"--array", "0-" + std::to_string(count - 1), "--cpus-per-task", std::to_string(cpus),
-                             "--output", (sdir / "logs" / "%A_%a.out").string(), script.string()});
+  for (std::size_t first = 0, a = 1; first < p.tasks.size(); first += max_array, ++a) {
+    const std::size_t count = std::min(max_array, p.tasks.size() - first);
+    const fs::path script = s.script("array-" + std::to_string(a));
+    write_script(script, "exec " + s.common + " --resume --jobs " + std::to_string(p.cpus) + " --slurm-task " +
+                             quote(s.manifest.string()) + ":$((" + std::to_string(first) + " + SLURM_ARRAY_TASK_ID))");
+    std::vector<std::string> argv = s.base;
+    argv.insert(argv.end(), {"--array", "0-" + std::to_string(count - 1), "--cpus-per-task", std::to_string(p.cpus),
+                             "--output", (s.sdir / "logs" / "%A_%a.out").string(), script.string()});
     jobs.push_back(submit(argv));
   }
-  const fs::path script = sdir / ("submission-" + std::to_string(k) + "-summary.sh");
-  write_script(script, "exec " + common + " --summary-only");
+  return jobs;
+}
+
+// Submits the job that writes the summary once every job of `jobs` has ended; returns its id.
+std::string submit_summary(const Submission& s, const std::vector<std::string>& jobs) {
+  const fs::path script = s.script("summary");
+  write_script(script, "exec " + s.common + " --summary-only");
   std::string after = "afterany";
   for (const auto& j : jobs) after += ":" + j;
-  std::vector<std::string> argv = base;
+  std::vector<std::string> argv = s.base;
   argv.insert(argv.end(), {"--dependency", after, "--cpus-per-task", "1", "--output",
-                           (sdir / "logs" / "summary-%j.out").string(), script.string()});
-  const std::string summary_job = submit(argv);
+                           (s.sdir / "logs" / "summary-%j.out").string(), script.string()});
+  return submit(argv);
+}
+
+// Appends the submission to DIR/slurm/submissions.jsonl and says what was submitted on `out`.
+void record_submission(const Submission& s, const Packing& p, const std::vector<std::string>& jobs,
+                       const std::string& summary_job, std::ostream& out) {
   {
-    nlohmann::json record = {{"submission", k},       {"manifest", manifest.string()},
-                             {"jobs", jobs},          {"summary_job", summary_job},
-                             {"tasks", tasks.size()}, {"runs", todo}};
-    std::ofstream log(sdir / "submissions.jsonl", std::ios::app);
+    nlohmann::json record = {{"submission", s.k},          {"manifest", s.manifest.string()}, {"jobs", jobs},
+                             {"summary_job", summary_job}, {"tasks", p.tasks.size()},         {"runs", p.todo}};
+    std::ofstream log(s.sdir / "submissions.jsonl", std::ios::app);
     log << record.dump() << "\n";
   }
-  out << "slurm: submission " << k << ": " << todo << " runs in " << tasks.size() << " tasks of about " << per_task
-      << " runs (" << cpus << " CPUs each) as " << jobs.size() << " job array" << (jobs.size() > 1 ? "s" : "") << " (";
+  out << "slurm: submission " << s.k << ": " << p.todo << " runs in " << p.tasks.size() << " tasks of about "
+      << p.per_task << " runs (" << p.cpus << " CPUs each) as " << jobs.size() << " job array"
+      << (jobs.size() > 1 ? "s" : "") << " (";
   for (std::size_t j = 0; j < jobs.size(); ++j) out << (j ? ", " : "") << jobs[j];
   out << "), summary job " << summary_job << "\n";
+}
+
+}  // namespace
+
+void require_slurm(const std::string& partition) { read_cluster(partition); }
+
+void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& dir, const std::set<RunKey>& done,
+                     std::ostream& out, std::ostream& err) {
+  const Cluster cluster = read_cluster(o.partition);
+  refuse_if_queued(dir);
+  const Packing p = pack_runs(o, plan, dir, done, cluster);
+  if (p.tasks.empty()) {
+    out << "slurm: nothing to submit: every run is recorded in " << (dir / "runs.jsonl").string() << "\n";
+    return;
+  }
+  const std::size_t max_array =
+      std::min(o.max_array > 0 ? o.max_array : cluster.max_array_size, cluster.max_array_size);
+  if (p.tasks.size() + 1 > cluster.max_job_count)
+    throw ConfigError("--slurm: " + std::to_string(p.tasks.size()) + " tasks exceed the cluster's MaxJobCount of " +
+                      std::to_string(cluster.max_job_count) + "; pack more runs per task (--runs-per-task)");
+
+  const Submission s = new_submission(o, plan, dir, p.tasks);
+  const std::vector<std::string> jobs = submit_arrays(s, p, max_array);
+  const std::string summary_job = submit_summary(s, jobs);
+  record_submission(s, p, jobs, summary_job, out);
   if (o.no_wait) {
     out << "not waiting: follow it with `inklearn bench status " << dir.string() << "`\n";
     return;
   }
-  wait_for(jobs, summary_job, dir, total, o.quiet, err);
+  wait_for(jobs, summary_job, dir, p.total, o.quiet, err);
   const std::set<RunKey> now = completed_runs(read_run_log(dir / "runs.jsonl"));
-  if (now.size() < total)
-    throw DataError(dir.string() + ": the Slurm jobs ended with " + std::to_string(total - now.size()) + " of " +
-                    std::to_string(total) + " runs not recorded (a task was killed or failed; its log is in " +
-                    (sdir / "logs").string() + "); resubmit them with --resume --slurm");
+  if (now.size() < p.total)
+    throw DataError(dir.string() + ": the Slurm jobs ended with " + std::to_string(p.total - now.size()) + " of " +
+                    std::to_string(p.total) + " runs not recorded (a task was killed or failed; its log is in " +
+                    (s.sdir / "logs").string() + "); resubmit them with --resume --slurm");
   out << "summary: " << (dir / "summary.md").string() << "\n";
 }
 
