@@ -174,19 +174,9 @@ void bind_fit_record(py::class_<PyMixture>& c) {
       });
 }
 
-}  // namespace
-
-void bind_mixture(py::module_& m) {
-  py::class_<PyMixture> c(m, "Mixture",
-                          "A finite mixture of linear (Gaussian) and curved-axis components (docs/formats.md).");
-  c.def(py::init(&from_gaussians), py::arg("weights"), py::arg("means"), py::arg("covariances"),
-        "A mixture of Gaussians from weights (K,), means (K, D) and covariances (K, D, D).")
-      .def_static("from_json", &from_document, py::arg("document"),
-                  "From a mixture document (dict or JSON text), or a fit-result document (mixture.json).")
-      .def(
-          "to_json", [](const PyMixture& s) { return to_python(s.mixture.to_json()); },
-          "The mixture document (docs/formats.md) as a dict.")
-      .def_property_readonly("n_components", [](const PyMixture& s) { return s.mixture.size(); })
+// The mixture's size and parameters (per component, and the number of free ones).
+void bind_parameters(py::class_<PyMixture>& c) {
+  c.def_property_readonly("n_components", [](const PyMixture& s) { return s.mixture.size(); })
       .def_property_readonly("dim", [](const PyMixture& s) { return s.mixture.dim(); })
       .def_property_readonly(
           "weights", [](const PyMixture& s) { return per_component(s.mixture, [](auto& k) { return k.weight; }); })
@@ -226,13 +216,17 @@ void bind_mixture(py::module_& m) {
           "sigma1", [](const PyMixture& s) { return per_component(s.mixture, [](auto& k) { return k.sigma1; }); })
       .def_property_readonly(
           "sigma2", [](const PyMixture& s) { return per_component(s.mixture, [](auto& k) { return k.sigma2; }); })
-      .def_property_readonly("free_parameters", [](const PyMixture& s) { return s.mixture.free_parameters(); })
-      .def(
-          "log_likelihood",
-          [](const PyMixture& s, py::handle x) {
-            return evaluate(s, x, [](const Mixture& mx, const auto& X) { return mx.log_likelihood(X); });
-          },
-          py::arg("X"), "Sum over the rows of X of log p(x).")
+      .def_property_readonly("free_parameters", [](const PyMixture& s) { return s.mixture.free_parameters(); });
+}
+
+// The mixture's functions of a sample matrix, and sampling.
+void bind_evaluation(py::class_<PyMixture>& c) {
+  c.def(
+       "log_likelihood",
+       [](const PyMixture& s, py::handle x) {
+         return evaluate(s, x, [](const Mixture& mx, const auto& X) { return mx.log_likelihood(X); });
+       },
+       py::arg("X"), "Sum over the rows of X of log p(x).")
       .def(
           "score_samples",
           [](const PyMixture& s, py::handle x) {
@@ -265,11 +259,27 @@ void bind_mixture(py::module_& m) {
             const py::gil_scoped_release release;
             return sample(s.mixture, n, seed);
           },
-          py::arg("n_samples") = 1, py::arg("seed") = 1, "(X, labels): n samples sorted by component.")
-      .def("__repr__", [](const PyMixture& s) {
-        return "<inklearn.Mixture " + std::to_string(s.mixture.size()) + " components, " +
-               std::to_string(s.mixture.dim()) + "-D" + (s.fitted ? ", fitted by " + s.plugin : std::string()) + ">";
-      });
+          py::arg("n_samples") = 1, py::arg("seed") = 1, "(X, labels): n samples sorted by component.");
+}
+
+}  // namespace
+
+void bind_mixture(py::module_& m) {
+  py::class_<PyMixture> c(m, "Mixture",
+                          "A finite mixture of linear (Gaussian) and curved-axis components (docs/formats.md).");
+  c.def(py::init(&from_gaussians), py::arg("weights"), py::arg("means"), py::arg("covariances"),
+        "A mixture of Gaussians from weights (K,), means (K, D) and covariances (K, D, D).")
+      .def_static("from_json", &from_document, py::arg("document"),
+                  "From a mixture document (dict or JSON text), or a fit-result document (mixture.json).")
+      .def(
+          "to_json", [](const PyMixture& s) { return to_python(s.mixture.to_json()); },
+          "The mixture document (docs/formats.md) as a dict.");
+  bind_parameters(c);
+  bind_evaluation(c);
+  c.def("__repr__", [](const PyMixture& s) {
+    return "<inklearn.Mixture " + std::to_string(s.mixture.size()) + " components, " + std::to_string(s.mixture.dim()) +
+           "-D" + (s.fitted ? ", fitted by " + s.plugin : std::string()) + ">";
+  });
   bind_fit_record(c);
   m.def("fit_mixture", &fit_mixture, py::arg("plugin"), py::arg("X"), py::kw_only(), py::arg("seed") = 1,
         py::arg("params") = py::none(),
