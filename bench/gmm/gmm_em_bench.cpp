@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -156,114 +157,156 @@ std::vector<Eigen::Index> parse_sizes(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::filesystem::path out_dir;
   std::filesystem::path plugin_dir = INKLEARN_BENCH_PLUGIN_DIR;
   std::vector<Eigen::Index> sizes = {1000, 10000, 100000};
   int iters = 100;
   double reps_scale = 1.0;
+};
+
+/// The options of the command line, or nothing (after a message on stderr) when it is wrong.
+std::optional<Options> parse_options(int argc, char** argv) {
+  Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--out")
-      out_dir = value;
+      o.out_dir = value;
     else if (key == "--plugin-dir")
-      plugin_dir = value;
+      o.plugin_dir = value;
     else if (key == "--sizes")
-      sizes = parse_sizes(value);
+      o.sizes = parse_sizes(value);
     else if (key == "--iters")
-      iters = std::stoi(value);
+      o.iters = std::stoi(value);
     else if (key == "--reps-scale")
-      reps_scale = std::stod(value);
+      o.reps_scale = std::stod(value);
     else {
       std::fprintf(stderr, "gmm_em_bench: unknown option %s\n", key.c_str());
-      return 2;
+      return std::nullopt;
     }
   }
-  if (out_dir.empty()) {
+  if (o.out_dir.empty()) {
     std::fprintf(stderr,
                  "usage: gmm_em_bench --out DIR [--sizes 1000,10000,100000] [--iters 100] [--reps-scale 1]"
                  " [--plugin-dir DIR]\n");
-    return 2;
+    return std::nullopt;
   }
-  std::filesystem::create_directories(out_dir);
+  return o;
+}
+
+/// What the measurements at one sample size share: the samples, the initial mixture (and its
+/// file), the repetitions and the fields every line of the size has.
+struct SizeRun {
+  Eigen::MatrixXd x;
+  inklearn::Mixture start;
+  std::filesystem::path init_path;
+  int reps = 1;
+  nlohmann::json common;
+};
+
+/// inklearn, exactly `iters` iterations.
+void time_inklearn_fixed(const inklearn::PluginRegistry& registry, const inklearn::RunContext& ctx, const SizeRun& r,
+                         int iters) {
+  const auto plugin = registry.create_as<inklearn::MixtureModel>("gmm", {{"init", "mixture"},
+                                                                         {"init_mixture", r.init_path.string()},
+                                                                         {"max_iter", iters},
+                                                                         {"tol", 0},
+                                                                         {"reg_covar", kRegCovar}});
+  inklearn::FitResult fitted;
+  const auto [t_ink, cpu_ink] = time_with_cpu([&] { fitted = plugin->fit(r.x, ctx); }, r.reps);
+  nlohmann::json line = r.common;
+  line["task"] = "gmm_em_fixed_iters";
+  line["impl"] = "inklearn";
+  line["iterations"] = fitted.iterations;
+  line["per_iter_median_s"] = t_ink.median_s / fitted.iterations;
+  line["cpu_per_iter_median_s"] = cpu_ink / fitted.iterations;
+  line["final_loglik"] = fitted.log_likelihood_trace.back();
+  inklearn::bench::emit(line, t_ink);
+}
+
+/// Armadillo gmm_full from the same start.
+void time_armadillo(const SizeRun& r, int iters) {
+  const Eigen::Index n = r.x.rows();
+  arma::mat data(kDim, static_cast<arma::uword>(n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int j = 0; j < kDim; ++j) data(static_cast<arma::uword>(j), static_cast<arma::uword>(i)) = r.x(i, j);
+  arma::gmm_full arma_model;
+  const auto [t_arma, cpu_arma] = time_with_cpu(
+      [&] {
+        arma_model = to_armadillo(r.start);
+        if (!arma_model.learn(data, kComponents, arma::eucl_dist, arma::keep_existing, 0,
+                              static_cast<arma::uword>(iters), kRegCovar, false))
+          throw std::runtime_error("Armadillo gmm_full::learn failed");
+      },
+      r.reps);
+  const int arma_iters = armadillo_iterations(r.start, data, iters);
+  nlohmann::json line = r.common;
+  line["task"] = "gmm_em_fixed_iters";
+  line["impl"] = "armadillo";
+  line["iterations"] = arma_iters;
+  line["per_iter_median_s"] = t_arma.median_s / arma_iters;
+  line["cpu_per_iter_median_s"] = cpu_arma / arma_iters;
+  line["final_loglik"] = arma_model.sum_log_p(data);
+  inklearn::bench::emit(line, t_arma);
+}
+
+/// inklearn to convergence at tol = 1e-6 (relative change of the total log-likelihood).
+void time_inklearn_tol(const inklearn::PluginRegistry& registry, const inklearn::RunContext& ctx, const SizeRun& r) {
+  const auto converging = registry.create_as<inklearn::MixtureModel>("gmm", {{"init", "mixture"},
+                                                                             {"init_mixture", r.init_path.string()},
+                                                                             {"max_iter", 100000},
+                                                                             {"tol", 1e-6},
+                                                                             {"reg_covar", kRegCovar}});
+  inklearn::FitResult fitted;
+  const auto t_tol = inklearn::bench::time_it([&] { fitted = converging->fit(r.x, ctx); }, std::max(1, r.reps / 2), 0);
+  nlohmann::json line = r.common;
+  line["task"] = "gmm_em_tol";
+  line["impl"] = "inklearn";
+  line["tol"] = 1e-6;
+  line["tol_rule"] = "|L_t - L_{t-1}| < tol |L_{t-1}|, L = total log-likelihood";
+  line["iterations"] = fitted.iterations;
+  line["converged"] = fitted.converged;
+  line["final_loglik"] = fitted.details.at("log_likelihood");
+  line["mean_loglik"] = fitted.details.at("log_likelihood").get<double>() / static_cast<double>(r.x.rows());
+  inklearn::bench::emit(line, t_tol);
+}
+
+/// The first n samples of `all` and their k-means++ start, written to DIR for sklearn_gmm.py.
+SizeRun prepare_size(const inklearn::PluginRegistry& registry, const inklearn::RunContext& ctx,
+                     const Eigen::MatrixXd& all, Eigen::Index n, const Options& o) {
+  SizeRun r;
+  r.x = all.topRows(n);
+  const std::string tag = std::to_string(n);
+  write_csv(o.out_dir / ("data_" + tag + ".csv"), r.x);
+  const auto initialiser = registry.create_as<inklearn::MixtureModel>(
+      "gmm", {{"components", kComponents}, {"max_iter", 0}, {"seed", 7}, {"reg_covar", kRegCovar}});
+  r.start = initialiser->fit(r.x, ctx).mixture;
+  r.init_path = o.out_dir / ("init_" + tag + ".json");
+  std::ofstream(r.init_path) << r.start.to_json().dump();
+  r.reps = reps_for(n, o.reps_scale);
+  r.common = {{"N", n}, {"D", kDim}, {"K", kComponents}, {"threads", 1}};
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::optional<Options> options = parse_options(argc, argv);
+  if (!options) return 2;
+  const Options& o = *options;
+  std::filesystem::create_directories(o.out_dir);
 
   inklearn::PluginRegistry registry;
-  registry.load_file(plugin_dir / "inklearn_plugin_gmm.so");
+  registry.load_file(o.plugin_dir / "inklearn_plugin_gmm.so");
   inklearn::RunContext ctx;
   const inklearn::Mixture model = truth();
-  const Eigen::MatrixXd all = draw(model, *std::max_element(sizes.begin(), sizes.end()));
+  const Eigen::MatrixXd all = draw(model, *std::max_element(o.sizes.begin(), o.sizes.end()));
 
-  for (const Eigen::Index n : sizes) {
-    const Eigen::MatrixXd x = all.topRows(n);
-    const std::string tag = std::to_string(n);
-    write_csv(out_dir / ("data_" + tag + ".csv"), x);
-    const auto initialiser = registry.create_as<inklearn::MixtureModel>(
-        "gmm", {{"components", kComponents}, {"max_iter", 0}, {"seed", 7}, {"reg_covar", kRegCovar}});
-    const inklearn::Mixture start = initialiser->fit(x, ctx).mixture;
-    const std::filesystem::path init_path = out_dir / ("init_" + tag + ".json");
-    std::ofstream(init_path) << start.to_json().dump();
-    const int reps = reps_for(n, reps_scale);
-    const nlohmann::json common = {{"N", n}, {"D", kDim}, {"K", kComponents}, {"threads", 1}};
-
-    // inklearn, exactly `iters` iterations.
-    const auto plugin = registry.create_as<inklearn::MixtureModel>("gmm", {{"init", "mixture"},
-                                                                           {"init_mixture", init_path.string()},
-                                                                           {"max_iter", iters},
-                                                                           {"tol", 0},
-                                                                           {"reg_covar", kRegCovar}});
-    inklearn::FitResult fitted;
-    const auto [t_ink, cpu_ink] = time_with_cpu([&] { fitted = plugin->fit(x, ctx); }, reps);
-    nlohmann::json line = common;
-    line["task"] = "gmm_em_fixed_iters";
-    line["impl"] = "inklearn";
-    line["iterations"] = fitted.iterations;
-    line["per_iter_median_s"] = t_ink.median_s / fitted.iterations;
-    line["cpu_per_iter_median_s"] = cpu_ink / fitted.iterations;
-    line["final_loglik"] = fitted.log_likelihood_trace.back();
-    inklearn::bench::emit(line, t_ink);
-
-    // Armadillo gmm_full from the same start.
-    arma::mat data(kDim, static_cast<arma::uword>(n));
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (int j = 0; j < kDim; ++j) data(static_cast<arma::uword>(j), static_cast<arma::uword>(i)) = x(i, j);
-    arma::gmm_full arma_model;
-    const auto [t_arma, cpu_arma] = time_with_cpu(
-        [&] {
-          arma_model = to_armadillo(start);
-          if (!arma_model.learn(data, kComponents, arma::eucl_dist, arma::keep_existing, 0,
-                                static_cast<arma::uword>(iters), kRegCovar, false))
-            throw std::runtime_error("Armadillo gmm_full::learn failed");
-        },
-        reps);
-    const int arma_iters = armadillo_iterations(start, data, iters);
-    line = common;
-    line["task"] = "gmm_em_fixed_iters";
-    line["impl"] = "armadillo";
-    line["iterations"] = arma_iters;
-    line["per_iter_median_s"] = t_arma.median_s / arma_iters;
-    line["cpu_per_iter_median_s"] = cpu_arma / arma_iters;
-    line["final_loglik"] = arma_model.sum_log_p(data);
-    inklearn::bench::emit(line, t_arma);
-
-    // inklearn to convergence at tol = 1e-6 (relative change of the total log-likelihood).
-    const auto converging = registry.create_as<inklearn::MixtureModel>("gmm", {{"init", "mixture"},
-                                                                               {"init_mixture", init_path.string()},
-                                                                               {"max_iter", 100000},
-                                                                               {"tol", 1e-6},
-                                                                               {"reg_covar", kRegCovar}});
-    const auto t_tol = inklearn::bench::time_it([&] { fitted = converging->fit(x, ctx); }, std::max(1, reps / 2), 0);
-    line = common;
-    line["task"] = "gmm_em_tol";
-    line["impl"] = "inklearn";
-    line["tol"] = 1e-6;
-    line["tol_rule"] = "|L_t - L_{t-1}| < tol |L_{t-1}|, L = total log-likelihood";
-    line["iterations"] = fitted.iterations;
-    line["converged"] = fitted.converged;
-    line["final_loglik"] = fitted.details.at("log_likelihood");
-    line["mean_loglik"] = fitted.details.at("log_likelihood").get<double>() / static_cast<double>(n);
-    inklearn::bench::emit(line, t_tol);
+  for (const Eigen::Index n : o.sizes) {
+    const SizeRun r = prepare_size(registry, ctx, all, n, o);
+    time_inklearn_fixed(registry, ctx, r, o.iters);
+    time_armadillo(r, o.iters);
+    time_inklearn_tol(registry, ctx, r);
   }
   return 0;
 }
