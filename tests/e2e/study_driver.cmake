@@ -187,6 +187,17 @@ elseif(CASE STREQUAL "bench_resume")  # interrupted + resumed = the same summary
   expect_ok(d)
   expect_contains("${d_out}" "runs: 0 run now (0 failed), 4 already done, of 4")
   expect_same(${WORK}/straight/summary.md ${WORK}/resumed/summary.md)
+  # A recorded run whose folder was deleted runs again (its row replaced, not doubled).
+  file(REMOVE_RECURSE ${WORK}/resumed/runs/Synthetic2/K4)
+  inklearn(f bench ${WORK}/tiny.json --out ${WORK}/resumed --resume)
+  expect_ok(f)
+  expect_contains("${f_out}" "runs: 1 run now (0 failed), 3 already done, of 4")
+  expect_contains("${f_err}" "1 recorded runs have a missing or damaged run folder" "Synthetic2/K4/seed-1")
+  line_count(n ${WORK}/resumed/runs.jsonl)
+  if(NOT n EQUAL 4)
+    message(FATAL_ERROR "runs.jsonl has ${n} lines after re-running a deleted run, expected 4")
+  endif()
+  expect_same(${WORK}/straight/summary.md ${WORK}/resumed/summary.md)
   # A changed study is not resumed into the old folder.
   file(READ ${WORK}/tiny.json text)
   string(JSON text SET "${text}" seeds "[1, 2]")

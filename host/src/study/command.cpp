@@ -3,6 +3,7 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <ostream>
 
 #include "inklearn/core/errors.hpp"
@@ -162,6 +163,31 @@ void summary_only(const Plan& plan, const fs::path& dir, std::ostream& out) {
   summarise(plan, dir, out);
 }
 
+// --resume: an ok row whose run folder is gone or damaged (the summary and the figures read it)
+// no longer counts as done; its row is dropped and the run runs again. \return the rows dropped.
+std::size_t drop_runs_without_folder(const Plan& plan, const fs::path& dir, RunLog& log, std::ostream& err,
+                                     bool quiet) {
+  std::map<std::string, const Item*> items;
+  for (const Item& item : plan.items) items.emplace(item.key, &item);
+  std::string example;
+  const std::size_t n = log.remove_rows([&](const nlohmann::json& row) {
+    if (row.value("status", "") != "ok" || !row.contains("run_dir") || !row["run_dir"].is_string()) return false;
+    const auto item = items.find(row.value("item", ""));
+    if (item == items.end()) return false;
+    try {
+      (void)plan.adapter->read_report(dir / row["run_dir"].get<std::string>(), *item->second);
+      return false;
+    } catch (const std::exception& e) {
+      if (example.empty()) example = e.what();
+      return true;
+    }
+  });
+  if (n > 0 && !quiet)
+    err << "inklearn: note: --resume: " << n << " recorded runs have a missing or damaged run folder and run again ("
+        << example << (n > 1 ? ", ..." : "") << ")\n";
+  return n;
+}
+
 }  // namespace
 
 void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err) {
@@ -194,6 +220,7 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
         log.remove_rows([](const nlohmann::json& row) { return row.value("status", "") == "failed"; });
     if (!options.quiet) err << "inklearn: note: --retry-failed: " << n << " failed runs run again\n";
   }
+  if (options.resume && options.slurm_task.empty()) drop_runs_without_folder(plan, dir, log, err, options.quiet);
   const RunLogContents before = read_run_log(log_file);
   if (options.slurm) return submit_to_slurm(options, plan, dir, completed_runs(before), out, err);
   const RunnerResult r = execute_runs(plan, dir, completed_runs(before), log, runner, err);
