@@ -172,8 +172,16 @@ void wait_for(const std::vector<std::string>& jobs, const std::string& summary_j
   std::string ids;
   for (const auto& j : jobs) ids += j + ",";
   ids += summary_job;
+  // squeue quickly at first and after each change of the jobs' states (a short study is waited
+  // for within a fraction of a second of its summary job's end), slowing to every 2 s while
+  // nothing changes, so that a long study keeps the controller no busier than before.
+  constexpr std::chrono::milliseconds kFirst(200), kSlowest(2000);
+  std::chrono::milliseconds delay = kFirst;
+  std::string last, printed;
   for (;;) {
     const Output q = run({"squeue", "-h", "-j", ids, "-o", "%i %T"});
+    delay = q.text == last ? std::min(delay * 2, kSlowest) : kFirst;
+    last = q.text;
     std::map<std::string, int> states;
     std::istringstream lines(q.text);
     bool summary_alive = false;
@@ -181,17 +189,19 @@ void wait_for(const std::vector<std::string>& jobs, const std::string& summary_j
       ++states[state];
       if (id == summary_job) summary_alive = true;
     }
-    if (!quiet) {
+    if (!quiet) {  // a line whenever it says something new
       const RunLogContents c = read_run_log(dir / "runs.jsonl");
       std::size_t failed = 0;
       for (const auto& r : c.rows) failed += r.value("status", "") == "failed";
-      err << "[slurm] " << completed_runs(c).size() << "/" << total << " runs recorded (" << failed
-          << " failed); jobs:";
-      for (const auto& [state, n] : states) err << " " << n << " " << state;
-      err << std::endl;
+      std::ostringstream line;
+      line << "[slurm] " << completed_runs(c).size() << "/" << total << " runs recorded (" << failed
+           << " failed); jobs:";
+      for (const auto& [state, n] : states) line << " " << n << " " << state;
+      if (line.str() != printed) err << line.str() << std::endl;
+      printed = line.str();
     }
     if (q.rc != 0 || !summary_alive) return;
-    std::this_thread::sleep_for(std::chrono::seconds(2));
+    std::this_thread::sleep_for(delay);
   }
 }
 

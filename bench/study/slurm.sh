@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# What --slurm costs against --jobs on one machine: starts the private single-node cluster of the
+# tests (tests/slurm/cluster.sh: munge + slurmctld + slurmd under a temporary folder, its own
+# ports), runs STUDY (default configs/table2-60.json) once with `--slurm --cpus-per-task C` and
+# once with `--jobs J` (C = J = the machine's cores), checks that the two give the same per-run
+# metrics and summary.md, stops the cluster and prints one JSON line: both wall times and the
+# extra share of --slurm. Needs root and the Debian packages slurmctld slurmd slurm-client munge.
+#
+# Usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK]
+set -euo pipefail
+BUILD=$(cd "${1:?usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK]}" && pwd)
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+STUDY=${2:-$ROOT/configs/table2-60.json}
+PER_TASK=${3:-}
+CORES=$(nproc)
+OUT=$(mktemp -d)
+chmod 755 "$OUT"  # the munge user must reach the cluster folder inside it
+cleanup() { bash "$ROOT/tests/slurm/cluster.sh" stop "$OUT/cluster" >/dev/null 2>&1 || true; rm -rf "$OUT"; }
+trap cleanup EXIT
+eval "$(bash "$ROOT/tests/slurm/cluster.sh" start "$OUT/cluster")"
+packing=()
+[ -n "$PER_TASK" ] && packing=(--runs-per-task "$PER_TASK")
+t0=$(date +%s.%N)
+"$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/slurm" --slurm --cpus-per-task "$CORES" "${packing[@]}" -q > "$OUT/slurm.out"
+t1=$(date +%s.%N)
+"$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/jobs" --jobs "$CORES" -q > "$OUT/jobs.out"
+t2=$(date +%s.%N)
+/usr/bin/python3 - "$OUT" "$STUDY" "$CORES" "$t0" "$t1" "$t2" <<'PY'
+import json, sys
+out, study, cores, t0, t1, t2 = sys.argv[1], sys.argv[2], int(sys.argv[3]), *map(float, sys.argv[4:7])
+def metrics(d):
+    rows = [json.loads(l) for l in open(f"{out}/{d}/runs.jsonl")]
+    return {(r["item"], r["variant"], r["seed"]): r.get("metrics") for r in rows}, len(rows)
+ms, ns = metrics("slurm")
+mj, nj = metrics("jobs")
+same_summary = open(f"{out}/slurm/summary.md").read() == open(f"{out}/jobs/summary.md").read()
+slurm_s, jobs_s = t1 - t0, t2 - t1
+print(json.dumps({"bench": "study-slurm", "study": study, "cores": cores, "runs": ns,
+                  "slurm_wall_s": round(slurm_s, 2), "jobs_wall_s": round(jobs_s, 2),
+                  "slurm_extra": round(slurm_s / jobs_s - 1, 4), "same_metrics": ms == mj and ns == nj,
+                  "same_summary": same_summary}))
+PY
