@@ -80,6 +80,16 @@ bool bounded_string(const char* text) {
   return text != nullptr && strnlen(text, kMaxManifestText + 1) <= kMaxManifestText;
 }
 
+// An accepted plugin library stays loaded until the process ends (RTLD_NODELETE, set by opening
+// it once more with RTLD_NOLOAD): the libraries plugins bring along are not all made to be
+// unloaded (gflags, which Ceres pulls in through glog, keeps its flag registry in memory that
+// only its own statics point to, so unloading it loses that memory; others keep thread-local
+// state or atexit handlers). The registry's handles still close; the mapping stays.
+void keep_loaded(const std::string& path) {
+  void* pinned = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD | RTLD_NODELETE);
+  if (pinned != nullptr) ::dlclose(pinned);
+}
+
 // Loads `path` and reads its manifest in a forked child first: a library that crashes (or exits)
 // in its static constructors or its manifest function takes down only the child, and the host
 // refuses it with the signal instead of dying. Whatever else is wrong is left to the real load,
@@ -192,6 +202,7 @@ void PluginRegistry::load_file(const std::filesystem::path& file) {
   }
   std::vector<PluginInfo> found;
   for (const PluginDescriptor* d : check_manifest(m, path, plugins_)) found.push_back({path, d});
+  keep_loaded(path);
   for (auto& f : found) {
     plugins_.push_back(f);
     libraries_.push_back(library);  // parallel to plugins_
