@@ -51,6 +51,7 @@ find_package(Threads REQUIRED)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 find_path(MATIO_INCLUDE_DIR matio.h REQUIRED)
 find_library(MATIO_LIBRARY matio REQUIRED)
+find_package(ZLIB REQUIRED)  # the .mat layout check inflates compressed variables itself
 
 if(INKLEARN_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)

@@ -51,7 +51,7 @@ target_compile_definitions(inklearn_host_lib PRIVATE INKLEARN_HOST_VERSION="${PR
 target_link_libraries(inklearn_host_lib
   PUBLIC inklearn_core CLI11::CLI11
   PUBLIC inklearn_glyph inklearn_time_encoding inklearn_deviation inklearn_registration inklearn_stroke_measures
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs ${MATIO_LIBRARY})
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs ${MATIO_LIBRARY} ZLIB::ZLIB)
 
 add_executable(inklearn src/cli/main.cpp)
 target_link_libraries(inklearn PRIVATE inklearn_host_lib)

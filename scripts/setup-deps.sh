@@ -4,7 +4,7 @@ set -euo pipefail
 PKGS=(cmake g++ make ccache pkg-config
       libeigen3-dev libopencv-dev libopencv-contrib-dev libceres-dev
       libboost-dev libboost-filesystem-dev catch2 nlohmann-json3-dev libvalijson-dev
-      libcli11-dev libspdlog-dev libtbb-dev libmatio-dev libbenchmark-dev
+      libcli11-dev libspdlog-dev libtbb-dev libmatio-dev zlib1g-dev libbenchmark-dev
       libarmadillo-dev python3-sklearn python3-numpy
       fonts-lxgw-wenkai fonts-noto-cjk                        # test images in fonts independent of the prior
       libmujoco-dev                                           # the mujoco-arm executor plugin

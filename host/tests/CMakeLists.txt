@@ -3,13 +3,14 @@
 add_library(inklearn_host_test_support STATIC support/lasa_fixtures.cpp)
 target_include_directories(inklearn_host_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support
   PRIVATE ${MATIO_INCLUDE_DIR})
-target_link_libraries(inklearn_host_test_support PUBLIC inklearn_host_lib PRIVATE ${MATIO_LIBRARY})
+target_link_libraries(inklearn_host_test_support PUBLIC inklearn_host_lib PRIVATE ${MATIO_LIBRARY} ZLIB::ZLIB)
 
 inklearn_add_test(host_tests
   SOURCES csv_test.cpp config_test.cpp lasa_data_test.cpp trajectory_metrics_test.cpp
           results_dir_test.cpp plot_test.cpp fit_test.cpp cli_test.cpp
           study_stats_test.cpp study_runs_test.cpp compare_test.cpp fit_cache_test.cpp
   LIBS inklearn_host_lib inklearn_host_test_support opencv_core opencv_imgcodecs)
+target_include_directories(host_tests PRIVATE ${PROJECT_SOURCE_DIR}/host/src)  # io/mat5_layout.hpp
 # The study report (host/src/report); its private headers are the host's src/.
 inklearn_add_test(report_tests SOURCES report_test.cpp LIBS inklearn_host_lib)
 target_include_directories(report_tests PRIVATE ${PROJECT_SOURCE_DIR}/host/src)

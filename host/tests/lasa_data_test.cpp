@@ -5,6 +5,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/lasa_data.hpp"
+#include "io/mat5_layout.hpp"
 #include "lasa_fixtures.hpp"
 #include "scratch.hpp"
 
@@ -53,9 +54,52 @@ TEST_CASE("lasa: bad files are DataErrors that say what is wrong") {
   CHECK_THROWS_WITH(read_lasa_shape(extra / "Backwards.mat"), Contains("strictly increasing at sample 11"));
 }
 
+TEST_CASE("lasa: declared sizes that the file does not hold are refused before matio reads them") {
+  // Each of these made matio allocate what the file declares (gigabytes for a file of a few
+  // hundred bytes) or recurse once per level; the layout check refuses them, naming the variable.
+  using inklearn::test::DamagedMat;
+  const fs::path dir = inklearn::test::scratch("lasa_damaged");
+  fs::create_directories(dir);
+  const auto damaged = [&](DamagedMat kind, const char* name) {
+    const fs::path file = dir / name;
+    inklearn::test::write_damaged_lasa_mat(file, kind);
+    return file;
+  };
+  CHECK_THROWS_WITH(read_lasa_shape(fixtures() / "HugeCell.mat"),
+                    Contains("HugeCell.mat: variable 'demos' declares 1 x 350000000 cells") && Contains("64 MiB"));
+  CHECK_THROWS_WITH(read_lasa_shape(damaged(DamagedMat::kHugePos, "HugePos.mat")),
+                    Contains("HugePos.mat: variable 'demos{1}.pos' declares 2 x 175000000 elements of class double") &&
+                        Contains("64 MiB"));
+  CHECK_THROWS_WITH(read_lasa_shape(damaged(DamagedMat::kShortPos, "ShortPos.mat")),
+                    Contains("ShortPos.mat: variable 'demos{2}.pos' declares 2 x 5 elements of class double (80 bytes "
+                             "as stored) but its data holds 64 bytes"));
+  CHECK_THROWS_WITH(
+      read_lasa_shape(damaged(DamagedMat::kDeepCells, "Deep.mat")),
+      Contains("Deep.mat: variable 'demos{1}{1}{1}{1}{1}{1}{1}{1}' is at level 9") && Contains("8 levels are read"));
+  CHECK_THROWS_WITH(read_lasa_shape(damaged(DamagedMat::kTruncated, "Cut.mat")),
+                    Contains("Cut.mat: variable 1 (at byte 128) declares") && Contains("but the file has 192"));
+  CHECK_THROWS_WITH(read_lasa_shape(damaged(DamagedMat::kV73Header, "V73.mat")),
+                    Contains("V73.mat: is a MATLAB v7.3 (HDF5) MAT-file"));
+}
+
+TEST_CASE("lasa: the layout check's limits name what they count") {
+  const fs::path file = fixtures() / "Synthetic.mat";
+  check_mat5_layout(file);  // 7 demos of 200 samples: well within the defaults
+  Mat5Limits few;
+  few.max_arrays = 10;
+  CHECK_THROWS_WITH(check_mat5_layout(file, few), Contains("one array too many") && Contains("10 arrays"));
+  Mat5Limits small;
+  small.max_variable_bytes = 4096;
+  CHECK_THROWS_WITH(check_mat5_layout(file, small),
+                    Contains("variable 'demos{") && Contains("more than the 4096 bytes"));
+  small.max_file_bytes = 1000;
+  CHECK_THROWS_WITH(check_mat5_layout(file, small), Contains("Synthetic.mat: is ") && Contains("more than the 1000"));
+}
+
 TEST_CASE("lasa: shapes are the .mat stems of the folder") {
   const auto names = list_lasa_shapes(fixtures());
-  CHECK(names == std::vector<std::string>{"NanDemo", "NoDemos", "NotMat", "OneDemo", "Synthetic", "Synthetic2"});
+  CHECK(names ==
+        std::vector<std::string>{"HugeCell", "NanDemo", "NoDemos", "NotMat", "OneDemo", "Synthetic", "Synthetic2"});
   CHECK_THROWS_WITH(list_lasa_shapes("/nonexistent/lasa"), Contains("does not exist"));
 }
 

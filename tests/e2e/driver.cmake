@@ -99,7 +99,7 @@ elseif(CASE STREQUAL "lasa_synthetic")  # the whole pipeline without the LASA da
 elseif(CASE STREQUAL "bad_data")  # clear error, non-zero exit, no results folder
   execute_process(COMMAND ${FIXTURES} ${WORK}/data RESULT_VARIABLE rc)
   foreach(item "NoDemos|no variable 'demos'" "NanDemo|not finite" "OneDemo|at least 2" "NotMat|not a readable MATLAB"
-               "Nope|unknown shape 'Nope'")
+               "HugeCell|variable 'demos' declares 1 x 350000000 cells" "Nope|unknown shape 'Nope'")
     string(REPLACE "|" ";" item "${item}")
     list(GET item 0 shape)
     list(GET item 1 needle)
@@ -108,7 +108,7 @@ elseif(CASE STREQUAL "bad_data")  # clear error, non-zero exit, no results folde
     expect_fail(r "${needle}")
     expect_no_results(${WORK}/out-${shape})
   endforeach()
-  expect_fail(r "available shapes: NanDemo NoDemos NotMat OneDemo Synthetic Synthetic2")
+  expect_fail(r "available shapes: HugeCell NanDemo NoDemos NotMat OneDemo Synthetic Synthetic2")
   fixture_config(${WORK}/nodir.json "[\"Synthetic\"]" missing-folder)
   inklearn(r run ${WORK}/nodir.json --out ${WORK}/out-nodir -q)
   expect_fail(r "/data/lasa_dir" "missing-folder" "does not exist")

@@ -1,5 +1,6 @@
 // inklearn_lasa_fixtures DIR: writes the LASA-format fixture set of the e2e tests into DIR
-// (Synthetic.mat, Synthetic2.mat, NoDemos.mat, NanDemo.mat, OneDemo.mat, NotMat.mat; see lasa_fixtures.hpp).
+// (Synthetic.mat, Synthetic2.mat, NoDemos.mat, NanDemo.mat, OneDemo.mat, NotMat.mat, HugeCell.mat; see
+// lasa_fixtures.hpp).
 #include <exception>
 #include <iostream>
 

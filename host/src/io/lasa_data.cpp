@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "inklearn/core/errors.hpp"
+#include "io/mat5_layout.hpp"
 
 namespace inklearn::host {
 namespace {
@@ -103,6 +104,10 @@ std::string variable_names(mat_t* mat) {
 LasaShape read_lasa_shape(const fs::path& mat_file) {
   const std::string file = mat_file.string();
   if (!fs::is_regular_file(mat_file)) throw DataError(file + ": no such LASA .mat file");
+  // matio allocates what the file declares (a cell's element pointers already in its variable
+  // list, an array's data from its dimensions) before it reads the bytes, so a damaged file of a
+  // few hundred bytes could make it allocate gigabytes: the layout is checked first, without matio.
+  check_mat5_layout(mat_file);
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw DataError(file + ": not a readable MATLAB .mat file");
   std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));

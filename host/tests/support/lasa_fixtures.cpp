@@ -1,11 +1,14 @@
 #include "lasa_fixtures.hpp"
 
 #include <matio.h>
+#include <zlib.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "inklearn/core/rng.hpp"
 
@@ -63,6 +66,102 @@ void write_lasa_mat(const std::filesystem::path& file, const std::vector<host::L
   Mat_Close(mat);
 }
 
+namespace {
+
+// A MATLAB v5 file built element by element (little-endian), for the damaged files.
+using Bytes = std::string;
+
+void put32(Bytes& b, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b += static_cast<char>((v >> (8 * i)) & 0xffu);
+}
+
+Bytes element(std::uint32_t type, Bytes data) {
+  Bytes b;
+  put32(b, type);
+  put32(b, static_cast<std::uint32_t>(data.size()));
+  data.resize((data.size() + 7) / 8 * 8, '\0');
+  return b + data;
+}
+
+Bytes words(std::initializer_list<std::uint32_t> values) {
+  Bytes b;
+  for (const std::uint32_t v : values) put32(b, v);
+  return b;
+}
+
+// miMATRIX of class `cls` (1 cell, 2 struct, 6 double) with 2 dimensions, a name and `body`.
+Bytes matrix(std::uint32_t cls, std::uint32_t rows, std::uint32_t columns, const std::string& name, const Bytes& body) {
+  const Bytes inner = element(6, words({cls, 0})) + element(5, words({rows, columns})) + element(1, name) + body;
+  return words({14, static_cast<std::uint32_t>(inner.size())}) + inner;
+}
+
+Bytes doubles(std::uint32_t rows, std::uint32_t columns, std::size_t count) {
+  Bytes data;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = 0.25 * static_cast<double>(i);
+    data.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  return matrix(6, rows, columns, "", element(9, data));
+}
+
+// A demo struct {pos, t} of 4 samples whose pos declares 2 x `pos_columns`.
+Bytes demo(std::uint32_t pos_columns) {
+  Bytes names("pos\0\0\0\0\0t\0\0\0\0\0\0\0", 16);
+  const Bytes fields = words({(4u << 16) | 5u, 8}) + element(1, names) + doubles(2, pos_columns, 8) + doubles(1, 4, 4);
+  return matrix(2, 1, 1, "", fields);
+}
+
+Bytes header(std::uint16_t version) {
+  Bytes h = "MATLAB 5.0 MAT-file, a damaged LASA file of the inklearn tests";
+  h.resize(124, ' ');
+  h.replace(116, 8, 8, '\0');
+  h += static_cast<char>(version & 0xffu);
+  h += static_cast<char>(version >> 8);
+  return h + "IM";
+}
+
+Bytes compressed(const Bytes& m) {
+  uLongf n = compressBound(static_cast<uLong>(m.size()));
+  Bytes z(n, '\0');
+  if (compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(m.data()),
+               static_cast<uLong>(m.size())) != Z_OK)
+    throw std::runtime_error("zlib compress failed");
+  z.resize(n);
+  return words({15, static_cast<std::uint32_t>(n)}) + z;
+}
+
+}  // namespace
+
+void write_damaged_lasa_mat(const std::filesystem::path& file, DamagedMat kind) {
+  const Bytes dt = matrix(6, 1, 1, "dt", element(9, Bytes("\x7b\x14\xae\x47\xe1\x7a\x84\x3f", 8)));
+  Bytes body;
+  switch (kind) {
+    case DamagedMat::kHugeCell:
+      body = matrix(1, 1, 350000000, "demos", "");
+      break;
+    case DamagedMat::kHugePos:
+      body = compressed(matrix(1, 1, 2, "demos", demo(175000000) + demo(4))) + dt;
+      break;
+    case DamagedMat::kShortPos:
+      body = matrix(1, 1, 2, "demos", demo(4) + demo(5)) + dt;
+      break;
+    case DamagedMat::kDeepCells: {
+      body = doubles(1, 1, 1);
+      for (int i = 0; i < 20; ++i) body = matrix(1, 1, 1, i == 19 ? "demos" : "", body);
+      break;
+    }
+    case DamagedMat::kTruncated:
+      body = (matrix(1, 1, 2, "demos", demo(4) + demo(4)) + dt).substr(0, 200);
+      break;
+    case DamagedMat::kV73Header:
+      body = matrix(1, 1, 2, "demos", demo(4) + demo(4)) + dt;
+      break;
+  }
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << header(kind == DamagedMat::kV73Header ? 0x0200 : 0x0100) << body;
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
 void write_fixture_set(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   const auto good = synthetic_demos(7, 200);
@@ -74,6 +173,7 @@ void write_fixture_set(const std::filesystem::path& dir) {
   write_lasa_mat(dir / "NanDemo.mat", with_nan);
   write_lasa_mat(dir / "OneDemo.mat", {good.front()});
   std::ofstream(dir / "NotMat.mat") << "this is not a MATLAB file\n";
+  write_damaged_lasa_mat(dir / "HugeCell.mat", DamagedMat::kHugeCell);
 }
 
 }  // namespace inklearn::test

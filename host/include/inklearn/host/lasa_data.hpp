@@ -26,7 +26,9 @@ struct LasaShape {
   std::vector<LasaDemo> demos;  ///< at least 2, all with the same sample count
 };
 
-/// Reads one shape. Checks: the file opens as a MAT file; `demos` exists and is a cell of
+/// Reads one shape. Checks: before libmatio reads anything, the file's MATLAB v5 layout (every
+/// declared size backed by the file's bytes, within limits far above a LASA file; v4 and v7.3
+/// files refused; host/src/io/mat5_layout.hpp); the file opens as a MAT file; `demos` exists and is a cell of
 /// structs with double `pos` (2 x T) and `t` (1 x T); T >= 3 and equal in every demo; all values
 /// finite; `t` strictly increasing; at least 2 demos.
 /// \throws DataError naming the file, the demo and the broken rule.
