@@ -244,6 +244,9 @@ class Walker {
         fail(where, "has damaged field names (" + std::to_string(names.bytes) + " bytes of type " +
                         std::to_string(names.type) + " for names of " + std::to_string(name_size) + " bytes)");
       const std::uint64_t fields = names.bytes / name_size;
+      if (fields > limits_.max_arrays)
+        fail(where, "declares " + std::to_string(fields) + " fields; at most " + std::to_string(limits_.max_arrays) +
+                        " are read (a LASA demo has 5)");
       std::vector<std::string> field_names;
       for (std::uint64_t k = 0; k < fields; ++k)
         field_names.push_back(printable(b.p + names.data + k * name_size, name_size));
@@ -259,10 +262,10 @@ class Walker {
         fail(where, "declares " + shape + " structs of " + std::to_string(fields) + " fields but its remaining " +
                         std::to_string(end - off) + " bytes hold at most " + std::to_string((end - off) / 8) +
                         " field arrays");
-      for (std::uint64_t i = 0; i < elements; ++i)
-        for (std::uint64_t k = 0; k < fields; ++k)
-          child(b, off, end, where, depth, Role::kField,
-                (elements == 1 ? "" : "(" + std::to_string(i + 1) + ")") + "." + field_names[k]);
+      // Over the field arrays, not the elements: a struct without fields may declare any count.
+      for (std::uint64_t s = 0; s < slots; ++s)
+        child(b, off, end, where, depth, Role::kField,
+              (elements == 1 ? "" : "(" + std::to_string(s / fields + 1) + ")") + "." + field_names[s % fields]);
       return;
     }
     const std::uint64_t size = class_size(cls);
@@ -317,9 +320,10 @@ class Walker {
   std::size_t arrays_ = 0;
 };
 
-/// Inflates one miCOMPRESSED element (a complete zlib stream) up to `limit` bytes.
+/// Inflates one miCOMPRESSED element (a complete zlib stream) up to `limit` bytes; `too_much`
+/// says which limit that is.
 std::vector<unsigned char> inflate_variable(const Walker& w, const unsigned char* p, std::size_t n, std::uint64_t limit,
-                                            const std::string& where) {
+                                            const std::string& where, const std::string& too_much) {
   z_stream z{};
   if (inflateInit(&z) != Z_OK) w.fail(where, "cannot be inflated (zlib would not start)");
   z.next_in = const_cast<unsigned char*>(p);
@@ -329,7 +333,7 @@ std::vector<unsigned char> inflate_variable(const Walker& w, const unsigned char
   while (rc == Z_OK) {
     if (out.size() >= limit) {
       inflateEnd(&z);
-      w.fail(where, "inflates to more than " + bytes_text(limit) + " (a LASA file's variables inflate to under 1 MiB)");
+      w.fail(where, too_much);
     }
     const std::size_t have = out.size();
     out.resize(std::min<std::uint64_t>(limit, have + (1u << 16)));
@@ -383,6 +387,7 @@ void check_mat5_layout(const fs::path& path, const Mat5Limits& limits) {
   Walker walker(file, limits, swap);
   const Bytes whole{bytes.data(), bytes.size()};
   std::size_t off = 128;
+  std::uint64_t inflated_total = 0;
   for (int index = 1; off < bytes.size(); ++index) {
     const std::string where = "variable " + std::to_string(index) + " (at byte " + std::to_string(off) + ")";
     if (bytes.size() - off < 8)
@@ -400,8 +405,18 @@ void check_mat5_layout(const fs::path& path, const Mat5Limits& limits) {
         walker.fail(where, "declares " + std::to_string(n) + " bytes; a variable is a positive multiple of 8");
       walker.variable(whole, off + 8, n, where);
     } else {
-      const std::vector<unsigned char> inflated = inflate_variable(
-          walker, bytes.data() + off + 8, static_cast<std::size_t>(n), limits.max_variable_bytes, where);
+      const std::uint64_t left = limits.max_inflated_bytes - inflated_total;
+      const std::string too_much =
+          left < limits.max_variable_bytes
+              ? "inflates to more than the " + std::to_string(left) + " bytes left of the " +
+                    bytes_text(limits.max_inflated_bytes) +
+                    " the file's compressed variables may inflate to together (a LASA file: under 1 MiB)"
+              : "inflates to more than the " + bytes_text(limits.max_variable_bytes) +
+                    " a variable may take (a LASA file's variables inflate to under 1 MiB)";
+      const std::vector<unsigned char> inflated =
+          inflate_variable(walker, bytes.data() + off + 8, static_cast<std::size_t>(n),
+                           std::min(left, limits.max_variable_bytes), where, too_much);
+      inflated_total += inflated.size();
       const Bytes inner{inflated.data(), inflated.size()};
       if (inflated.size() < 8 || walker.word(inflated.data()) != kMatrix)
         walker.fail(where, "inflates to " + std::to_string(inflated.size()) + " bytes that do not start an miMATRIX");

@@ -18,11 +18,12 @@ namespace inklearn::host {
 /// ~390 KiB and declares as much memory (7 structs of pos, t, vel, acc, dt: 2 x 1000 doubles at
 /// most), 44 arrays in all, nested 3 deep (cell, struct, double).
 struct Mat5Limits {
-  std::uint64_t max_file_bytes = 64ull << 20;      ///< the file's size
-  std::uint64_t max_variable_bytes = 64ull << 20;  ///< one variable: its inflated size when compressed,
-                                                   ///< and the memory its arrays declare (elements x size)
-  std::size_t max_arrays = 65536;                  ///< arrays in the file, counting every cell and field
-  int max_depth = 8;                               ///< nesting of cells and structs (a variable is depth 1)
+  std::uint64_t max_file_bytes = 64ull << 20;       ///< the file's size
+  std::uint64_t max_variable_bytes = 64ull << 20;   ///< one variable: its inflated size when compressed,
+                                                    ///< and the memory its arrays declare (elements x size)
+  std::uint64_t max_inflated_bytes = 256ull << 20;  ///< all compressed variables of the file together, inflated
+  std::size_t max_arrays = 65536;                   ///< arrays in the file, counting every cell and field
+  int max_depth = 8;                                ///< nesting of cells and structs (a variable is depth 1)
 };
 
 /// Walks the whole file: the 128-byte MATLAB 5.0 header (v4 and v7.3/HDF5 files are refused),
