@@ -9,8 +9,9 @@ inklearn_add_test(host_tests
   SOURCES csv_test.cpp config_test.cpp lasa_data_test.cpp trajectory_metrics_test.cpp
           results_dir_test.cpp plot_test.cpp fit_test.cpp cli_test.cpp
           study_stats_test.cpp study_runs_test.cpp compare_test.cpp fit_cache_test.cpp
+          image_header_test.cpp
   LIBS inklearn_host_lib inklearn_host_test_support opencv_core opencv_imgcodecs)
-target_include_directories(host_tests PRIVATE ${PROJECT_SOURCE_DIR}/host/src)  # io/mat5_layout.hpp
+target_include_directories(host_tests PRIVATE ${PROJECT_SOURCE_DIR}/host/src)  # io/mat5_layout.hpp, io/image.hpp
 # The study report (host/src/report); its private headers are the host's src/.
 inklearn_add_test(report_tests SOURCES report_test.cpp LIBS inklearn_host_lib)
 target_include_directories(report_tests PRIVATE ${PROJECT_SOURCE_DIR}/host/src)

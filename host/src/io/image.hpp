@@ -1,6 +1,6 @@
 #pragma once
 // Reading images for the image-quality metrics (used by `inklearn compare` and `inklearn bench`):
-// any PNG/JPEG/... OpenCV reads, converted to the 8-bit gray GrayImage every metric takes.
+// PNG, JPEG, BMP, TIFF or PBM/PGM/PPM read by OpenCV, converted to the 8-bit gray GrayImage every metric takes.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -20,9 +20,15 @@ struct LoadedImage {
 /// 2^30 pixels for a few bytes of header before finding out the file holds no such data.
 inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
 
-/// Refuses, before any decoding, a PNG whose header declares more than kMaxImagePixels pixels
-/// (other formats are left to OpenCV's own limit). \throws DataError naming `file` and the size.
-void check_image_header(const std::filesystem::path& file);
+/// Before any decoding: refuses a file of a format other than PNG, JPEG, BMP, TIFF (and BigTIFF)
+/// and PBM/PGM/PPM (P1 to P6), told by its first bytes, and one whose header declares more than
+/// kMaxImagePixels pixels (a TIFF's tiles too). OpenCV would allocate what a header declares, up
+/// to 2^30 pixels, before finding out the file holds no such data (a 50-byte BMP declaring 22788 x
+/// 41476 made it allocate 2.8 GB), and it decodes further formats (JPEG 2000, OpenEXR, WebP,
+/// DICOM, ...) whose headers are not checked here. A file too short for its header is left to
+/// OpenCV, which cannot read it either. `unreadable` starts the message for a file that is refused
+/// as unreadable ("not a readable image"). \throws DataError naming `file`.
+void check_image_header(const std::filesystem::path& file, const std::string& unreadable);
 
 /// Reads `file` and converts it to 8-bit gray: 16-bit samples are divided by 257 (rounded),
 /// colour is converted with ITU-R BT.601 weights (OpenCV's BGR2GRAY), an alpha channel is

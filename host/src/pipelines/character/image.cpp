@@ -30,7 +30,7 @@ cv::Mat to_mat(const GrayImage& g) {
 }  // namespace
 
 InputImage read_image(const std::filesystem::path& file) {
-  check_image_header(file);
+  check_image_header(file, "cannot read the image");
   cv::Mat m;
   try {
     m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
@@ -85,6 +85,7 @@ InputImage read_image(const std::filesystem::path& file) {
 }
 
 std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height) {
+  check_image_header(file, "cannot read the label image");
   cv::Mat m;
   try {
     m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
