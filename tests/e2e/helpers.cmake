@@ -33,6 +33,16 @@ function(expect_fail prefix)
   endforeach()
 endfunction()
 
+# expect_contains(<text> needle...): FATAL unless every needle occurs in <text>.
+function(expect_contains text)
+  foreach(needle ${ARGN})
+    string(FIND "${text}" "${needle}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "expected '${needle}' in:\n${text}")
+    endif()
+  endforeach()
+endfunction()
+
 function(expect_files dir)
   foreach(f ${ARGN})
     if(NOT EXISTS ${dir}/${f})

@@ -7,15 +7,6 @@ file(MAKE_DIRECTORY ${WORK})
 
 include(${CMAKE_CURRENT_LIST_DIR}/helpers.cmake)
 
-function(expect_contains text)
-  foreach(needle ${ARGN})
-    string(FIND "${text}" "${needle}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "expected '${needle}' in:\n${text}")
-    endif()
-  endforeach()
-endfunction()
-
 function(expect_same a b)
   file(READ ${a} ta)
   file(READ ${b} tb)

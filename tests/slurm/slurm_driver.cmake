@@ -5,15 +5,6 @@ file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 include(${SOURCE_DIR}/tests/e2e/helpers.cmake)
 
-function(expect_contains text)
-  foreach(needle ${ARGN})
-    string(FIND "${text}" "${needle}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "expected '${needle}' in:\n${text}")
-    endif()
-  endforeach()
-endfunction()
-
 # metrics_of(<var> <dir>): "item/variant/seed=metrics" of every row, sorted; FATAL on a run twice.
 function(metrics_of var dir)
   file(STRINGS ${dir}/runs.jsonl rows)
