@@ -1,9 +1,13 @@
 #pragma once
-// A JSON Schema parsed once and used for many documents. Private to core: Params::resolve keeps
-// one per parameter table (valijson's parse of a schema costs tens of microseconds, paid on every
-// fit before), and validate_against_schema is one of these used once. valijson stays in the .cpp.
+// A JSON Schema parsed once and used for many documents, and the cache that keeps them. Private to
+// core: Params::resolve keeps one per parameter table (valijson's parse of a schema costs tens of
+// microseconds, paid on every fit before) and validate_against_schema one per schema content.
+// valijson stays in the .cpp.
+#include <cstddef>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -30,6 +34,33 @@ class CompiledSchema {
 
  private:
   std::unique_ptr<valijson::Schema> schema_;
+};
+
+/// A process-wide map from a key to an immutable value made on its first use, shared by every
+/// thread. Bounded: full, it starts again empty (values in use live on through their shared_ptr).
+template <class Key, class Value>
+class SharedCache {
+ public:
+  explicit SharedCache(std::size_t bound) : bound_(bound) {}
+
+  /// The value of `key`, made by `make()` (a shared_ptr<const Value>) when there is none yet;
+  /// `make` runs outside the lock and may throw, leaving the cache as it was.
+  template <class Make>
+  std::shared_ptr<const Value> get(const Key& key, Make&& make) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (const auto it = map_.find(key); it != map_.end()) return it->second;
+    }
+    std::shared_ptr<const Value> made = make();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (map_.size() >= bound_) map_.clear();
+    return map_.try_emplace(key, std::move(made)).first->second;
+  }
+
+ private:
+  std::size_t bound_;
+  std::mutex mutex_;
+  std::unordered_map<Key, std::shared_ptr<const Value>> map_;
 };
 
 /// Throws ConfigError "<what> is invalid:" with one line per violation (as require_valid does).

@@ -4,10 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <sstream>
-#include <unordered_map>
 #include <vector>
 
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
@@ -119,27 +117,10 @@ namespace {
 
 // Schemas parsed so far, by content: a study checks each of its run configs (28 722 for the whole
 // hanzi set) against the same config schema, and parsing it costs far more than hashing and
-// comparing it. Bounded; shared by every thread.
+// comparing it.
 std::shared_ptr<const CompiledSchema> compiled(const nlohmann::json& schema) {
-  struct Entry {
-    nlohmann::json schema;
-    std::shared_ptr<const CompiledSchema> compiled;
-  };
-  constexpr std::size_t kMaxCached = 64;
-  static std::mutex mutex;
-  static std::unordered_multimap<std::size_t, Entry> cache;
-  const std::size_t hash = std::hash<nlohmann::json>{}(schema);
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    const auto [from, to] = cache.equal_range(hash);
-    for (auto it = from; it != to; ++it)
-      if (it->second.schema == schema) return it->second.compiled;
-  }
-  auto made = std::make_shared<const CompiledSchema>(schema);  // outside the lock: it may throw
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (cache.size() >= kMaxCached) cache.clear();
-  cache.emplace(hash, Entry{schema, made});
-  return made;
+  static SharedCache<nlohmann::json, CompiledSchema> cache(64);
+  return cache.get(schema, [&] { return std::make_shared<const CompiledSchema>(schema); });
 }
 
 }  // namespace

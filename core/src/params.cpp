@@ -3,10 +3,8 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <sstream>
-#include <unordered_map>
 
 #include "compiled_schema.hpp"
 #include "inklearn/core/errors.hpp"
@@ -168,21 +166,11 @@ std::string table_key(const ParamTable& table) {
   return key;
 }
 
-// Process-wide, shared by every thread; bounded (a host loads a few dozen tables at most, so the
-// bound only matters for a program that builds tables on the fly).
+// Bounded: a host loads a few dozen tables at most, so the bound only matters for a program that
+// builds tables on the fly.
 std::shared_ptr<const ResolvedTable> resolved_table(const ParamTable& table) {
-  constexpr std::size_t kMaxCached = 256;
-  static std::mutex mutex;
-  static std::unordered_map<std::string, std::shared_ptr<const ResolvedTable>> cache;
-  std::string key = table_key(table);
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    if (const auto it = cache.find(key); it != cache.end()) return it->second;
-  }
-  auto made = std::make_shared<const ResolvedTable>(table);  // outside the lock: it may throw
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (cache.size() >= kMaxCached) cache.clear();
-  return cache.try_emplace(std::move(key), std::move(made)).first->second;
+  static SharedCache<std::string, ResolvedTable> cache(256);
+  return cache.get(table_key(table), [&] { return std::make_shared<const ResolvedTable>(table); });
 }
 
 }  // namespace
