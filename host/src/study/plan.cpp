@@ -131,8 +131,9 @@ std::vector<Item> make_items(const nlohmann::json& items, const PipelineAdapter&
 std::vector<MetricSpec> make_metrics(const nlohmann::json& study, const PipelineAdapter& adapter,
                                      const PluginRegistry& registry, const Checker& check) {
   const std::vector<std::string> plugins = metric_plugin_ids(registry);
+  const std::vector<ReportedMetric> reported_metrics = adapter.reported_metrics();  // a value: keep it
   std::vector<std::string> reported;
-  for (const auto& r : adapter.reported_metrics()) reported.push_back(r.id);
+  for (const auto& r : reported_metrics) reported.push_back(r.id);
   std::vector<MetricSpec> out;
   const nlohmann::json& params = study.at("metric_params");
   const nlohmann::json& ids = study.at("metrics");
@@ -141,7 +142,7 @@ std::vector<MetricSpec> make_metrics(const nlohmann::json& study, const Pipeline
     const std::string where = "/metrics/" + std::to_string(i);
     const auto rep = std::find(reported.begin(), reported.end(), id);
     if (rep != reported.end()) {
-      const ReportedMetric& m = adapter.reported_metrics()[static_cast<std::size_t>(rep - reported.begin())];
+      const ReportedMetric& m = reported_metrics[static_cast<std::size_t>(rep - reported.begin())];
       out.push_back({id, id, m.direction, false, "", nullptr});
       continue;
     }
