@@ -32,6 +32,10 @@ case "$mode" in
         targets+=(--target "$t")
       done
       default_tests=(-R "^(core_tests|loader_tests|host_tests|fuzz|loader)\\.|^e2e\\.bad_inputs\$")
+    else
+      # Not the pytest tests: CPython is not built with ASan, so the runtime would have to be
+      # preloaded into the interpreter, whose own allocations LeakSanitizer then reports.
+      default_tests=(-LE python)
     fi
     export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:halt_on_error=1"
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
