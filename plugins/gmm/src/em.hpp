@@ -84,9 +84,10 @@ bool factorise(const Gaussian& g, Factor& f) {
 
 /// Settings of one EM run.
 struct EmOptions {
-  int max_iter = 300;       ///< M-steps at most (0: only evaluate the start)
-  double tol = 1e-6;        ///< stop when |L_t - L_{t-1}| < tol |L_{t-1}|
+  int max_iter = 300;       ///< EM passes (M-steps) at most (0: only evaluate the start)
+  double tol = 1e-6;        ///< stop when one EM step changes L by less than tol |L|
   double reg_covar = 1e-6;  ///< added to every covariance diagonal
+  bool squarem = false;     ///< extrapolate every two EM steps (SQUAREM; see Em::run_squarem)
 };
 
 /// The result of one EM run.
@@ -123,6 +124,7 @@ class Em {
   /// \throws DataError when a degenerate component cannot be re-seeded (samples spanning fewer
   /// than D dimensions with reg_covar = 0).
   EmOutcome run(std::vector<Gaussian> theta, const EmOptions& options, const RunContext& ctx) {
+    if (options.squarem) return run_squarem(std::move(theta), options, ctx);
     EmOutcome out;
     bool reseeded = prepare(theta, out.reseeded);
     double previous = 0.0;
@@ -156,7 +158,134 @@ class Em {
     return out;
   }
 
+  /// EM accelerated by SQUAREM (Varadhan and Roland 2008, scheme S3; docs in ../README.md): from
+  /// theta_0, two EM steps give theta_1 and theta_2; with r = theta_1 - theta_0,
+  /// v = theta_2 - 2 theta_1 + theta_0 and alpha = -min(|r| / |v|, kMaxSquaremStep) (at most -1),
+  /// the next point is theta_0 - 2 alpha r + alpha^2 v (alpha = -1 is theta_2 itself). It replaces
+  /// theta_2 when it is a valid mixture (weights above empty, covariances positive definite) whose
+  /// log-likelihood is at least L(theta_1); otherwise theta_2 is used. Every pass counts as an
+  /// iteration against max_iter. The stopping test is plain EM's, applied only to pairs of
+  /// log-likelihoods joined by one plain EM step (theta_0 -> theta_1, and theta' -> the next
+  /// theta_0), so the fit stops where one EM step no longer changes L by tol |L|: the same fixed
+  /// point as plain EM, reached in fewer passes.
+  EmOutcome run_squarem(std::vector<Gaussian> theta, const EmOptions& options, const RunContext& ctx) {
+    EmOutcome out;
+    int t = 0;
+    bool reseeded = prepare(theta, out.reseeded);
+    // Evaluates the prepared `theta` (one pass; statistics unless it is the last allowed) and
+    // records it. \return true when the iteration budget is spent.
+    auto evaluate = [&](const std::vector<Gaussian>& at, double& loglik) {
+      const bool last = t == options.max_iter;
+      loglik = pass(!last, nullptr);
+      if (!std::isfinite(loglik))
+        throw AlgorithmError("gmm: the log-likelihood became non-finite at iteration " + std::to_string(t));
+      if (t == 0) {
+        out.initial_log_likelihood = loglik;
+      } else {
+        out.trace.push_back(loglik);
+        out.iterations = t;
+      }
+      if (t == 0 || loglik > out.best_log_likelihood) {
+        out.best = at;
+        out.best_log_likelihood = loglik;
+      }
+      if (ctx.progress != nullptr)
+        ctx.report("em", options.max_iter > 0 ? static_cast<double>(t) / options.max_iter : 1.0,
+                   "iter " + std::to_string(t) + " logL " + std::to_string(loglik));
+      ++t;
+      return last;
+    };
+    auto converged = [&](double before, double after) {
+      return std::abs(after - before) < options.tol * std::abs(before);
+    };
+    double l0 = 0.0;
+    if (evaluate(theta, l0)) return out;
+    for (;;) {
+      const std::vector<Gaussian> theta0 = theta;
+      m_step(theta);  // theta_1
+      const bool reseeded1 = prepare(theta, out.reseeded);
+      double l1 = 0.0;
+      const bool last1 = evaluate(theta, l1);
+      if (!reseeded && !reseeded1 && converged(l0, l1)) {
+        out.converged = true;
+        break;
+      }
+      if (last1) break;
+      const std::vector<Gaussian> theta1 = theta;
+      m_step(theta);  // theta_2
+      double next_l = 0.0;
+      std::vector<Gaussian> jump = theta;
+      if (!reseeded1 && extrapolate(theta0, theta1, jump) && factorise_all(jump)) {
+        const bool last = evaluate(jump, next_l);
+        if (next_l >= l1 || last) {
+          theta = std::move(jump);
+          l0 = next_l;
+          reseeded = false;
+          if (last) break;
+          continue;
+        }
+      }
+      reseeded = prepare(theta, out.reseeded);  // the plain step theta_2
+      const bool last = evaluate(theta, next_l);
+      if (!reseeded && converged(l1, next_l)) {
+        out.converged = true;
+        break;
+      }
+      if (last) break;
+      l0 = next_l;
+    }
+    return out;
+  }
+
  private:
+  /// Largest SQUAREM step length |alpha| (guards against a vanishing second difference).
+  static constexpr double kMaxSquaremStep = 64.0;
+
+  /// Replaces `theta2` by the SQUAREM point from theta_0, theta_1 = EM(theta_0) and
+  /// theta_2 = EM(theta_1). \return false (theta2 unchanged) when the step is the plain one or the
+  /// point is not a mixture (a weight at or below empty; covariances are checked by factorise_all).
+  bool extrapolate(const std::vector<Gaussian>& theta0, const std::vector<Gaussian>& theta1,
+                   std::vector<Gaussian>& theta2) const {
+    double r2 = 0.0, v2 = 0.0;
+    for (int k = 0; k < k_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Gaussian &a = theta0[i], &b = theta1[i], &c = theta2[i];
+      r2 += (b.weight - a.weight) * (b.weight - a.weight) + (b.mean - a.mean).squaredNorm() +
+            (b.cov - a.cov).squaredNorm();
+      v2 += (c.weight - 2.0 * b.weight + a.weight) * (c.weight - 2.0 * b.weight + a.weight) +
+            (c.mean - 2.0 * b.mean + a.mean).squaredNorm() + (c.cov - 2.0 * b.cov + a.cov).squaredNorm();
+    }
+    if (!(v2 > 0.0) || !std::isfinite(r2)) return false;
+    const double alpha = -std::min(std::sqrt(r2 / v2), kMaxSquaremStep);
+    if (alpha > -1.0) return false;
+    std::vector<Gaussian> next = theta2;
+    const double two_a = 2.0 * alpha, a2 = alpha * alpha;
+    double total = 0.0;
+    for (int k = 0; k < k_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Gaussian &a = theta0[i], &b = theta1[i], &c = theta2[i];
+      Gaussian& g = next[i];
+      g.weight = a.weight - two_a * (b.weight - a.weight) + a2 * (c.weight - 2.0 * b.weight + a.weight);
+      if (!(g.weight > kEmptyWeight)) return false;
+      total += g.weight;
+      g.mean = a.mean - two_a * (b.mean - a.mean) + a2 * (c.mean - 2.0 * b.mean + a.mean);
+      g.cov = a.cov - two_a * (b.cov - a.cov) + a2 * (c.cov - 2.0 * b.cov + a.cov);
+      g.cov = 0.5 * (g.cov + g.cov.transpose());
+    }
+    for (Gaussian& g : next) g.weight /= total;
+    theta2 = std::move(next);
+    return true;
+  }
+
+  /// Factorises every component without re-seeding. \return false when one is empty or singular.
+  bool factorise_all(const std::vector<Gaussian>& theta) {
+    for (int k = 0; k < k_; ++k) {
+      const Gaussian& g = theta[static_cast<std::size_t>(k)];
+      if (!(g.weight > kEmptyWeight) || !factorise(g, factors_[static_cast<std::size_t>(k)])) return false;
+    }
+    return true;
+  }
+
   /// Factorises every component of `theta`; empty or singular ones are re-seeded first.
   /// \return true when some component was re-seeded. \param count incremented per re-seed.
   bool prepare(std::vector<Gaussian>& theta, int& count) {

@@ -55,6 +55,9 @@ constexpr ParamSpec kParams[] = {
      "Number of k-means restarts; the partition with the lowest sum of squared distances starts EM."},
     {"kmeans_iter", ParamType::kInteger, "100", 0, 100000, nullptr, false,
      "Maximum Lloyd iterations per k-means restart (0: the seeds' own partition)."},
+    {"accelerate", ParamType::kEnum, "\"none\"", 0, 0, "none|squarem", false,
+     "EM route to the fixed point: plain EM steps, or SQUAREM extrapolation every two steps (same "
+     "stopping rule on plain steps, usually several times fewer passes on slowly converging data)."},
 };
 
 /// How EM is started.
@@ -115,6 +118,7 @@ Settings parse_settings(const Params& p) {
   s.init_path = p.string("init_mixture");
   s.n_init = static_cast<int>(p.integer("n_init"));
   s.kmeans_iter = static_cast<int>(p.integer("kmeans_iter"));
+  s.em.squarem = p.string("accelerate") == "squarem";
   if (s.init == Init::kMixture) {
     if (s.init_path.empty()) throw ConfigError("init is \"mixture\" but init_mixture names no file");
     s.start = read_start(s.init_path);

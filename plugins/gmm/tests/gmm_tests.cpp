@@ -155,6 +155,66 @@ TEST_CASE("the EM log-likelihood never decreases and tol = 0 runs exactly max_it
   REQUIRE(r.log_likelihood_trace.back() > r.log_likelihood_trace.front());
 }
 
+TEST_CASE("accelerate = squarem reaches plain EM's fixed point in fewer passes and keeps max_iter", "[gmm]") {
+  // The slowly converging data of the test above: plain EM needs hundreds of passes.
+  Eigen::Matrix2d c;
+  c << 1.0, 0.4, 0.4, 1.0;
+  const Mixture truth =
+      make_mixture({0.25, 0.25, 0.25, 0.25},
+                   {Eigen::Vector2d(0, 0), Eigen::Vector2d(1.5, 0), Eigen::Vector2d(0, 1.5), Eigen::Vector2d(1.5, 1.5)},
+                   {c, c, c, c});
+  const Eigen::MatrixXd x = draw(truth, 3000, 3);
+  const json common = {{"components", 4}, {"seed", 2}, {"tol", 1e-12}, {"max_iter", 100000}};
+  json plain_params = common, fast_params = common;
+  fast_params["accelerate"] = "squarem";
+  const FitResult stopped = fit(plain_params, x);
+  const FitResult fast = fit(fast_params, x);
+  REQUIRE(stopped.converged);
+  REQUIRE(fast.converged);
+  INFO("plain EM " << stopped.iterations << " passes, SQUAREM " << fast.iterations);
+  CHECK(fast.iterations * 3 < stopped.iterations);
+  // The same fixed point; the reference is plain EM run for 30 000 passes.
+  plain_params["tol"] = 0;
+  plain_params["max_iter"] = 30000;
+  const FitResult plain = fit(plain_params, x);
+  // Plain EM's own stop at tol 1e-12 is ~1e-3 from it in the parameters (the likelihood is flat
+  // along a ridge here); SQUAREM's stop must be at least as close, in L and in the parameters.
+  const double lp = plain.details.at("log_likelihood").get<double>();
+  const double lf = fast.details.at("log_likelihood").get<double>();
+  const double ls = stopped.details.at("log_likelihood").get<double>();
+  CHECK(lf == Approx(lp).epsilon(1e-9));
+  CHECK(lf >= ls);
+  CHECK(lf == Approx(fast.mixture.log_likelihood(x)).epsilon(1e-10));
+  auto distance = [&](const Mixture& m) {
+    double d = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const auto& a = plain.mixture[k];
+      const auto& b = m[nearest_component(m, a.mean)];
+      d = std::max({d, (a.mean - b.mean).norm(), (a.covariance - b.covariance).norm(), std::abs(a.weight - b.weight)});
+    }
+    return d;
+  };
+  INFO("parameter distance to the reference: plain stop " << distance(stopped.mixture) << ", SQUAREM stop "
+                                                          << distance(fast.mixture));
+  CHECK(distance(fast.mixture) <= distance(stopped.mixture));
+  CHECK(distance(fast.mixture) < 1e-2);
+  // Every pass counts against max_iter; tol = 0 spends exactly the budget.
+  fast_params["tol"] = 0;
+  fast_params["max_iter"] = 37;
+  const FitResult capped = fit(fast_params, x);
+  CHECK(capped.iterations == 37);
+  CHECK(capped.log_likelihood_trace.size() == 37);
+  CHECK_FALSE(capped.converged);
+  // The result is the best mixture seen, and better than where 37 plain passes get.
+  json plain_capped = plain_params;
+  plain_capped["tol"] = 0;
+  plain_capped["max_iter"] = 37;
+  const double best = *std::max_element(capped.log_likelihood_trace.begin(), capped.log_likelihood_trace.end());
+  CHECK(capped.details.at("log_likelihood").get<double>() == best);
+  CHECK(best > fit(plain_capped, x).details.at("log_likelihood").get<double>());
+  REQUIRE_THROWS_AS(gmm({{"accelerate", "aitken"}}), inklearn::ConfigError);
+}
+
 TEST_CASE("init = mixture starts from the file: max_iter 0 returns it, one iteration equals a reference EM step",
           "[gmm]") {
   const Mixture truth = three_component_truth();
