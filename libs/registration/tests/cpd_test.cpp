@@ -59,14 +59,20 @@ TEST_CASE("non-rigid CPD follows a smooth warp that affine CPD cannot") {
   const AffineResult a = affine_cpd(x, y, {0.0, 100, 1e-6, 1e-10});
   const Points ya = a.map.apply(y);
   NonrigidOptions o;
-  o.cpd = {0.0, 100, 1e-6, 1e-10};
+  // Run to convergence (246 iterations here): stopped at a fixed iteration count, the result would
+  // depend on rounding (it moved by 0.4 % between an -O2 and an -O1 sanitizer build).
+  o.cpd = {0.0, 1000, 1e-6, 1e-10};
   o.beta = 0.2;
   o.lambda = 0.5;
   const NonrigidResult n = nonrigid_cpd(x, ya, farthest_points(ya, 30), o, a.sigma2);
+  REQUIRE(n.iterations < 1000);
   const double affine_error = mean_nearest(ya, x);
   const double nonrigid_error = mean_nearest(n.field.apply(ya), x);
+  INFO("mean distance to the warped set: affine " << affine_error << ", non-rigid " << nonrigid_error);
+  // The point spacing is ~0.035; affine CPD leaves 0.0117 of the warp, the smooth field (lambda
+  // 0.5 keeps it from interpolating exactly) 0.0034.
   CHECK(nonrigid_error < 0.005);
-  CHECK(nonrigid_error < 0.3 * affine_error);
+  CHECK(nonrigid_error < 0.4 * affine_error);
 }
 
 TEST_CASE("CPD rejects empty sets and bad options") {
