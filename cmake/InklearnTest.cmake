@@ -30,3 +30,14 @@ function(inklearn_add_library name)
     add_subdirectory(tests)
   endif()
 endfunction()
+
+# Sanitizer builds run several times slower than Release: scripts/sanitize.sh configures
+# INKLEARN_TEST_TIME_SCALE (and exports it, for the drivers' own command timeouts), and every
+# time limit set with inklearn_test_timeout() is multiplied by it.
+set(INKLEARN_TEST_TIME_SCALE 1 CACHE STRING "Factor on every end-to-end test's time limit (sanitizer builds: 4)")
+
+# inklearn_test_timeout(<seconds> <test>...): TIMEOUT of the tests, scaled as above.
+function(inklearn_test_timeout seconds)
+  math(EXPR scaled "${seconds} * ${INKLEARN_TEST_TIME_SCALE}")
+  set_tests_properties(${ARGN} PROPERTIES TIMEOUT ${scaled})
+endfunction()

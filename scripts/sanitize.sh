@@ -6,9 +6,11 @@
 #   scripts/sanitize.sh asan-subset [...]     the same build limited to the program, its plugins and
 #                                              the core, loader, host and fuzz-replay tests, then those
 #                                              tests and e2e.bad_inputs (the part CI can afford)
-#   scripts/sanitize.sh tsan [CTEST_ARGS...]   the program, its plugins and the e2e helpers with
-#                                              ThreadSanitizer in build-tsan/, then the study tests
-#                                              (`inklearn bench --jobs N` runs N threads)
+#   scripts/sanitize.sh tsan [CTEST_ARGS...]   the program, its plugins, the e2e helpers and the core,
+#                                              host and report tests with ThreadSanitizer in
+#                                              build-tsan/, then every test of code that shares
+#                                              memory between threads: the core's caches, the run
+#                                              log, the report's readers and the study runner
 # Reports abort the test that caused them; the suppression files in scripts/sanitizers/ hold only
 # third-party reports, each with its reason. Exit status: ctest's.
 set -euo pipefail
@@ -45,8 +47,9 @@ case "$mode" in
     build=${INKLEARN_TSAN_BUILD_DIR:-$root/build-tsan}
     flags="$common -fsanitize=thread"
     link="-fsanitize=thread"
-    targets=(--target inklearn_app --target inklearn_lasa_fixtures --target inklearn_png_check --target host_tests)
-    default_tests=(-R "^e2e\\.bench_|^host_tests\\.study")
+    targets=(--target inklearn_app --target inklearn_lasa_fixtures --target inklearn_png_check --target host_tests
+      --target core_tests --target report_tests --target fixture_crashing_mixture)
+    default_tests=(-R "^e2e\\.(bench_|report_)|^(core|host|report)_tests\\.")
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
     ;;
   *)
@@ -54,12 +57,16 @@ case "$mode" in
     exit 2
     ;;
 esac
+# Instrumented code runs several times slower: every end-to-end time limit is multiplied by 4
+# (INKLEARN_TEST_TIME_SCALE, cmake/InklearnTest.cmake; the drivers read it from the environment).
+export INKLEARN_TEST_TIME_SCALE=4
 start=$(date +%s)
 # Warnings are not errors here: GCC warns differently at -O1 with instrumentation (false
 # maybe-uninitialized in libstdc++ regex); the ordinary build keeps -Werror.
 INKLEARN_BUILD_DIR=$build bash "$root/scripts/build.sh" "${targets[@]}" \
   -DCMAKE_CXX_FLAGS_RELEASE="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link" \
-  -DCMAKE_SHARED_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link" -DINKLEARN_WERROR=OFF
+  -DCMAKE_SHARED_LINKER_FLAGS="$link" -DCMAKE_MODULE_LINKER_FLAGS="$link" -DINKLEARN_WERROR=OFF \
+  -DINKLEARN_TEST_TIME_SCALE=$INKLEARN_TEST_TIME_SCALE
 built=$(date +%s)
 [ $# -gt 0 ] || set -- "${default_tests[@]}"
 set +e

@@ -28,5 +28,6 @@ if(INKLEARN_BUILD_TESTS)
   add_test(NAME e2e.character_dmp_60
     COMMAND character_sweep ${PROJECT_SOURCE_DIR}/configs/default.json --set "/metrics=[]" --set /outputs/figures=false
             --max-dmp-error 0.005)
-  set_tests_properties(e2e.character_dmp_60 PROPERTIES LABELS e2e TIMEOUT 600 SKIP_RETURN_CODE 77)
+  set_tests_properties(e2e.character_dmp_60 PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+  inklearn_test_timeout(600 e2e.character_dmp_60)
 endif()

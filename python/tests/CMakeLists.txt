@@ -6,6 +6,7 @@ foreach(test_file ${INKLEARN_PYTEST_FILES})
   add_test(NAME python.${test_name}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(python.${test_name} PROPERTIES LABELS python TIMEOUT 600
+  inklearn_test_timeout(600 python.${test_name})
+  set_tests_properties(python.${test_name} PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;INKLEARN_PROGRAM=$<TARGET_FILE:inklearn>;OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
 endforeach()

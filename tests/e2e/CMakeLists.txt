@@ -15,7 +15,8 @@ foreach(case ${INKLEARN_E2E_CASES})
             -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/driver.cmake)
-  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+  inklearn_test_timeout(120 e2e.${case})
 endforeach()
 
 # `inklearn compare` and `inklearn bench` (study_driver.cmake).
@@ -26,7 +27,8 @@ foreach(case compare_pairs compare_inputs bench_resume bench_failure bench_bad_c
             -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DCRASH_PLUGIN_DIR=${CMAKE_BINARY_DIR}/test-plugins/crash
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/study_driver.cmake)
-  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+  inklearn_test_timeout(120 e2e.${case})
 endforeach()
 
 # The character pipeline (character_driver.cmake): 水 with each mixture plugin, a plain image
@@ -41,7 +43,8 @@ foreach(case character_fgmm character_gmm character_acagmm character_fgmm_ceres 
             -DCHECK=$<TARGET_FILE:inklearn_character_check> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/character_driver.cmake)
-  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 120)
+  set_tests_properties(e2e.${case} PROPERTIES LABELS e2e)
+  inklearn_test_timeout(120 e2e.${case})
 endforeach()
 
 # The executor (robot_driver.cmake): only where the mujoco-arm plugin is built (MuJoCo found).
@@ -51,7 +54,8 @@ if(TARGET mujoco-arm)
       COMMAND ${CMAKE_COMMAND} -DCASE=${case} -DINKLEARN=$<TARGET_FILE:inklearn> -DPNG_CHECK=$<TARGET_FILE:inklearn_png_check>
               -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
               -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/robot_driver.cmake)
-    set_tests_properties(e2e.${case} PROPERTIES LABELS e2e TIMEOUT 180)
+    set_tests_properties(e2e.${case} PROPERTIES LABELS e2e)
+    inklearn_test_timeout(180 e2e.${case})
   endforeach()
 endif()
 # `inklearn report` in headless Chromium (report_e2e.py, Python standard library only): the 水
@@ -64,9 +68,10 @@ foreach(case water sixty lasa_gaps)
     COMMAND ${INKLEARN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/report_e2e.py ${case} --inklearn $<TARGET_FILE:inklearn>
             --png-check $<TARGET_FILE:inklearn_png_check> --fixtures $<TARGET_FILE:inklearn_lasa_fixtures>
             --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/work/report_${case})
-  set_tests_properties(e2e.report_${case} PROPERTIES LABELS e2e TIMEOUT 240 SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+  set_tests_properties(e2e.report_${case} PROPERTIES LABELS e2e SKIP_REGULAR_EXPRESSION "E2E-SKIP:")
+  inklearn_test_timeout(240 e2e.report_${case})
 endforeach()
-set_tests_properties(e2e.report_sixty PROPERTIES TIMEOUT 900)  # it runs the 180 runs first
+inklearn_test_timeout(900 e2e.report_sixty)  # it runs the 180 runs first
 # The catalogue of bad inputs (bad_inputs.py, docs/bad-inputs.md): every case a clear error, a
 # non-zero exit, no crash, no hang, no partial results; the table it writes must equal the doc.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -74,4 +79,5 @@ add_test(NAME e2e.bad_inputs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py --inklearn $<TARGET_FILE:inklearn>
           --source ${PROJECT_SOURCE_DIR} --fixtures ${CMAKE_BINARY_DIR}/test-plugins
           --work ${CMAKE_CURRENT_BINARY_DIR}/work/bad_inputs --doc ${PROJECT_SOURCE_DIR}/docs/bad-inputs.md)
-set_tests_properties(e2e.bad_inputs PROPERTIES LABELS e2e TIMEOUT 900)
+set_tests_properties(e2e.bad_inputs PROPERTIES LABELS e2e)
+inklearn_test_timeout(900 e2e.bad_inputs)

@@ -24,7 +24,8 @@ import sys
 import time
 import zlib
 
-TIME_LIMIT = 60  # seconds per case: longer is a hang
+# Seconds per case: longer is a hang (times $INKLEARN_TEST_TIME_SCALE in sanitizer builds).
+TIME_LIMIT = 60 * int(os.environ.get("INKLEARN_TEST_TIME_SCALE", "1"))
 
 # ---- inputs ------------------------------------------------------------------------------------
 

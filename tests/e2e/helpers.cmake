@@ -3,8 +3,21 @@
 # The including script defines INKLEARN (the program) and, for expect_png, PNG_CHECK.
 
 # inklearn(<prefix> args...): runs the program; sets <prefix>_rc, <prefix>_out, <prefix>_err.
+# scaled_seconds(<var> <seconds>): seconds times $INKLEARN_TEST_TIME_SCALE (scripts/sanitize.sh
+# sets it for the slower instrumented builds; 1 otherwise).
+function(scaled_seconds var seconds)
+  set(scale 1)
+  if(DEFINED ENV{INKLEARN_TEST_TIME_SCALE})
+    set(scale $ENV{INKLEARN_TEST_TIME_SCALE})
+  endif()
+  math(EXPR scaled "${seconds} * ${scale}")
+  set(${var} ${scaled} PARENT_SCOPE)
+endfunction()
+
+# The command's time limit is 100 s, scaled.
 function(inklearn prefix)
-  execute_process(COMMAND ${INKLEARN} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 100)
+  scaled_seconds(limit 100)
+  execute_process(COMMAND ${INKLEARN} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT ${limit})
   set(${prefix}_rc "${rc}" PARENT_SCOPE)
   set(${prefix}_out "${out}" PARENT_SCOPE)
   set(${prefix}_err "${err}" PARENT_SCOPE)

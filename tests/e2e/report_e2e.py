@@ -35,7 +35,7 @@ def skip(msg):
 
 
 def run(cmd, ok=True):
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600 * int(os.environ.get("INKLEARN_TEST_TIME_SCALE", "1")))
     if ok and p.returncode != 0:
         fail("%s: exit %d\n%s\n%s" % (" ".join(cmd), p.returncode, p.stdout, p.stderr))
     return p

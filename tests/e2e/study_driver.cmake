@@ -286,13 +286,20 @@ elseif(CASE STREQUAL "bench_crash")  # worker processes: a crashing plugin costs
   string(REGEX REPLACE "]$" "${crashers}]" variants "${variants}")
   string(JSON text SET "${text}" variants "${variants}")
   file(WRITE ${WORK}/crashing.json "${text}")
-  inklearn(r bench ${WORK}/crashing.json --out ${WORK}/crash --jobs 2 --run-timeout 3 --run-memory 300
+  # In a sanitizer build (scripts/sanitize.sh) the crashes must reach the study runner as they do
+  # in Release: the sanitizer leaves SIGSEGV to the process (instead of reporting it and exiting)
+  # and lets allocations fail under the memory limit (instead of aborting); later options win.
+  foreach(var ASAN_OPTIONS TSAN_OPTIONS)
+    set(ENV{${var}} "$ENV{${var}}:handle_segv=0:allocator_may_return_null=1")
+  endforeach()
+  scaled_seconds(run_timeout 3)
+  inklearn(r bench ${WORK}/crashing.json --out ${WORK}/crash --jobs 2 --run-timeout ${run_timeout} --run-memory 300
            --plugin-path ${CRASH_PLUGIN_DIR})
   expect_ok(r)
   expect_contains("${r_out}" "runs: 12 run now (8 failed), 0 already done, of 12" "summary:")
   expect_contains("${r_err}" "C-segv seed 1: failed: the worker process died of signal SIGSEGV"
                   "C-abort seed 1: failed: the worker process died of signal SIGABRT"
-                  "C-hang seed 1: failed: exceeded the per-run time limit of 3 s"
+                  "C-hang seed 1: failed: exceeded the per-run time limit of ${run_timeout} s"
                   "C-memory seed 1: failed: " "out of memory" "the per-run memory limit is 300 MiB")
   file(READ ${WORK}/crash/summary.md md)
   expect_contains("${md}" "runs: 4 ok, 8 failed" "## Failed runs" "| Synthetic2 | C-segv | 1 |")

@@ -6,5 +6,5 @@ add_test(NAME slurm.bench
           ${CMAKE_COMMAND} -DINKLEARN=$<TARGET_FILE:inklearn> -DFIXTURES=$<TARGET_FILE:inklearn_lasa_fixtures>
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/test
           -P ${CMAKE_CURRENT_SOURCE_DIR}/slurm_driver.cmake)
-set_tests_properties(slurm.bench PROPERTIES LABELS e2e TIMEOUT 240 SKIP_REGULAR_EXPRESSION "E2E-SKIP:"
-  RUN_SERIAL ON)
+set_tests_properties(slurm.bench PROPERTIES LABELS e2e SKIP_REGULAR_EXPRESSION "E2E-SKIP:" RUN_SERIAL ON)
+inklearn_test_timeout(240 slurm.bench)
