@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
 # What --slurm costs against --jobs on one machine: starts the private single-node cluster of the
 # tests (tests/slurm/cluster.sh: munge + slurmctld + slurmd under a temporary folder, its own
-# ports), runs STUDY (default configs/table2-60.json) once with `--slurm --cpus-per-task C` and
-# once with `--jobs J` (C = J = the machine's cores), checks that the two give the same per-run
-# metrics and summary.md, stops the cluster and prints one JSON line: both wall times and the
-# extra share of --slurm. Needs root and the Debian packages slurmctld slurmd slurm-client munge.
+# ports), lets one trivial job through it (a controller that has just started takes about 2 s
+# longer to schedule its first job, which a cluster that has been up for days does not), then runs
+# STUDY (default configs/table2-60.json) REPS times (default 2) with `--slurm --cpus-per-task C`
+# and with `--jobs J` in turn (C = J = the machine's cores), checks that the two give the same
+# per-run metrics and summary.md, stops the cluster and prints one JSON line: the median wall
+# times and the extra share of --slurm. Needs root and the Debian packages slurmctld slurmd
+# slurm-client munge.
 #
-# Usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK]
+# Usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK] [REPS]
 set -euo pipefail
-BUILD=$(cd "${1:?usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK]}" && pwd)
+BUILD=$(cd "${1:?usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK] [REPS]}" && pwd)
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 STUDY=${2:-$ROOT/configs/table2-60.json}
 PER_TASK=${3:-}
+REPS=${4:-2}
 CORES=$(nproc)
 OUT=$(mktemp -d)
 chmod 755 "$OUT"  # the munge user must reach the cluster folder inside it
@@ -20,23 +24,33 @@ trap cleanup EXIT
 eval "$(bash "$ROOT/tests/slurm/cluster.sh" start "$OUT/cluster")"
 packing=()
 [ -n "$PER_TASK" ] && packing=(--runs-per-task "$PER_TASK")
-t0=$(date +%s.%N)
-"$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/slurm" --slurm --cpus-per-task "$CORES" "${packing[@]}" -q > "$OUT/slurm.out"
-t1=$(date +%s.%N)
-"$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/jobs" --jobs "$CORES" -q > "$OUT/jobs.out"
-t2=$(date +%s.%N)
-/usr/bin/python3 - "$OUT" "$STUDY" "$CORES" "$t0" "$t1" "$t2" <<'PY'
-import json, sys
-out, study, cores, t0, t1, t2 = sys.argv[1], sys.argv[2], int(sys.argv[3]), *map(float, sys.argv[4:7])
+sbatch --wait --quiet --output=/dev/null --wrap true
+times=()
+for rep in $(seq "$REPS"); do
+  rm -rf "$OUT/slurm" "$OUT/jobs"
+  t0=$(date +%s.%N)
+  "$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/slurm" --slurm --cpus-per-task "$CORES" "${packing[@]}" -q > "$OUT/slurm.out"
+  t1=$(date +%s.%N)
+  "$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/jobs" --jobs "$CORES" -q > "$OUT/jobs.out"
+  t2=$(date +%s.%N)
+  times+=("$t0,$t1,$t2")
+done
+/usr/bin/python3 - "$OUT" "$STUDY" "$CORES" "${times[@]}" <<'PY'
+import json, statistics, sys
+out, study, cores = sys.argv[1], sys.argv[2], int(sys.argv[3])
+reps = [tuple(map(float, t.split(","))) for t in sys.argv[4:]]
 def metrics(d):
     rows = [json.loads(l) for l in open(f"{out}/{d}/runs.jsonl")]
     return {(r["item"], r["variant"], r["seed"]): r.get("metrics") for r in rows}, len(rows)
 ms, ns = metrics("slurm")
 mj, nj = metrics("jobs")
 same_summary = open(f"{out}/slurm/summary.md").read() == open(f"{out}/jobs/summary.md").read()
-slurm_s, jobs_s = t1 - t0, t2 - t1
-print(json.dumps({"bench": "study-slurm", "study": study, "cores": cores, "runs": ns,
+slurm = [t1 - t0 for t0, t1, _ in reps]
+jobs = [t2 - t1 for _, t1, t2 in reps]
+slurm_s, jobs_s = statistics.median(slurm), statistics.median(jobs)
+print(json.dumps({"bench": "study-slurm", "study": study, "cores": cores, "runs": ns, "reps": len(reps),
                   "slurm_wall_s": round(slurm_s, 2), "jobs_wall_s": round(jobs_s, 2),
+                  "slurm_all_s": [round(x, 2) for x in slurm], "jobs_all_s": [round(x, 2) for x in jobs],
                   "slurm_extra": round(slurm_s / jobs_s - 1, 4), "same_metrics": ms == mj and ns == nj,
                   "same_summary": same_summary}))
 PY

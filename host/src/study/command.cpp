@@ -145,6 +145,16 @@ void summarise(const Plan& plan, const fs::path& dir, std::ostream& out) {
   out << "summary: " << (dir / "summary.md").string() << "\n";
 }
 
+// The runs of the study that DIR/runs.jsonl does not record as done.
+std::size_t unrecorded_runs(const Plan& plan, const fs::path& dir) {
+  const std::set<RunKey> done = completed_runs(read_run_log(dir / "runs.jsonl"));
+  std::size_t missing = 0;
+  for (const auto& group : study_groups(plan))
+    for (const Task& t : group)
+      missing += done.count(RunKey{plan.items[t.item].key, plan.variants[t.variant].name, plan.seeds[t.seed]}) == 0;
+  return missing;
+}
+
 // --summary-only: DIR must hold this study with every run recorded.
 void summary_only(const Plan& plan, const fs::path& dir, std::ostream& out) {
   const fs::path resolved = dir / "study.resolved.json";
@@ -152,11 +162,7 @@ void summary_only(const Plan& plan, const fs::path& dir, std::ostream& out) {
   if (!fs::exists(resolved, ec)) throw ConfigError(dir.string() + ": no study.resolved.json: not a study folder");
   if (read_json_file(resolved.string()).value("identity", nlohmann::json()) != plan.identity())
     throw ConfigError(dir.string() + ": the folder holds another study than " + plan.study_file.string());
-  const std::set<RunKey> done = completed_runs(read_run_log(dir / "runs.jsonl"));
-  std::size_t missing = 0;
-  for (const auto& group : study_groups(plan))
-    for (const Task& t : group)
-      missing += done.count(RunKey{plan.items[t.item].key, plan.variants[t.variant].name, plan.seeds[t.seed]}) == 0;
+  const std::size_t missing = unrecorded_runs(plan, dir);
   if (missing > 0)
     throw ConfigError(dir.string() + ": " + std::to_string(missing) +
                       " runs are not recorded yet, so there is no summary; run them with --resume");
@@ -233,6 +239,13 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
     return;
   }
   if (runner.only) {
+    // The task that finds every run recorded writes the summary, so that the study is done when
+    // the arrays end rather than when the summary job has been scheduled and has loaded the plan
+    // (tasks ending together both write the same files, atomically).
+    if (unrecorded_runs(plan, dir) == 0) {
+      summarise(plan, dir, out);
+      std::ofstream(summary_marker(options.slurm_task)) << "summary written by " << options.slurm_task << "\n";
+    }
     out << "slurm task done\n";
     return;
   }

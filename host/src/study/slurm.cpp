@@ -167,27 +167,34 @@ std::string common_command(const StudyOptions& o, const fs::path& dir) {
   return cmd;
 }
 
+// Waits until the summary is written: the marker of the submission's last task is there and its
+// arrays have left the queue (a resubmission would refuse jobs still queued), or the summary job
+// has ended (a task was killed or failed, so no task wrote the summary). The marker is looked at
+// every 100 ms; squeue is asked quickly at first and after each change of the jobs' states,
+// slowing to every 2 s while nothing changes, so that a long study keeps the controller no busier
+// than before, and at every look once the marker is there.
 void wait_for(const std::vector<std::string>& jobs, const std::string& summary_job, const fs::path& dir,
-              std::size_t total, bool quiet, std::ostream& err) {
+              const fs::path& marker, std::size_t total, bool quiet, std::ostream& err) {
   std::string ids;
   for (const auto& j : jobs) ids += j + ",";
   ids += summary_job;
-  // squeue quickly at first and after each change of the jobs' states (a short study is waited
-  // for within a fraction of a second of its summary job's end), slowing to every 2 s while
-  // nothing changes, so that a long study keeps the controller no busier than before.
-  constexpr std::chrono::milliseconds kFirst(200), kSlowest(2000);
-  std::chrono::milliseconds delay = kFirst;
+  constexpr std::chrono::milliseconds kLook(100), kFirst(200), kSlowest(2000);
+  std::chrono::milliseconds delay = kFirst, waited = kFirst;
   std::string last, printed;
-  for (;;) {
+  for (;; std::this_thread::sleep_for(kLook), waited += kLook) {
+    std::error_code ec;
+    const bool summarised = fs::exists(marker, ec);
+    if (waited < delay && !summarised) continue;
+    waited = std::chrono::milliseconds(0);
     const Output q = run({"squeue", "-h", "-j", ids, "-o", "%i %T"});
     delay = q.text == last ? std::min(delay * 2, kSlowest) : kFirst;
     last = q.text;
     std::map<std::string, int> states;
     std::istringstream lines(q.text);
-    bool summary_alive = false;
+    bool summary_alive = false, arrays_alive = false;
     for (std::string id, state; lines >> id >> state;) {
       ++states[state];
-      if (id == summary_job) summary_alive = true;
+      (id == summary_job ? summary_alive : arrays_alive) = true;
     }
     if (!quiet) {  // a line whenever it says something new
       const RunLogContents c = read_run_log(dir / "runs.jsonl");
@@ -200,8 +207,7 @@ void wait_for(const std::vector<std::string>& jobs, const std::string& summary_j
       if (line.str() != printed) err << line.str() << std::endl;
       printed = line.str();
     }
-    if (q.rc != 0 || !summary_alive) return;
-    std::this_thread::sleep_for(delay);
+    if (q.rc != 0 || !summary_alive || (summarised && !arrays_alive)) return;
   }
 }
 
@@ -239,6 +245,9 @@ struct Submission {
     return sdir / ("submission-" + std::to_string(k) + "-" + part + ".sh");
   }
 };
+
+// The marker of a submission whose summary a task has written (summary_marker).
+fs::path marker_of(const fs::path& manifest) { return manifest.string() + ".summarised"; }
 
 // Writes the manifest of submission k: the runs of each task, which a job reads with --slurm-task.
 void write_manifest(const fs::path& manifest, int k, const std::vector<std::vector<RunKey>>& tasks) {
@@ -292,7 +301,9 @@ std::vector<std::string> submit_arrays(const Submission& s, const Packing& p, st
 // Submits the job that writes the summary once every job of `jobs` has ended; returns its id.
 std::string submit_summary(const Submission& s, const std::vector<std::string>& jobs) {
   const fs::path script = s.script("summary");
-  write_script(script, "exec " + s.common + " --summary-only");
+  // Nothing to do when the last task has written the summary already (summary_marker).
+  write_script(script, "[ -e " + quote(marker_of(s.manifest).string()) + " ] && exit 0\nexec " + s.common +
+                           " --summary-only");
   std::string after = "afterany";
   for (const auto& j : jobs) after += ":" + j;
   std::vector<std::string> argv = s.base;
@@ -344,7 +355,7 @@ void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& di
     out << "not waiting: follow it with `inklearn bench status " << dir.string() << "`\n";
     return;
   }
-  wait_for(jobs, summary_job, dir, p.total, o.quiet, err);
+  wait_for(jobs, summary_job, dir, marker_of(s.manifest), p.total, o.quiet, err);
   const std::set<RunKey> now = completed_runs(read_run_log(dir / "runs.jsonl"));
   if (now.size() < p.total)
     throw DataError(dir.string() + ": the Slurm jobs ended with " + std::to_string(p.total - now.size()) + " of " +
@@ -352,6 +363,8 @@ void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& di
                     (s.sdir / "logs").string() + "); resubmit them with --resume --slurm");
   out << "summary: " << (dir / "summary.md").string() << "\n";
 }
+
+fs::path summary_marker(const std::string& spec) { return marker_of(spec.substr(0, spec.rfind(':'))); }
 
 std::set<RunKey> slurm_task_runs(const std::string& spec) {
   const std::size_t colon = spec.rfind(':');

@@ -30,4 +30,9 @@ void submit_to_slurm(const StudyOptions& options, const Plan& plan, const std::f
 /// \throws ConfigError when the manifest cannot be read or has no such task.
 std::set<RunKey> slurm_task_runs(const std::string& spec);
 
+/// The file a task of submission `spec` (MANIFEST:INDEX) creates once it has written the study's
+/// summary, having recorded its last run: MANIFEST.summarised. The waiting `--slurm` returns when
+/// it appears (and the arrays have left the queue), and the summary job then has nothing to do.
+std::filesystem::path summary_marker(const std::string& spec);
+
 }  // namespace inklearn::host::study
