@@ -130,22 +130,7 @@ class Em {
     double previous = 0.0;
     for (int t = 0;; ++t) {
       const bool last = t == options.max_iter;
-      const double loglik = pass(!last, nullptr);
-      if (!std::isfinite(loglik))
-        throw AlgorithmError("gmm: the log-likelihood became non-finite at iteration " + std::to_string(t));
-      if (t == 0) {
-        out.initial_log_likelihood = loglik;
-      } else {
-        out.trace.push_back(loglik);
-        out.iterations = t;
-      }
-      if (t == 0 || loglik > out.best_log_likelihood) {
-        out.best = theta;
-        out.best_log_likelihood = loglik;
-      }
-      if (ctx.progress != nullptr)
-        ctx.report("em", options.max_iter > 0 ? static_cast<double>(t) / options.max_iter : 1.0,
-                   "iter " + std::to_string(t) + " logL " + std::to_string(loglik));
+      const double loglik = evaluate(t, theta, options, ctx, out);
       if (t > 0 && !reseeded && std::abs(loglik - previous) < options.tol * std::abs(previous)) {
         out.converged = true;
         break;
@@ -172,40 +157,23 @@ class Em {
     EmOutcome out;
     int t = 0;
     bool reseeded = prepare(theta, out.reseeded);
-    // Evaluates the prepared `theta` (one pass; statistics unless it is the last allowed) and
-    // records it. \return true when the iteration budget is spent.
-    auto evaluate = [&](const std::vector<Gaussian>& at, double& loglik) {
+    // Evaluates the prepared `at` as pass t (then t + 1). \return true when the budget is spent.
+    auto step = [&](const std::vector<Gaussian>& at, double& loglik) {
       const bool last = t == options.max_iter;
-      loglik = pass(!last, nullptr);
-      if (!std::isfinite(loglik))
-        throw AlgorithmError("gmm: the log-likelihood became non-finite at iteration " + std::to_string(t));
-      if (t == 0) {
-        out.initial_log_likelihood = loglik;
-      } else {
-        out.trace.push_back(loglik);
-        out.iterations = t;
-      }
-      if (t == 0 || loglik > out.best_log_likelihood) {
-        out.best = at;
-        out.best_log_likelihood = loglik;
-      }
-      if (ctx.progress != nullptr)
-        ctx.report("em", options.max_iter > 0 ? static_cast<double>(t) / options.max_iter : 1.0,
-                   "iter " + std::to_string(t) + " logL " + std::to_string(loglik));
-      ++t;
+      loglik = evaluate(t++, at, options, ctx, out);
       return last;
     };
     auto converged = [&](double before, double after) {
       return std::abs(after - before) < options.tol * std::abs(before);
     };
     double l0 = 0.0;
-    if (evaluate(theta, l0)) return out;
+    if (step(theta, l0)) return out;
     for (;;) {
       const std::vector<Gaussian> theta0 = theta;
       m_step(theta);  // theta_1
       const bool reseeded1 = prepare(theta, out.reseeded);
       double l1 = 0.0;
-      const bool last1 = evaluate(theta, l1);
+      const bool last1 = step(theta, l1);
       if (!reseeded && !reseeded1 && converged(l0, l1)) {
         out.converged = true;
         break;
@@ -216,7 +184,7 @@ class Em {
       double next_l = 0.0;
       std::vector<Gaussian> jump = theta;
       if (!reseeded1 && extrapolate(theta0, theta1, jump) && factorise_all(jump)) {
-        const bool last = evaluate(jump, next_l);
+        const bool last = step(jump, next_l);
         if (next_l >= l1 || last) {
           theta = std::move(jump);
           l0 = next_l;
@@ -226,7 +194,7 @@ class Em {
         }
       }
       reseeded = prepare(theta, out.reseeded);  // the plain step theta_2
-      const bool last = evaluate(theta, next_l);
+      const bool last = step(theta, next_l);
       if (!reseeded && converged(l1, next_l)) {
         out.converged = true;
         break;
@@ -238,6 +206,30 @@ class Em {
   }
 
  private:
+  /// Pass number t over the data with the prepared factors of `at` (M-step statistics unless t is
+  /// the last pass max_iter allows), recorded in `out`: the start's log-likelihood (t = 0) or the
+  /// trace, the best parameters seen, progress. \return the log-likelihood L(at).
+  double evaluate(int t, const std::vector<Gaussian>& at, const EmOptions& options, const RunContext& ctx,
+                  EmOutcome& out) {
+    const double loglik = pass(t != options.max_iter, nullptr);
+    if (!std::isfinite(loglik))
+      throw AlgorithmError("gmm: the log-likelihood became non-finite at iteration " + std::to_string(t));
+    if (t == 0) {
+      out.initial_log_likelihood = loglik;
+    } else {
+      out.trace.push_back(loglik);
+      out.iterations = t;
+    }
+    if (t == 0 || loglik > out.best_log_likelihood) {
+      out.best = at;
+      out.best_log_likelihood = loglik;
+    }
+    if (ctx.progress != nullptr)
+      ctx.report("em", options.max_iter > 0 ? static_cast<double>(t) / options.max_iter : 1.0,
+                 "iter " + std::to_string(t) + " logL " + std::to_string(loglik));
+    return loglik;
+  }
+
   /// Largest SQUAREM step length |alpha| (guards against a vanishing second difference).
   static constexpr double kMaxSquaremStep = 64.0;
 

@@ -92,6 +92,17 @@ struct TempJson {
   std::filesystem::path path;
 };
 
+// 3000 samples of four overlapping 2-D clusters: EM needs hundreds of passes and moves slowly.
+Eigen::MatrixXd overlapping_clusters() {
+  Eigen::Matrix2d c;
+  c << 1.0, 0.4, 0.4, 1.0;
+  const Mixture truth =
+      make_mixture({0.25, 0.25, 0.25, 0.25},
+                   {Eigen::Vector2d(0, 0), Eigen::Vector2d(1.5, 0), Eigen::Vector2d(0, 1.5), Eigen::Vector2d(1.5, 1.5)},
+                   {c, c, c, c});
+  return draw(truth, 3000, 3);
+}
+
 }  // namespace
 
 TEST_CASE("the registry loads gmm as a mixture model with the shared parameter names", "[gmm]") {
@@ -131,14 +142,7 @@ TEST_CASE("EM recovers a known 3-component 2-D mixture from 20000 samples", "[gm
 }
 
 TEST_CASE("the EM log-likelihood never decreases and tol = 0 runs exactly max_iter iterations", "[gmm]") {
-  // Overlapping clusters: EM needs many iterations and moves slowly.
-  Eigen::Matrix2d c;
-  c << 1.0, 0.4, 0.4, 1.0;
-  const Mixture truth =
-      make_mixture({0.25, 0.25, 0.25, 0.25},
-                   {Eigen::Vector2d(0, 0), Eigen::Vector2d(1.5, 0), Eigen::Vector2d(0, 1.5), Eigen::Vector2d(1.5, 1.5)},
-                   {c, c, c, c});
-  const Eigen::MatrixXd x = draw(truth, 3000, 3);
+  const Eigen::MatrixXd x = overlapping_clusters();
   const FitResult r = fit({{"components", 4}, {"tol", 0}, {"max_iter", 150}, {"seed", 2}}, x);
   REQUIRE(r.details.at("reseeded").get<int>() == 0);
   REQUIRE(r.iterations == 150);
@@ -156,14 +160,7 @@ TEST_CASE("the EM log-likelihood never decreases and tol = 0 runs exactly max_it
 }
 
 TEST_CASE("accelerate = squarem reaches plain EM's fixed point in fewer passes and keeps max_iter", "[gmm]") {
-  // The slowly converging data of the test above: plain EM needs hundreds of passes.
-  Eigen::Matrix2d c;
-  c << 1.0, 0.4, 0.4, 1.0;
-  const Mixture truth =
-      make_mixture({0.25, 0.25, 0.25, 0.25},
-                   {Eigen::Vector2d(0, 0), Eigen::Vector2d(1.5, 0), Eigen::Vector2d(0, 1.5), Eigen::Vector2d(1.5, 1.5)},
-                   {c, c, c, c});
-  const Eigen::MatrixXd x = draw(truth, 3000, 3);
+  const Eigen::MatrixXd x = overlapping_clusters();
   const json common = {{"components", 4}, {"seed", 2}, {"tol", 1e-12}, {"max_iter", 100000}};
   json plain_params = common, fast_params = common;
   fast_params["accelerate"] = "squarem";
