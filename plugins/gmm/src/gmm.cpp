@@ -248,7 +248,7 @@ const PluginDescriptor kDescriptor{
     kAbiVersion,
     PluginKind::kMixtureModel,
     "gmm",
-    "1.0.0",
+    "1.1.0",
     "Gaussian mixture, full covariances, EM from k-means++ (BIC for components: \"auto\")",
     INKLEARN_BUILD_ID,
     kParams,

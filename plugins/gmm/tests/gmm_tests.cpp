@@ -108,7 +108,7 @@ Eigen::MatrixXd overlapping_clusters() {
 TEST_CASE("the registry loads gmm as a mixture model with the shared parameter names", "[gmm]") {
   const auto& info = registry().get("gmm");
   REQUIRE(info.descriptor->kind == inklearn::PluginKind::kMixtureModel);
-  REQUIRE(std::string(info.descriptor->version) == "1.0.0");
+  REQUIRE(std::string(info.descriptor->version) == "1.1.0");
   std::vector<std::string> names;
   for (std::size_t i = 0; i < info.descriptor->n_params; ++i) names.push_back(info.descriptor->params[i].name);
   for (const char* shared : {"components", "max_iter", "tol", "seed", "reg_covar", "init", "init_mixture", "n_init"})
