@@ -24,8 +24,10 @@ import sys
 import time
 import zlib
 
-# Seconds per case: longer is a hang (times $INKLEARN_TEST_TIME_SCALE in sanitizer builds).
-TIME_LIMIT = 60 * int(os.environ.get("INKLEARN_TEST_TIME_SCALE", "1"))
+# Seconds per case: longer is a hang. The table states TIME_LIMIT; sanitizer builds allow
+# $INKLEARN_TEST_TIME_SCALE times as long (docs/reliability.md).
+TIME_LIMIT = 60
+CASE_SECONDS = TIME_LIMIT * int(os.environ.get("INKLEARN_TEST_TIME_SCALE", "1"))
 
 # ---- inputs ------------------------------------------------------------------------------------
 
@@ -457,11 +459,11 @@ def run_case(opts, case):
     start = time.monotonic()
     problems = []
     try:
-        p = subprocess.run(args, capture_output=True, timeout=TIME_LIMIT, preexec_fn=preexec, cwd=ctx.dir)
+        p = subprocess.run(args, capture_output=True, timeout=CASE_SECONDS, preexec_fn=preexec, cwd=ctx.dir)
         rc, err = p.returncode, p.stderr.decode("utf-8", "replace")
     except subprocess.TimeoutExpired:
         rc, err = None, ""
-        problems.append("no answer within %d s (a hang)" % TIME_LIMIT)
+        problems.append("no answer within %d s (a hang)" % CASE_SECONDS)
     seconds = time.monotonic() - start
     if rc is not None:
         if rc < 0:
