@@ -182,8 +182,8 @@ class Em {
       const std::vector<Gaussian> theta1 = theta;
       m_step(theta);  // theta_2
       double next_l = 0.0;
-      std::vector<Gaussian> jump = theta;
-      if (!reseeded1 && extrapolate(theta0, theta1, jump) && factorise_all(jump)) {
+      std::vector<Gaussian> jump;
+      if (!reseeded1 && extrapolate(theta0, theta1, theta, jump) && factorise_each(jump).empty()) {
         const bool last = step(jump, next_l);
         if (next_l >= l1 || last) {
           theta = std::move(jump);
@@ -233,59 +233,65 @@ class Em {
   /// Largest SQUAREM step length |alpha| (guards against a vanishing second difference).
   static constexpr double kMaxSquaremStep = 64.0;
 
-  /// Replaces `theta2` by the SQUAREM point from theta_0, theta_1 = EM(theta_0) and
-  /// theta_2 = EM(theta_1). \return false (theta2 unchanged) when the step is the plain one or the
-  /// point is not a mixture (a weight at or below empty; covariances are checked by factorise_all).
+  /// The SQUAREM point from theta_0, theta_1 = EM(theta_0) and theta_2 = EM(theta_1) into `jump`.
+  /// \return false when the step is the plain one (theta_2) or the point is not a mixture (a weight
+  /// at or below empty; covariances are checked when the point is factorised).
   bool extrapolate(const std::vector<Gaussian>& theta0, const std::vector<Gaussian>& theta1,
-                   std::vector<Gaussian>& theta2) const {
+                   const std::vector<Gaussian>& theta2, std::vector<Gaussian>& jump) const {
     double r2 = 0.0, v2 = 0.0;
     for (int k = 0; k < k_; ++k) {
       const auto i = static_cast<std::size_t>(k);
       const Gaussian &a = theta0[i], &b = theta1[i], &c = theta2[i];
-      r2 += (b.weight - a.weight) * (b.weight - a.weight) + (b.mean - a.mean).squaredNorm() +
-            (b.cov - a.cov).squaredNorm();
-      v2 += (c.weight - 2.0 * b.weight + a.weight) * (c.weight - 2.0 * b.weight + a.weight) +
-            (c.mean - 2.0 * b.mean + a.mean).squaredNorm() + (c.cov - 2.0 * b.cov + a.cov).squaredNorm();
+      r2 += squared(b.weight - a.weight) + squared(b.mean - a.mean) + squared(b.cov - a.cov);
+      v2 += squared(c.weight - 2.0 * b.weight + a.weight) + squared(c.mean - 2.0 * b.mean + a.mean) +
+            squared(c.cov - 2.0 * b.cov + a.cov);
     }
     if (!(v2 > 0.0) || !std::isfinite(r2)) return false;
     const double alpha = -std::min(std::sqrt(r2 / v2), kMaxSquaremStep);
     if (alpha > -1.0) return false;
-    std::vector<Gaussian> next = theta2;
     const double two_a = 2.0 * alpha, a2 = alpha * alpha;
+    // theta_0 - 2 alpha r + alpha^2 v, for a weight, a mean or a covariance.
+    const auto point = [&](const auto& x0, const auto& x1, const auto& x2) {
+      return x0 - two_a * (x1 - x0) + a2 * (x2 - 2.0 * x1 + x0);
+    };
+    jump.resize(static_cast<std::size_t>(k_));
     double total = 0.0;
     for (int k = 0; k < k_; ++k) {
       const auto i = static_cast<std::size_t>(k);
       const Gaussian &a = theta0[i], &b = theta1[i], &c = theta2[i];
-      Gaussian& g = next[i];
-      g.weight = a.weight - two_a * (b.weight - a.weight) + a2 * (c.weight - 2.0 * b.weight + a.weight);
+      Gaussian& g = jump[i];
+      g.weight = point(a.weight, b.weight, c.weight);
       if (!(g.weight > kEmptyWeight)) return false;
       total += g.weight;
-      g.mean = a.mean - two_a * (b.mean - a.mean) + a2 * (c.mean - 2.0 * b.mean + a.mean);
-      g.cov = a.cov - two_a * (b.cov - a.cov) + a2 * (c.cov - 2.0 * b.cov + a.cov);
+      g.mean = point(a.mean, b.mean, c.mean);
+      g.cov = point(a.cov, b.cov, c.cov);
       g.cov = 0.5 * (g.cov + g.cov.transpose());
     }
-    for (Gaussian& g : next) g.weight /= total;
-    theta2 = std::move(next);
+    for (Gaussian& g : jump) g.weight /= total;
     return true;
   }
 
-  /// Factorises every component without re-seeding. \return false when one is empty or singular.
-  bool factorise_all(const std::vector<Gaussian>& theta) {
+  static double squared(double x) { return x * x; }
+  template <class Derived>
+  static double squared(const Eigen::MatrixBase<Derived>& m) {
+    return m.squaredNorm();
+  }
+
+  /// Factorises every component of `theta` into the factors, without re-seeding.
+  /// \return the indices of the empty or singular components.
+  std::vector<int> factorise_each(const std::vector<Gaussian>& theta) {
+    std::vector<int> degenerate;
     for (int k = 0; k < k_; ++k) {
       const Gaussian& g = theta[static_cast<std::size_t>(k)];
-      if (!(g.weight > kEmptyWeight) || !factorise(g, factors_[static_cast<std::size_t>(k)])) return false;
+      if (!(g.weight > kEmptyWeight) || !factorise(g, factors_[static_cast<std::size_t>(k)])) degenerate.push_back(k);
     }
-    return true;
+    return degenerate;
   }
 
   /// Factorises every component of `theta`; empty or singular ones are re-seeded first.
   /// \return true when some component was re-seeded. \param count incremented per re-seed.
   bool prepare(std::vector<Gaussian>& theta, int& count) {
-    std::vector<int> degenerate;
-    for (int k = 0; k < k_; ++k) {
-      Gaussian& g = theta[static_cast<std::size_t>(k)];
-      if (!(g.weight > kEmptyWeight) || !factorise(g, factors_[static_cast<std::size_t>(k)])) degenerate.push_back(k);
-    }
+    const std::vector<int> degenerate = factorise_each(theta);
     if (degenerate.empty()) return false;
     reseed(theta, degenerate);
     count += static_cast<int>(degenerate.size());
