@@ -2,7 +2,6 @@
 # program, expect success or a clear failure, check files, schemas and metric bounds.
 # The including script defines INKLEARN (the program) and, for expect_png, PNG_CHECK.
 
-# inklearn(<prefix> args...): runs the program; sets <prefix>_rc, <prefix>_out, <prefix>_err.
 # scaled_seconds(<var> <seconds>): seconds times $INKLEARN_TEST_TIME_SCALE (scripts/sanitize.sh
 # sets it for the slower instrumented builds; 1 otherwise).
 function(scaled_seconds var seconds)
@@ -14,6 +13,7 @@ function(scaled_seconds var seconds)
   set(${var} ${scaled} PARENT_SCOPE)
 endfunction()
 
+# inklearn(<prefix> args...): runs the program; sets <prefix>_rc, <prefix>_out, <prefix>_err.
 # The command's time limit is 100 s, scaled.
 function(inklearn prefix)
   scaled_seconds(limit 100)
@@ -38,12 +38,7 @@ function(expect_fail prefix)
   if(at EQUAL -1)
     message(FATAL_ERROR "${prefix}: stderr has no 'inklearn: error:' paragraph: ${${prefix}_err}")
   endif()
-  foreach(needle ${ARGN})
-    string(FIND "${${prefix}_err}" "${needle}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "${prefix}: stderr lacks '${needle}':\n${${prefix}_err}")
-    endif()
-  endforeach()
+  expect_contains("${${prefix}_err}" ${ARGN})
 endfunction()
 
 # expect_contains(<text> needle...): FATAL unless every needle occurs in <text>.
