@@ -8,8 +8,8 @@
 
 #include "conformance.hpp"
 #include "inklearn/core/errors.hpp"
-#include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/glyph/glyph.hpp"
 
 namespace {
@@ -18,12 +18,13 @@ using inklearn::StrokeInput;
 using inklearn::StrokeSet;
 using inklearn::conformance::registry;
 
-const StrokeInput& water() {
+const StrokeInput& water_input() {
   static const StrokeInput in = [] {
     const std::string file = std::string(INKLEARN_SOURCE_DIR) + "/tests/data/hanzi/6c34.json";
     StrokeInput s;
     s.stroke_data = inklearn::read_json_file(file);
-    s.image = inklearn::glyph::rasterise(inklearn::glyph::to_pixels(inklearn::glyph::parse_glyph(s.stroke_data), 256, 256));
+    s.image =
+        inklearn::glyph::rasterise(inklearn::glyph::to_pixels(inklearn::glyph::parse_glyph(s.stroke_data), 256, 256));
     s.source = file;
     return s;
   }();
@@ -37,7 +38,7 @@ StrokeSet extract(const std::string& id, const StrokeInput& in) {
 }  // namespace
 
 TEST_CASE("every stroke extractor: ink samples inside the image that cover the ink, and valid medians") {
-  const StrokeInput& in = water();
+  const StrokeInput& in = water_input();
   long ink = 0;
   for (const auto p : in.image.pixels) ink += p < 128 ? 1 : 0;
   for (const auto& id : inklearn::conformance::plugins_of(inklearn::PluginKind::kStrokeExtractor)) {
@@ -52,7 +53,8 @@ TEST_CASE("every stroke extractor: ink samples inside the image that cover the i
       REQUIRE(k.median.rows() >= 2);
       CHECK(k.median.allFinite());
       for (Eigen::Index i = 0; i < k.samples.rows(); ++i) {
-        const int col = static_cast<int>(std::lround(k.samples(i, 0))), row = static_cast<int>(std::lround(k.samples(i, 1)));
+        const int col = static_cast<int>(std::lround(k.samples(i, 0))),
+                  row = static_cast<int>(std::lround(k.samples(i, 1)));
         REQUIRE((col >= 0 && col < 256 && row >= 0 && row < 256));
         ++samples;
         on_ink += in.image.at(col, row) < 255 ? 1 : 0;
@@ -67,7 +69,7 @@ TEST_CASE("every stroke extractor: ink samples inside the image that cover the i
 }
 
 TEST_CASE("every stroke extractor: an image without ink is refused with a clear error") {
-  StrokeInput blank = water();
+  StrokeInput blank = water_input();
   std::fill(blank.image.pixels.begin(), blank.image.pixels.end(), std::uint8_t{255});
   for (const auto& id : inklearn::conformance::plugins_of(inklearn::PluginKind::kStrokeExtractor)) {
     INFO(id);

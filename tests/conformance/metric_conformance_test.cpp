@@ -19,7 +19,7 @@ using inklearn::GrayImage;
 using inklearn::Metric;
 using inklearn::conformance::registry;
 
-GrayImage water() {
+GrayImage water_image() {
   const auto g = inklearn::glyph::load_glyph(std::string(INKLEARN_SOURCE_DIR) + "/tests/data/hanzi/6c34.json");
   return inklearn::glyph::rasterise(inklearn::glyph::to_pixels(g, 128, 128));
 }
@@ -41,7 +41,7 @@ bool better(inklearn::MetricDirection d, double a, double b) {
 }  // namespace
 
 TEST_CASE("every metric: ideal() for identical images, worse for distorted ones, deterministic") {
-  const GrayImage ref = water(), near = shifted(ref, 1), far = shifted(ref, 6);
+  const GrayImage ref = water_image(), near = shifted(ref, 1), far = shifted(ref, 6);
   for (const auto& id : inklearn::conformance::plugins_of(inklearn::PluginKind::kMetric)) {
     INFO(id);
     const auto m = registry().create_as<Metric>(id, nlohmann::json::object());
@@ -66,12 +66,13 @@ TEST_CASE("every metric: ideal() for identical images, worse for distorted ones,
 }
 
 TEST_CASE("every metric: images of different sizes are refused") {
-  const GrayImage ref = water();
+  const GrayImage ref = water_image();
   GrayImage small = ref;
   small.width = 64;
   small.pixels.resize(64u * 128u);
   for (const auto& id : inklearn::conformance::plugins_of(inklearn::PluginKind::kMetric)) {
     INFO(id);
-    CHECK_THROWS_AS(registry().create_as<Metric>(id, nlohmann::json::object())->evaluate(ref, small), inklearn::DataError);
+    CHECK_THROWS_AS(registry().create_as<Metric>(id, nlohmann::json::object())->evaluate(ref, small),
+                    inklearn::DataError);
   }
 }

@@ -20,7 +20,7 @@ constexpr int kSubInt = 1 << kShift;
 constexpr double kSub = kSubInt;
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kFontScale = 0.45;
-const cv::Scalar kBlack(0, 0, 0), kGrid(225, 225, 225), kFrame(90, 90, 90);
+const cv::Scalar kText(0, 0, 0), kGrid(225, 225, 225), kFrame(90, 90, 90);
 
 cv::Scalar bgr(Color c) { return {static_cast<double>(c.b), static_cast<double>(c.g), static_cast<double>(c.r)}; }
 
@@ -186,7 +186,7 @@ void draw_element(cv::Mat& img, const Figure::Element& e, const Mapping& m) {
 }
 
 void put_text(cv::Mat& img, const std::string& text, cv::Point origin, double scale = kFontScale) {
-  cv::putText(img, text, origin, kFont, scale, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, text, origin, kFont, scale, kText, 1, cv::LINE_AA);
 }
 
 cv::Size text_size(const std::string& text, double scale = kFontScale) {

@@ -9,8 +9,6 @@
 namespace inklearn::host::plot {
 namespace {
 
-const Color kBlack{0, 0, 0}, kGray{110, 110, 110};
-
 // The colour mixed with black: the outline of a band drawn in the colour over its own samples.
 Color darker(Color c) {
   const auto f = [](std::uint8_t v) { return static_cast<std::uint8_t>(v * 0.55); };
@@ -84,7 +82,7 @@ void add_mixture(Figure& fig, const Mixture& m, const Eigen::MatrixXd& samples, 
   std::vector<Color> colours;
   colours.reserve(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) colours.push_back(palette(first_colour + axes.component[i]));
-  fig.add_points(samples, colours.empty() ? std::vector<Color>{kGray} : colours, sample_radius, "");
+  fig.add_points(samples, colours.empty() ? std::vector<Color>{kDarkGray} : colours, sample_radius, "");
   for (int k = 0; k < m.size(); ++k) {  // 1 sigma: an outline over the samples, then the axis
     const AxisBand& b = bands[static_cast<std::size_t>(k)];
     if (b.axis.rows() == 0) continue;
@@ -140,8 +138,8 @@ Figure trace_figure(const std::vector<Trace>& traces, int width, int height) {
   }
   const Eigen::MatrixXd none(0, 2);
   if (any_switch) {
-    fig.add_line(none, kGray, 2.0, "fuzzy phase", LineStyle::kDashed);
-    fig.add_points(none, {kGray}, 4.0, "last fuzzy iteration, then EM");
+    fig.add_line(none, kDarkGray, 2.0, "fuzzy phase", LineStyle::kDashed);
+    fig.add_points(none, {kDarkGray}, 4.0, "last fuzzy iteration, then EM");
   }
   if (any_refined) fig.add_points(none, {kBlack}, 4.0, "after the Ceres refinement");
   return fig;

@@ -5,7 +5,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -22,11 +21,10 @@ constexpr int kScales = 4;
 constexpr int kOrientations = 4;
 constexpr double kMinWavelength = 6.0;
 constexpr double kMult = 2.0;
-constexpr double kSigmaF = 0.55;
+constexpr double kSigmaOnf = 0.55;  // Kovesi's sigmaOnf: log-Gabor bandwidth
 constexpr double kDeltaTheta = 1.2;
 constexpr double kNoiseK = 2.0;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr float kEpsF = static_cast<float>(kEps);  // piq's eps where the float passes add it
 }  // namespace
 
@@ -57,7 +55,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
   bank->cols = cols;
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   const double theta_sigma = kPi / (kOrientations * kDeltaTheta);
-  const double log_sigma2 = 2.0 * std::log(kSigmaF) * std::log(kSigmaF);
+  const double log_sigma2 = 2.0 * std::log(kSigmaOnf) * std::log(kSigmaOnf);
   std::vector<double> radius(n), sin_t(n), cos_t(n), lowpass(n);
   for (int j = 0; j < cols; ++j) {
     const double fy = shifted_frequency(j, cols);

@@ -2,6 +2,7 @@
 /// \file image_ops.hpp
 /// Small image operations shared by the IQA metrics. Every image is a single-channel CV_64F
 /// cv::Mat (gray levels 0..255) unless stated otherwise; nothing here allocates per pixel.
+#include <limits>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -9,6 +10,9 @@
 #include "inklearn/core/types.hpp"
 
 namespace inklearn::iqa {
+
+/// The machine epsilon the metrics add where piq adds its eps (FSIM, VSI).
+inline constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 /// A read-only CV_8U view of `im` (no copy; valid while `im` lives).
 cv::Mat view_u8(const GrayImage& im);

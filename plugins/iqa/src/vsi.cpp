@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "fft.hpp"
@@ -15,7 +14,6 @@ namespace {
 constexpr int kSdspSide = 256;  // SDSP works at 256x256 whatever the input size
 constexpr double kOmega0 = 0.021, kSigmaF = 1.34, kSigmaD = 145.0, kSigmaC = 0.001;
 constexpr double kC1 = 1.27, kC2 = 386.0, kC3 = 130.0, kAlpha = 0.4, kBeta = 0.02;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 /// torch.nn.functional.interpolate(mode='bilinear') of a single-channel image.
 cv::Mat resize_bilinear(const cv::Mat& src, int rows, int cols, bool align_corners) {

@@ -17,13 +17,12 @@ Eigen::Vector3d rotation_error(const Eigen::Matrix3d& current, const Eigen::Matr
   return 0.5 * e;
 }
 
-// Minimum-jerk blend 0..1.
+}  // namespace
+
 double min_jerk(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
 }
-
-}  // namespace
 
 Eigen::Matrix3d writing_rotation() {
   Eigen::Matrix3d r;

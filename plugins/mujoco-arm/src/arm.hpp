@@ -15,6 +15,10 @@ namespace inklearn::mujoco_arm {
 /// The tool's orientation while writing: its axis (the site's z) points straight down.
 Eigen::Matrix3d writing_rotation();
 
+/// The minimum-jerk blend of s in [0, 1] (clamped): 0 to 1 with zero velocity and acceleration at
+/// both ends.
+double min_jerk(double s);
+
 struct IkOptions {
   double tolerance = 1e-5;  ///< m: position error accepted (orientation: tolerance / 0.01 m)
   double damping = 1e-3;    ///< lambda of damped least squares (m or rad)

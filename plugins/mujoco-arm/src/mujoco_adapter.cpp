@@ -55,13 +55,6 @@ const char* warning_name(int i) {
   }
 }
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-
 int require_id(const mjModel* m, mjtObj type, const char* name, const std::string& source, const char* what) {
   const int id = mj_name2id(m, type, name);
   if (id < 0)
@@ -71,6 +64,14 @@ int require_id(const mjModel* m, mjtObj type, const char* name, const std::strin
 }
 
 }  // namespace
+
+// Outside the anonymous namespace: the Impl/Data structs below hold them as members.
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
 
 struct Model::Impl {
   std::unique_ptr<mjModel, ModelDeleter> m;

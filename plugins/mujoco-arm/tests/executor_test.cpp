@@ -24,7 +24,7 @@ const PluginRegistry& registry() {
   return *reg;
 }
 
-std::shared_ptr<Executor> arm(const nlohmann::json& params = nlohmann::json::object()) {
+std::shared_ptr<Executor> arm_executor(const nlohmann::json& params = nlohmann::json::object()) {
   return registry().create_as<Executor>("mujoco-arm", params);
 }
 
@@ -64,7 +64,7 @@ double ink_iou(const GrayImage& a, const GrayImage& b) {
 
 TEST_CASE("a straight stroke written by the arm matches the brush-model rendering") {
   const ExecutionRequest q = request({straight(50, 200, 100)});
-  const ExecutionResult r = arm()->execute(q, RunContext{});
+  const ExecutionResult r = arm_executor()->execute(q, RunContext{});
   const GrayImage rendered = registry().create_as<Renderer>("brush", {})->render(RenderRequest{q.strokes, 256, 256});
   const double iou = ink_iou(r.written, rendered);
   INFO("ink IoU " << iou);
@@ -88,7 +88,7 @@ TEST_CASE("the same request gives bit-identical executed trajectories") {
   const ExecutionRequest q = request({straight(40, 120, 60), straight(60, 180, 180)});
   RunContext ctx;
   ctx.seed = 5;
-  const ExecutionResult a = arm()->execute(q, ctx), b = arm()->execute(q, ctx);
+  const ExecutionResult a = arm_executor()->execute(q, ctx), b = arm_executor()->execute(q, ctx);
   CHECK(a.steps() == b.steps());
   CHECK(a.tip == b.tip);
   CHECK(a.joint_position == b.joint_position);
@@ -105,7 +105,7 @@ TEST_CASE("the same request gives bit-identical executed trajectories") {
 TEST_CASE("a stroke faster than the joints can follow is slowed down and says so") {
   ExecutionRequest q = request({straight(20, 236, 128)});
   q.seconds_per_unit = 0.47e-3 / 3.0;  // 3 m/s
-  const ExecutionResult r = arm()->execute(q, RunContext{});
+  const ExecutionResult r = arm_executor()->execute(q, RunContext{});
   const ExecutedStroke& s = r.strokes[0];
   CHECK(s.time_scale > 1.5);
   CHECK_THAT(s.note, Contains("slowed down"));
@@ -117,18 +117,18 @@ TEST_CASE("a stroke faster than the joints can follow is slowed down and says so
 TEST_CASE("an unreachable paper placement is a DataError") {
   ExecutionRequest q = request({straight(50, 200, 100)});
   q.paper.centre = Eigen::Vector2d(1.2, 0.0);
-  CHECK_THROWS_MATCHES(arm()->execute(q, RunContext{}), DataError, MessageHas({"cannot reach the paper"}));
+  CHECK_THROWS_MATCHES(arm_executor()->execute(q, RunContext{}), DataError, MessageHas({"cannot reach the paper"}));
 }
 
 TEST_CASE("a trajectory off the paper is a DataError naming the stroke and step") {
   const ExecutionRequest q = request({straight(50, 200, 100), straight(100, 300, 40)});
-  CHECK_THROWS_MATCHES(arm()->execute(q, RunContext{}), DataError, MessageHas({"stroke 2 leaves the paper"}));
+  CHECK_THROWS_MATCHES(arm_executor()->execute(q, RunContext{}), DataError, MessageHas({"stroke 2 leaves the paper"}));
 }
 
 TEST_CASE("a corrupt MJCF file is refused when the plugin is created") {
   const auto file = std::filesystem::temp_directory_path() / "inklearn-corrupt-arm.xml";
   std::ofstream(file) << "<mujoco><worldbody><body name='a'><geom size='1'/></worldbody>";
-  CHECK_THROWS_MATCHES(arm({{"model", file.string()}}), ConfigError, MessageHas({"MuJoCo cannot load"}));
+  CHECK_THROWS_MATCHES(arm_executor({{"model", file.string()}}), ConfigError, MessageHas({"MuJoCo cannot load"}));
   std::filesystem::remove(file);
-  CHECK_THROWS_MATCHES(arm({{"model", "/nonexistent/arm.xml"}}), ConfigError, MessageHas({"cannot open"}));
+  CHECK_THROWS_MATCHES(arm_executor({{"model", "/nonexistent/arm.xml"}}), ConfigError, MessageHas({"cannot open"}));
 }

@@ -17,6 +17,10 @@ struct Color {
   std::uint8_t r = 0, g = 0, b = 0;
 };
 
+/// The figures' named colours: grays for context, the coloured ones from the Okabe-Ito palette.
+inline constexpr Color kBlack{0, 0, 0}, kDarkGray{110, 110, 110}, kGray{150, 150, 150}, kLightGray{205, 205, 205},
+    kBlue{0, 114, 178}, kVermilion{213, 94, 0}, kGreen{0, 158, 115}, kPurple{204, 121, 167};
+
 /// A qualitative palette (colour-blind safe, Okabe-Ito): index modulo its size.
 Color palette(int index);
 

@@ -14,9 +14,8 @@
 namespace inklearn::host::character {
 namespace {
 
-using plot::Color;
-const Color kGray{150, 150, 150}, kLight{205, 205, 205}, kBlack{0, 0, 0}, kBlue{0, 114, 178}, kOrange{213, 94, 0},
-    kGreen{0, 158, 115}, kPurple{204, 121, 167};
+using plot::Color, plot::kBlack, plot::kGray, plot::kLightGray, plot::kBlue, plot::kVermilion, plot::kGreen,
+    plot::kPurple;
 
 // The label in ASCII for the figure titles (the figure font has no CJK glyphs): "U+6C34".
 std::string ascii_label(const std::string& label) {
@@ -40,7 +39,7 @@ plot::Figure image_figure(const Options& o, const CharacterResult& r, const std:
   Eigen::MatrixXd frame(5, 2);  // the canvas, so every figure shows the whole image
   const double w = r.demonstration.width - 0.5, h = r.demonstration.height - 0.5;
   frame << -0.5, -0.5, w, -0.5, w, h, -0.5, h, -0.5, -0.5;
-  fig.add_line(frame, kLight, 1.0, "");
+  fig.add_line(frame, kLightGray, 1.0, "");
   return fig;
 }
 
@@ -90,9 +89,9 @@ void time_series_figure(const CharacterResult& r, const Options& o, const std::f
       plot::Figure fig(std::max(300, o.figure_width / 2), std::max(220, o.figure_height / 3));
       fig.set_title("stroke " + std::to_string(s.index + 1) + ": " + (dim == 0 ? "u" : "v") + " against time");
       fig.set_labels("t (px of arc length)", dim == 0 ? "u (px)" : "v (px)");
-      fig.add_points(against_time(s.time.time, s.stroke.samples, dim), {kLight}, 1.0, "samples");
+      fig.add_points(against_time(s.time.time, s.stroke.samples, dim), {kLightGray}, 1.0, "samples");
       fig.add_line(against_time(s.learnt.time, s.learnt.position, dim), kBlue, 2.5, "learnt");
-      fig.add_line(against_time(s.reproduction.time, s.reproduction.position, dim), kOrange, 1.5, "DMP reproduction",
+      fig.add_line(against_time(s.reproduction.time, s.reproduction.position, dim), kVermilion, 1.5, "DMP reproduction",
                    plot::LineStyle::kDashed);
       fig.add_line(against_time(s.generalised.time, s.generalised.position, dim), kGreen, 1.5, "DMP generalised");
       panels.push_back(std::move(fig));
@@ -113,13 +112,13 @@ void generalisation_figure(const CharacterResult& r, const Options& o, const std
     for (const auto& p : {start, end}) {
       Eigen::MatrixXd ray(2, 2);
       ray << r.centre.transpose(), p.transpose();
-      fig.add_line(ray, kLight, 1.0, "");
+      fig.add_line(ray, kLightGray, 1.0, "");
     }
     fig.add_line(s.learnt.position, kGray, 2.0, first ? "learnt (demonstration size)" : "");
     fig.add_line(s.generalised.position, kBlue, 2.5, first ? "DMP generalised" : "");
     fig.add_point(start, kGray, 3.0, "");
     fig.add_point(s.new_start, kGreen, 4.0, first ? "new start" : "");
-    fig.add_point(s.new_end, kOrange, 4.0, first ? "new end" : "");
+    fig.add_point(s.new_end, kVermilion, 4.0, first ? "new end" : "");
   }
   fig.add_point(r.centre, kBlack, 4.0, "perspective centre");
   fig.save_png(file);
@@ -167,8 +166,8 @@ void em_trace_figure(const CharacterResult& r, const Options& o, const std::file
 // the em box alone places them (dashed): for a registering extractor, the prior before and after.
 void strokes_figure(const CharacterResult& r, const Options& o, const std::filesystem::path& file) {
   plot::Figure fig = image_figure(o, r, "strokes (colour), prior trajectories: placed (dashed), as extracted (solid)");
-  const Color palette[] = {kBlue, kOrange, kGreen, kPurple, {230, 159, 0}, {86, 180, 233}, {240, 228, 66},
-                           {120, 120, 120}};
+  const Color palette[] = {kBlue,         kVermilion,     kGreen,         kPurple,
+                           {230, 159, 0}, {86, 180, 233}, {240, 228, 66}, {120, 120, 120}};
   for (std::size_t i = 0; i < r.prior_medians.size(); ++i)
     fig.add_line(r.prior_medians[i], kGray, 1.0, i == 0 ? "prior, placed by the em box" : "", plot::LineStyle::kDashed);
   for (std::size_t i = 0; i < r.strokes.size(); ++i) {

@@ -10,7 +10,7 @@ namespace inklearn::host::character {
 namespace {
 
 using plot::Color;
-const Color kLight{205, 205, 205}, kGray{150, 150, 150}, kRed{213, 94, 0}, kBlue{0, 114, 178};
+using plot::kBlue, plot::kGray, plot::kLightGray, plot::kVermilion;
 
 // Tip on the paper (canvas px, y down) where it touched, coloured by the normal force; the
 // commanded path in gray, the travel in the air dashed.
@@ -24,8 +24,8 @@ void path_figure(const Execution& e, const Options& o, int width, int height, co
   fig.set_y_down(true);
   Eigen::MatrixXd frame(5, 2);
   frame << -0.5, -0.5, width - 0.5, -0.5, width - 0.5, height - 0.5, -0.5, height - 0.5, -0.5, -0.5;
-  fig.add_line(frame, kLight, 1.0, "");
-  fig.add_line(r.target_canvas, kLight, 1.0, "commanded path (dashed: in the air)", plot::LineStyle::kDashed);
+  fig.add_line(frame, kLightGray, 1.0, "");
+  fig.add_line(r.target_canvas, kLightGray, 1.0, "commanded path (dashed: in the air)", plot::LineStyle::kDashed);
   const double top = std::max(1e-9, r.pressure.maxCoeff());
   std::vector<Eigen::Index> touching;
   for (Eigen::Index k = 0; k < r.steps(); ++k)
@@ -77,8 +77,8 @@ void joints_figure(const Execution& e, const Options& o, const std::filesystem::
     const double limit = r.velocity_limits[j];
     speed.set_title(name + " velocity (limit +-" + plot::tick_label(limit, 0.01) + " rad/s)");
     speed.set_labels("t (s)", "rad/s");
-    speed.add_line(level(r.time, limit), kRed, 1.0, "velocity limit", plot::LineStyle::kDashed);
-    speed.add_line(level(r.time, -limit), kRed, 1.0, "", plot::LineStyle::kDashed);
+    speed.add_line(level(r.time, limit), kVermilion, 1.0, "velocity limit", plot::LineStyle::kDashed);
+    speed.add_line(level(r.time, -limit), kVermilion, 1.0, "", plot::LineStyle::kDashed);
     speed.add_line(series(r.time, r.joint_velocity.col(j)), kGray, 1.5, "velocity");
     panels.push_back(std::move(speed));
   }

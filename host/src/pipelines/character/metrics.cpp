@@ -4,6 +4,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/glyph/glyph.hpp"
+#include "io/json_point.hpp"
 #include "pipelines/character/character.hpp"
 
 namespace inklearn::host::character {
@@ -47,8 +48,6 @@ nlohmann::json image_metrics(const Plugins& plugins, const GrayImage& reference,
 
 namespace {
 
-nlohmann::json point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
-
 nlohmann::json dmp_errors(const CharacterResult& r) {
   nlohmann::json strokes = nlohmann::json::array();
   double worst = 0.0, worst_end = 0.0;
@@ -82,7 +81,7 @@ nlohmann::json evaluate(CharacterResult& r, const Options& options, const Plugin
                         {"ink_iou", r.ink_iou},
                         {"generalised",
                          {{"scale", options.scale},
-                          {"centre", point(r.centre)},
+                          {"centre", json_point(r.centre)},
                           {"time_scale", options.time_scale},
                           {"reference", "generalised_reference.png"},
                           {"test", "generalised.png"},

@@ -8,6 +8,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/csv.hpp"
 #include "inklearn/host/fit.hpp"
+#include "io/json_point.hpp"
 #include "pipelines/character/character.hpp"
 
 namespace inklearn::host::character {
@@ -51,8 +52,6 @@ nlohmann::json rows(const Eigen::MatrixXd& m) {
   }
   return out;
 }
-
-nlohmann::json point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 int curved_count(const Mixture& m) {
   return static_cast<int>(std::count_if(m.components().begin(), m.components().end(),
@@ -103,8 +102,8 @@ nlohmann::json stroke_document(const StrokeResult& s) {
             {"end_error", s.dmp_end_error},
             {"parameters", s.dmp_parameters}}},
           {"generalised",
-           {{"start", point(s.new_start)},
-            {"end", point(s.new_end)},
+           {{"start", json_point(s.new_start)},
+            {"end", json_point(s.new_end)},
             {"start_error", s.generalised_start_error},
             {"end_error", s.generalised_end_error},
             {"duration", s.generalised.time[s.generalised.steps() - 1] - s.generalised.time[0]}}}};

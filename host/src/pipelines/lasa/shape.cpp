@@ -3,6 +3,7 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/trajectory_metrics.hpp"
+#include "io/json_point.hpp"
 #include "pipelines/lasa/lasa.hpp"
 
 namespace inklearn::host::lasa {
@@ -65,8 +66,6 @@ nlohmann::json compare(const LasaShape& shape, const ShapeResult& r, const Eigen
           {"to_demos_average", {{"rmse", sum_rmse / n}, {"dtw", sum_dtw / n}, {"dtw_mean", sum_dtw_mean / n}}},
           {"to_demos", per_demo}};
 }
-
-nlohmann::json point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 }  // namespace
 
@@ -169,9 +168,9 @@ nlohmann::json shape_metrics(const LasaShape& shape, const ShapeResult& r, const
           {"gmr", gmr},
           {"dmp_reproduction", repro},
           {"dmp_generalised",
-           {{"start", point(gen_start)},
-            {"start_offset", point(r.start_offset)},
-            {"goal", point(gmr_goal)},
+           {{"start", json_point(gen_start)},
+            {"start_offset", json_point(r.start_offset)},
+            {"goal", json_point(gmr_goal)},
             {"start_error", (r.generalised.position.row(0).transpose() - gen_start).norm()},
             {"goal_error", (gen_end - gmr_goal).norm()},
             {"dtw_mean_to_reproduction", gen_vs_repro.mean_cost},
