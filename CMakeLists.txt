@@ -15,6 +15,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(INKLEARN_WERROR "Treat warnings as errors (scripts/build.sh turns it on for every build)" OFF)
 option(INKLEARN_BUILD_TESTS "Build the Catch2 test suites" ON)
 option(INKLEARN_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Unity builds: every target compiles its sources in batches of up to 16 as one translation unit,
+# so Eigen, nlohmann-json and Catch2 are parsed, and their templates instantiated, once a batch
+# instead of once a file: a cold build in about half the CPU time. Off: one translation unit per
+# source file (quicker rebuilds while editing one file; docs/contributing.md).
+option(INKLEARN_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)
+set(CMAKE_UNITY_BUILD ${INKLEARN_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
 # Python bindings (python/): on by default when pybind11 and Python 3 headers are found.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, with numpy (a python3 on PATH may lack it)
