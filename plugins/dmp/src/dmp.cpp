@@ -18,7 +18,10 @@
 //
 // Rollout: the canonical system is solved in closed form, x(t) = exp(-alpha_x t / tau), so the
 // forcing term of every integration point is tabulated the same way before integrating; the linear
-// transformation system is then integrated per dimension by semi-implicit Euler or RK4.
+// transformation system is then integrated per dimension by semi-implicit Euler or RK4. The table
+// of the demonstration's own duration and step (before the amplitude, which is the only part a new
+// start or goal changes) is made once at learning, so a rollout at that timing - the reproduction
+// and a generalisation to a new start and goal - only integrates.
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -41,6 +44,9 @@ using inklearn::ParamType;
 constexpr double kGuardRelative = 1e-6;     // amplitude guard, relative to the demo's extent
 constexpr double kMaxRolloutSteps = 1e7;    // refuses rollouts that would not fit in memory
 constexpr double kMinLogActivation = -500;  // floor of log psi_i (see Dmp::activation)
+// psi_i where the exponent is at the floor. Eigen's vectorised exp and std::exp agree on it (a
+// test checks), so it does not matter which of the two a whole-vector evaluation would have used.
+const double kMinActivation = std::exp(kMinLogActivation);
 
 constexpr ParamSpec kParams[] = {
     {"n_basis", ParamType::kInteger, "80", 2, 10000, nullptr, false,
@@ -176,10 +182,10 @@ class Dmp final : public inklearn::MovementPrimitive {
     const Eigen::MatrixXd xf = (f_target.array().colwise() * x).matrix();
     const Eigen::VectorXd x2 = x.square().matrix();
     Eigen::MatrixXd num(n_basis_, d);
-    Eigen::ArrayXd den(n_basis_);
+    Eigen::ArrayXd den(n_basis_), exponent(n);
     Eigen::VectorXd psi(n);
     for (int i = 0; i < n_basis_; ++i) {
-      activation(x, i, psi);
+      activation(x, i, exponent, psi);
       num.row(i).noalias() = psi.transpose() * xf;
       den[i] = psi.dot(x2);
     }
@@ -187,6 +193,8 @@ class Dmp final : public inklearn::MovementPrimitive {
     // bases than samples) thus gets the unweighted least-squares weight, not 0/0.
     weights_ = (num.array().colwise() / den).rowwise() / amplitude_value_.transpose().array();
     z0_ = demo_velocity_ ? Eigen::VectorXd(tau_ * vel.row(0).transpose()) : Eigen::VectorXd::Zero(d);
+    own_shape_.resize(0, 0);
+    if (integration_steps(tau_, dt_) < kMaxRolloutSteps) own_shape_ = forcing_shape(tau_, dt_);
   }
 
   inklearn::Trajectory do_rollout(const inklearn::RolloutSpec& spec) const override {
@@ -202,7 +210,7 @@ class Dmp final : public inklearn::MovementPrimitive {
     const double tau = tau_ * spec.time_scale;
     const double dt = spec.dt > 0 ? spec.dt : dt_;
     const double steps = std::round(tau / dt);
-    if (!(steps * substeps_ < kMaxRolloutSteps))
+    if (!(integration_steps(tau, dt) < kMaxRolloutSteps))
       throw inklearn::ConfigError("dmp rollout: dt = " + std::to_string(dt) + " over a duration of " +
                                   std::to_string(tau) + " needs more than 1e7 integration steps; use a larger dt");
     const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(steps) + 1);
@@ -214,24 +222,11 @@ class Dmp final : public inklearn::MovementPrimitive {
     for (Eigen::Index j = 0; j < d; ++j)
       if (guarded_[static_cast<std::size_t>(j)]) amp[j] = 1.0;
 
-    // Forcing at every time the integrator evaluates it: step starts (Euler) or starts, midpoints
-    // and ends (RK4).
+    // Forcing at every time the integrator evaluates it (see forcing_shape), times the amplitude.
     const bool rk4 = integrator_ == Integrator::kRk4;
-    const Eigen::Index n_eval = rk4 ? 2 * m + 1 : m;
-    const double eval_step = rk4 ? 0.5 * h : h;
-    const Eigen::ArrayXd x =
-        (-alpha_x_ / tau * eval_step * Eigen::ArrayXd::LinSpaced(n_eval, 0.0, static_cast<double>(n_eval - 1))).exp();
-    // f = (Psi w / Psi 1) x a, accumulated one basis column at a time.
-    Eigen::MatrixXd weighted = Eigen::MatrixXd::Zero(n_eval, d);
-    Eigen::VectorXd total = Eigen::VectorXd::Zero(n_eval);
-    Eigen::VectorXd psi(n_eval);
-    for (int i = 0; i < n_basis_; ++i) {
-      activation(x, i, psi);
-      weighted.noalias() += psi * weights_.row(i);
-      total += psi;
-    }
     const Eigen::ArrayXXd forcing =
-        (weighted.array().colwise() * (x / total.array())).rowwise() * amp.transpose().array();
+        (tau == tau_ && dt == dt_ && own_shape_.size() > 0 ? own_shape_ : forcing_shape(tau, dt)).rowwise() *
+        amp.transpose().array();
 
     inklearn::Trajectory out;
     out.time = t0_ + dt * Eigen::ArrayXd::LinSpaced(n, 0.0, static_cast<double>(n - 1));
@@ -288,12 +283,52 @@ class Dmp final : public inklearn::MovementPrimitive {
   }
 
  private:
-  /// Activation of basis i at the phases x: exp(-h_i (x - c_i)^2), vectorised. The exponent is
-  /// clamped at kMinLogActivation: far-away bases then weigh e^-500 instead of underflowing (libm's
-  /// slow path), which changes no sum (the nearest basis always weighs at least
-  /// e^(-width_scale/4) >= e^-250).
-  void activation(const Eigen::ArrayXd& x, int i, Eigen::VectorXd& psi) const {
-    psi = (-widths_[i] * (x - centres_[i]).square()).max(kMinLogActivation).exp().matrix();
+  /// Integration steps of a rollout of duration tau at output step dt.
+  double integration_steps(double tau, double dt) const { return std::round(tau / dt) * substeps_; }
+
+  /// The forcing term without the amplitude, (Psi w / Psi 1) x, at every time the integrator of a
+  /// rollout of duration tau and output step dt evaluates it: the step starts (Euler) or starts,
+  /// midpoints and ends (RK4); accumulated one basis column at a time.
+  Eigen::ArrayXXd forcing_shape(double tau, double dt) const {
+    const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(std::round(tau / dt)) + 1);
+    const Eigen::Index m = (n - 1) * substeps_;
+    const double h = dt / substeps_;
+    const bool rk4 = integrator_ == Integrator::kRk4;
+    const Eigen::Index n_eval = rk4 ? 2 * m + 1 : m;
+    const double eval_step = rk4 ? 0.5 * h : h;
+    const Eigen::ArrayXd x =
+        (-alpha_x_ / tau * eval_step * Eigen::ArrayXd::LinSpaced(n_eval, 0.0, static_cast<double>(n_eval - 1))).exp();
+    Eigen::MatrixXd weighted = Eigen::MatrixXd::Zero(n_eval, weights_.cols());
+    Eigen::VectorXd total = Eigen::VectorXd::Zero(n_eval);
+    Eigen::ArrayXd exponent(n_eval);
+    Eigen::VectorXd psi(n_eval);
+    for (int i = 0; i < n_basis_; ++i) {
+      activation(x, i, exponent, psi);
+      weighted.noalias() += psi * weights_.row(i);
+      total += psi;
+    }
+    return weighted.array().colwise() * (x / total.array());
+  }
+
+  /// Activation of basis i at the phases x: exp(-h_i (x - c_i)^2), vectorised (`exponent` is
+  /// scratch space of x's size). The exponent is clamped at kMinLogActivation: far-away bases then
+  /// weigh e^-500 instead of underflowing (libm's slow path), which changes no sum (the nearest
+  /// basis always weighs at least e^(-width_scale/4) >= e^-250). Only the span between the first
+  /// and the last exponent above the floor goes through exp, the rest is kMinActivation; the span
+  /// starts at an even index and ends at an even one or at the end, so every element is computed
+  /// by the same exp (Eigen's two-lane packet, or std::exp for the last element of an odd size) as
+  /// when the whole vector is evaluated at once: the same values.
+  void activation(const Eigen::ArrayXd& x, int i, Eigen::ArrayXd& exponent, Eigen::VectorXd& psi) const {
+    const Eigen::Index n = x.size();
+    exponent = -widths_[i] * (x - centres_[i]).square();
+    Eigen::Index lo = 0, hi = n;
+    while (lo < n && !(exponent[lo] > kMinLogActivation)) ++lo;
+    while (hi > lo && !(exponent[hi - 1] > kMinLogActivation)) --hi;
+    lo -= lo % 2;
+    if (hi < n) hi += (hi - lo) % 2;
+    psi.head(lo).setConstant(kMinActivation);
+    psi.segment(lo, hi - lo) = exponent.segment(lo, hi - lo).max(kMinLogActivation).exp().matrix();
+    psi.tail(n - hi).setConstant(kMinActivation);
   }
 
   /// Raw forcing amplitude per dimension for a start and goal (before the guard).
@@ -322,6 +357,7 @@ class Dmp final : public inklearn::MovementPrimitive {
   Eigen::VectorXd y0_, goal_, z0_, amplitude_value_;
   std::vector<bool> guarded_;
   Eigen::MatrixXd weights_;  ///< N x D
+  Eigen::ArrayXXd own_shape_;  ///< forcing_shape(tau_, dt_) (empty if that rollout is too long)
 };
 
 inklearn::Plugin* create(const inklearn::Params& params) { return new Dmp(params); }

@@ -295,3 +295,11 @@ TEST_CASE("parameters report the gains, the demo's start, goal and duration") {
   CHECK(json_vector(p["y0"]).isApprox(demo.position.row(0).transpose()));
   CHECK(json_vector(p["g"]).isApprox(demo.position.bottomRows<1>().transpose()));
 }
+
+TEST_CASE("Eigen's vectorised exp and std::exp agree at the activation floor e^-500") {
+  // The plugin fills activations at the floor with std::exp(-500) instead of evaluating them;
+  // that is only the same as evaluating them if both exponentials give this value (5 elements:
+  // two-lane packets and a scalar tail).
+  const Eigen::ArrayXd floor = Eigen::ArrayXd::Constant(5, -500.0).exp();
+  for (Eigen::Index i = 0; i < floor.size(); ++i) CHECK(floor[i] == std::exp(-500.0));
+}
