@@ -104,55 +104,70 @@ Polyline resample(const Polyline& p, double spacing) {
   return out;
 }
 
+// DTW and Frechet run over the cost matrix row by row, keeping only the previous row: the
+// distances of a point of a to all of b (vectorised), then the recurrence (no n x m matrices).
+
+// d[j] = |a_i - b_j|, the squares summed in column order as (a.row(i) - b.row(j)).norm() does.
+void distances(const Polyline& a, Eigen::Index i, const Polyline& b, Eigen::ArrayXd& d) {
+  d = (b.col(0).array() - a(i, 0)).square();
+  for (Eigen::Index k = 1; k < b.cols(); ++k) d += (b.col(k).array() - a(i, k)).square();
+  d = d.sqrt();
+}
+
 double dtw_mean(const Polyline& a, const Polyline& b) {
   check_pair(a, b, "dtw");
-  const Eigen::MatrixXd d = pairwise(a, b);
   const Eigen::Index n = a.rows(), m = b.rows();
-  Eigen::MatrixXd cost(n, m);
-  Eigen::MatrixXi steps(n, m);
-  for (Eigen::Index i = 0; i < n; ++i)
+  Eigen::ArrayXd d(m), cost(m), prev_cost(m);
+  Eigen::ArrayXi steps(m), prev_steps(m);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    distances(a, i, b, d);
     for (Eigen::Index j = 0; j < m; ++j) {
       if (i == 0 && j == 0) {
-        cost(i, j) = d(i, j);
-        steps(i, j) = 1;
+        cost[j] = d[j];
+        steps[j] = 1;
         continue;
       }
       // Predecessor with the least cost; ties prefer the diagonal (shorter path).
       double best = std::numeric_limits<double>::infinity();
       int best_steps = 0;
-      const auto consider = [&](Eigen::Index pi, Eigen::Index pj) {
-        if (pi < 0 || pj < 0) return;
-        if (cost(pi, pj) < best || (cost(pi, pj) == best && steps(pi, pj) < best_steps))
-          best = cost(pi, pj), best_steps = steps(pi, pj);
+      const auto consider = [&](double c, int s) {
+        const bool take = c < best || (c == best && s < best_steps);
+        best = take ? c : best;
+        best_steps = take ? s : best_steps;
       };
-      consider(i - 1, j - 1);
-      consider(i - 1, j);
-      consider(i, j - 1);
-      cost(i, j) = best + d(i, j);
-      steps(i, j) = best_steps + 1;
+      if (i > 0 && j > 0) consider(prev_cost[j - 1], prev_steps[j - 1]);
+      if (i > 0) consider(prev_cost[j], prev_steps[j]);
+      if (j > 0) consider(cost[j - 1], steps[j - 1]);
+      cost[j] = best + d[j];
+      steps[j] = best_steps + 1;
     }
-  return cost(n - 1, m - 1) / steps(n - 1, m - 1);
+    cost.swap(prev_cost);
+    steps.swap(prev_steps);
+  }
+  return prev_cost[m - 1] / prev_steps[m - 1];
 }
 
 double discrete_frechet(const Polyline& a, const Polyline& b) {
   check_pair(a, b, "frechet");
-  const Eigen::MatrixXd d = pairwise(a, b);
   const Eigen::Index n = a.rows(), m = b.rows();
-  Eigen::MatrixXd ca(n, m);
-  for (Eigen::Index i = 0; i < n; ++i)
+  Eigen::ArrayXd d(m), ca(m), prev_ca(m);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    distances(a, i, b, d);
     for (Eigen::Index j = 0; j < m; ++j) {
       double prev;
       if (i == 0 && j == 0)
         prev = 0.0;
       else if (i == 0)
-        prev = ca(0, j - 1);
+        prev = ca[j - 1];
       else if (j == 0)
-        prev = ca(i - 1, 0);
+        prev = prev_ca[0];
       else
-        prev = std::min({ca(i - 1, j), ca(i - 1, j - 1), ca(i, j - 1)});
-      ca(i, j) = std::max(prev, d(i, j));
+        prev = std::min({prev_ca[j], prev_ca[j - 1], ca[j - 1]});
+      ca[j] = std::max(prev, d[j]);
     }
-  return ca(n - 1, m - 1);
+    ca.swap(prev_ca);
+  }
+  return prev_ca[m - 1];
 }
 
 double hausdorff(const Polyline& a, const Polyline& b) {

@@ -30,10 +30,6 @@ double median_of(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double dtw_px(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double spacing = kDistanceSpacing) {
-  return sm::dtw_mean(sm::resample(a, spacing), sm::resample(b, spacing));
-}
-
 // The reference medians in the sample frame and what they are.
 struct Reference {
   std::vector<Eigen::MatrixXd> medians;
@@ -101,15 +97,21 @@ Reference reference_of(const CharacterResult& r, const Options& o, const Prior& 
   return ref;
 }
 
-// Learnt stroke i -> reference median (index) or -1, by the least DTW in either direction.
+// Learnt stroke i -> reference median (index) or -1, by the least DTW in either direction (each
+// polyline resampled once).
 std::vector<int> match_strokes(const CharacterResult& r, const std::vector<Eigen::MatrixXd>& refs) {
+  std::vector<Eigen::MatrixXd> forward, backward;
+  for (const auto& m : refs) {
+    forward.push_back(sm::resample(m, kMatchSpacing));
+    backward.push_back(sm::resample(sm::reversed(m), kMatchSpacing));
+  }
   Eigen::MatrixXd cost(static_cast<Eigen::Index>(r.strokes.size()), static_cast<Eigen::Index>(refs.size()));
-  for (std::size_t i = 0; i < r.strokes.size(); ++i)
-    for (std::size_t j = 0; j < refs.size(); ++j) {
-      const Eigen::MatrixXd& l = r.strokes[i].learnt.position;
+  for (std::size_t i = 0; i < r.strokes.size(); ++i) {
+    const Eigen::MatrixXd l = sm::resample(r.strokes[i].learnt.position, kMatchSpacing);
+    for (std::size_t j = 0; j < refs.size(); ++j)
       cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          std::min(dtw_px(l, refs[j], kMatchSpacing), dtw_px(l, sm::reversed(refs[j]), kMatchSpacing));
-    }
+          std::min(sm::dtw_mean(l, forward[j]), sm::dtw_mean(l, backward[j]));
+  }
   return sm::assign(cost);
 }
 
@@ -170,12 +172,13 @@ nlohmann::json stroke_entry(const StrokeResult& s, int match, const Reference& r
                             const std::vector<Eigen::MatrixXd>& truth, Tally& t) {
   const Eigen::MatrixXd& l = s.learnt.position;
   const Smoothness sm_ = smoothness_of(s, t);
-  const double d = dtw_px(l, s.stroke.median);
+  const Eigen::MatrixXd l_fine = sm::resample(l, kDistanceSpacing),
+                        median_fine = sm::resample(s.stroke.median, kDistanceSpacing);
+  const double d = sm::dtw_mean(l_fine, median_fine);
   t.dtws.push_back(d);
   nlohmann::json e = {{"stroke", s.index + 1},
                       {"median_dtw_px", d},
-                      {"median_frechet_px", sm::discrete_frechet(sm::resample(l, kDistanceSpacing),
-                                                                 sm::resample(s.stroke.median, kDistanceSpacing))},
+                      {"median_frechet_px", sm::discrete_frechet(l_fine, median_fine)},
                       {"turning",
                        {{"learnt", sm_.learnt},
                         {"dmp", sm_.dmp},
@@ -194,11 +197,13 @@ nlohmann::json stroke_entry(const StrokeResult& s, int match, const Reference& r
     e["reference_stroke"] = match + 1;
     e["order_right"] = in_order;
     e["direction_right"] = forward;
-    e["reference_dtw_px"] = dtw_px(l, m);
+    e["reference_dtw_px"] = sm::dtw_mean(l_fine, sm::resample(m, kDistanceSpacing));
   }
   if (!truth.empty()) {
     const bool has = static_cast<std::size_t>(s.index) < truth.size();
-    const double td = has ? dtw_px(l, truth[static_cast<std::size_t>(s.index)]) : std::nan("");
+    const double td =
+        has ? sm::dtw_mean(l_fine, sm::resample(truth[static_cast<std::size_t>(s.index)], kDistanceSpacing))
+            : std::nan("");
     if (has) t.true_dtws.push_back(td);
     e["true_median_dtw_px"] = number_or_null(td);
   }
