@@ -47,6 +47,13 @@ struct SubbandStats {
   Vector9 lambda;
 };
 
+/// The statistics of a pair, and VIF's denominator (the reference's information, which depends
+/// on the reference alone).
+struct Analysis {
+  std::vector<SubbandStats> subbands;
+  double reference_information = 0.0;
+};
+
 }  // namespace
 
 // External linkage keeps the SIMD clones dispatched (simd.hpp).
@@ -224,38 +231,86 @@ bool analysable(int side) {
   return true;
 }
 
-/// The subband statistics of a pair: both pyramids, the reference GSM and the channel estimates.
-void analyse(const cv::Mat& ref_u8, const cv::Mat& dist_u8, std::vector<SubbandStats>& stats) {
+bool same_image(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && std::memcmp(a.data, b.data, a.total()) == 0;
+}
+
+/// What VIF and IFC compute from the reference alone: its pyramid, and per subband the GSM
+/// multiplier field on the valid blocks, the eigenvalues, and VIF's denominator.
+struct Reference {
+  cv::Mat image;  // a copy of the 8-bit reference
+  std::vector<PyramidLevel> pyramid;
+  std::vector<cv::Mat> ss;
+  std::vector<Vector9> lambda;
+  double information = 0.0;
+};
+
+/// The reference analysis of `ref_u8`; the last one is kept per thread and reused when the next
+/// reference has the same size and pixels (a study's variants of one character compare their
+/// renderings with one demonstration). A new analysis gets new matrices, so the statistics of a
+/// pair made from the previous one stay valid.
+const Reference& reference_analysis(const cv::Mat& ref_u8) {
+  thread_local Reference r;
+  if (!r.image.empty() && same_image(r.image, ref_u8)) return r;
+  r = Reference{};
+  cv::Mat ref;
+  ref_u8.convertTo(ref, CV_64F);
+  steerable_pyramid_bands(ref, r.pyramid);
+  for (const SubbandRef& sub : kSubbands) {
+    const PyramidLevel& level = r.pyramid[static_cast<std::size_t>(sub.level - 1)];
+    const cv::Mat& band = sub.band4 ? level.band4 : level.band1;
+    cv::Mat ss;
+    Vector9 lambda;
+    detail::reference_gsm(band(cv::Rect(0, 0, band.cols / kM * kM, band.rows / kM * kM)), ss, lambda);
+    const int off = border_blocks(sub.level);
+    r.ss.push_back(ss(cv::Rect(off, off, ss.cols - 2 * off, ss.rows - 2 * off)));
+    r.lambda.push_back(lambda);
+  }
+  // VIF's denominator, summed in the order of vif()'s loops.
+  double den = 0.0;
+  for (std::size_t i = 0; i < kSubbands.size(); ++i)
+    for (int j = 0; j < kDim; ++j) {
+      const double lambda = r.lambda[i](j);
+      for (int row = 0; row < r.ss[i].rows; ++row)
+        for (int c = 0; c < r.ss[i].cols; ++c) den += std::log2(1.0 + r.ss[i].at<double>(row, c) * lambda / kSigmaN2);
+    }
+  r.information = den;
+  ref_u8.copyTo(r.image);
+  return r;
+}
+
+/// The subband statistics of a pair: the reference's analysis (reference_analysis), the
+/// distorted image's pyramid and the channel estimates.
+void analyse(const cv::Mat& ref_u8, const cv::Mat& dist_u8, Analysis& analysis) {
   const int min_side = information_fidelity_min_side();
   if (ref_u8.rows < min_side || ref_u8.cols < min_side)
     throw DataError("VIF/IFC need images of at least " + std::to_string(min_side) + "x" + std::to_string(min_side) +
                     " pixels (4 pyramid levels), got " + std::to_string(ref_u8.cols) + "x" +
                     std::to_string(ref_u8.rows));
-  thread_local cv::Mat ref, dist;
-  thread_local std::vector<PyramidLevel> pr, pd;
-  ref_u8.convertTo(ref, CV_64F);
+  const Reference& reference = reference_analysis(ref_u8);
+  thread_local cv::Mat dist;
+  thread_local std::vector<PyramidLevel> pd;
   dist_u8.convertTo(dist, CV_64F);
-  steerable_pyramid_bands(ref, pr);
   steerable_pyramid_bands(dist, pd);
-  stats.resize(kSubbands.size());
+  analysis.subbands.resize(kSubbands.size());
   for (std::size_t i = 0; i < kSubbands.size(); ++i) {
     const SubbandRef& sub = kSubbands[i];
-    const PyramidLevel& lr = pr[static_cast<std::size_t>(sub.level - 1)];
+    const PyramidLevel& lr = reference.pyramid[static_cast<std::size_t>(sub.level - 1)];
     const PyramidLevel& ld = pd[static_cast<std::size_t>(sub.level - 1)];
     const cv::Mat& band_r = sub.band4 ? lr.band4 : lr.band1;
     const cv::Mat& band_d = sub.band4 ? ld.band4 : ld.band1;
     const cv::Rect crop(0, 0, band_r.cols / kM * kM, band_r.rows / kM * kM);
-    const cv::Mat y = band_r(crop), yn = band_d(crop);
-    SubbandStats& s = stats[i];
-    cv::Mat g, vv, ss;
-    detail::estimate_channel(y, yn, window_side(sub.level), g, vv);
-    detail::reference_gsm(y, ss, s.lambda);
+    SubbandStats& s = analysis.subbands[i];
+    cv::Mat g, vv;
+    detail::estimate_channel(band_r(crop), band_d(crop), window_side(sub.level), g, vv);
     const int off = border_blocks(sub.level);
     const cv::Rect valid(off, off, g.cols - 2 * off, g.rows - 2 * off);
     s.g = g(valid);
     s.vv = vv(valid);
-    s.ss = ss(valid);
+    s.ss = reference.ss[i];
+    s.lambda = reference.lambda[i];
   }
+  analysis.reference_information = reference.information;
 }
 
 enum class Fidelity { kVif, kIfc };
@@ -264,20 +319,17 @@ enum class Fidelity { kVif, kIfc };
 /// analysed is kept for the *other* metric only and dropped when it has used it. So VIF then
 /// IFC (or IFC then VIF) on one pair analyse it once, while a metric evaluated again on the same
 /// pair analyses it again (memory stays at one pair; repeated runs cost what one does).
-const std::vector<SubbandStats>& shared_analysis(const cv::Mat& ref_u8, const cv::Mat& dist_u8, Fidelity metric) {
+const Analysis& shared_analysis(const cv::Mat& ref_u8, const cv::Mat& dist_u8, Fidelity metric) {
   CV_Assert(ref_u8.type() == CV_8U && dist_u8.type() == CV_8U && ref_u8.size() == dist_u8.size() &&
             ref_u8.isContinuous() && dist_u8.isContinuous());
   struct Entry {
     cv::Mat ref, dist;  // copies of the pair
     Fidelity computed_by = Fidelity::kVif;
     bool kept = false;
-    std::vector<SubbandStats> stats;
+    Analysis stats;
   };
   thread_local Entry entry;
-  auto same = [](const cv::Mat& a, const cv::Mat& b) {
-    return a.size() == b.size() && std::memcmp(a.data, b.data, a.total()) == 0;
-  };
-  if (entry.kept && entry.computed_by != metric && same(entry.ref, ref_u8) && same(entry.dist, dist_u8)) {
+  if (entry.kept && entry.computed_by != metric && same_image(entry.ref, ref_u8) && same_image(entry.dist, dist_u8)) {
     entry.kept = false;
     return entry.stats;
   }
@@ -302,23 +354,23 @@ int information_fidelity_min_side() {
 }
 
 double vif(const cv::Mat& ref, const cv::Mat& dist) {
-  double num = 0.0, den = 0.0;
-  for (const SubbandStats& s : shared_analysis(ref, dist, Fidelity::kVif))
+  const Analysis& analysis = shared_analysis(ref, dist, Fidelity::kVif);
+  double num = 0.0;
+  for (const SubbandStats& s : analysis.subbands)
     for (int j = 0; j < kDim; ++j) {
       const double lambda = s.lambda(j);
       for (int r = 0; r < s.g.rows; ++r)
         for (int c = 0; c < s.g.cols; ++c) {
           const double g = s.g.at<double>(r, c), ss = s.ss.at<double>(r, c);
           num += std::log2(1.0 + g * g * ss * lambda / (s.vv.at<double>(r, c) + kSigmaN2));
-          den += std::log2(1.0 + ss * lambda / kSigmaN2);
         }
     }
-  return num / den;
+  return num / analysis.reference_information;
 }
 
 double ifc(const cv::Mat& ref, const cv::Mat& dist) {
   double sum = 0.0;
-  for (const SubbandStats& s : shared_analysis(ref, dist, Fidelity::kIfc))
+  for (const SubbandStats& s : shared_analysis(ref, dist, Fidelity::kIfc).subbands)
     for (int j = 0; j < kDim; ++j) {
       const double lambda = s.lambda(j);
       for (int r = 0; r < s.g.rows; ++r)

@@ -175,6 +175,26 @@ TEST_CASE("VIF, IFC and VOI are evaluated with the reference first") {
   CHECK(metric("voi")->evaluate(ref, noise).value == Approx(metric("voi")->evaluate(noise, ref).value).epsilon(1e-12));
 }
 
+TEST_CASE("VIF and IFC do not depend on what was evaluated before (the reference analysis kept per thread)") {
+  GrayImage ref = from_mat(read_gray("ref_water.png"));
+  const GrayImage blur = from_mat(read_gray("dist_blur.png")), noise = from_mat(read_gray("dist_noise.png"));
+  for (const std::string id : {"vif", "ifc"}) {
+    CAPTURE(id);
+    const auto m = metric(id);
+    const double first = m->evaluate(ref, blur).value;
+    m->evaluate(ref, noise);  // the same reference: its analysis is reused
+    CHECK(m->evaluate(ref, blur).value == first);
+    // One pixel of the same image changed (same buffer): analysed again, as a fresh analysis is.
+    ref.pixels[1000] ^= 0x40;
+    const double changed = m->evaluate(ref, blur).value;
+    CHECK(changed != first);
+    m->evaluate(noise, blur);  // another reference in between
+    CHECK(m->evaluate(ref, blur).value == changed);
+    ref.pixels[1000] ^= 0x40;
+    CHECK(m->evaluate(ref, blur).value == first);
+  }
+}
+
 TEST_CASE("a flat reference makes VIF unavailable with the reason, not a number") {
   const cv::Mat ref = read_gray("ref_water.png");
   const GrayImage flat = from_mat(cv::Mat(256, 256, CV_8U, cv::Scalar(255)));
