@@ -123,6 +123,19 @@ void write_image(const GrayImage& image, const std::filesystem::path& file) {
 }
 
 GrayImage scale_about(const GrayImage& image, const Eigen::Vector2d& centre, double k) {
+  // A study's variants of one character scale one demonstration about one centre, one run after
+  // another: the last scaling is kept per thread and reused for the same image (size and every
+  // pixel), centre and factor (bit for bit).
+  struct Last {
+    GrayImage image, scaled;
+    double parameters[3] = {0, 0, 0};
+    bool valid = false;
+  };
+  thread_local Last last;
+  const double parameters[3] = {centre.x(), centre.y(), k};
+  if (last.valid && last.image.width == image.width && last.image.height == image.height &&
+      last.image.pixels == image.pixels && std::memcmp(last.parameters, parameters, sizeof parameters) == 0)
+    return last.scaled;
   // Each output pixel is the mean of s x s supersamples; supersample X has its centre at
   // p' = (X + 0.5) / s - 0.5 in the sample frame, which comes from p = C + (p' - C) / k.
   constexpr int s = 4;
@@ -134,7 +147,12 @@ GrayImage scale_about(const GrayImage& image, const Eigen::Vector2d& centre, dou
   cv::warpAffine(to_mat(image), fine, inverse, cv::Size(image.width * s, image.height * s),
                  cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(255));
   cv::resize(fine, out, cv::Size(image.width, image.height), 0.0, 0.0, cv::INTER_AREA);
-  return from_mat(out);
+  last.valid = false;
+  last.scaled = from_mat(out);
+  last.image = image;
+  std::memcpy(last.parameters, parameters, sizeof parameters);
+  last.valid = true;
+  return last.scaled;
 }
 
 }  // namespace inklearn::host::character
