@@ -12,7 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <ostream>
-#include <tuple>
+#include <utility>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/compare.hpp"
@@ -225,7 +225,7 @@ class Progress {
 
 std::vector<std::vector<Task>> study_groups(const Plan& plan) {
   std::vector<std::vector<Task>> groups;
-  std::map<std::tuple<std::size_t, std::size_t, std::string>, std::size_t> index;
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> index;
   for (std::size_t i = 0; i < plan.items.size(); ++i)
     for (std::size_t v = 0; v < plan.variants.size(); ++v) {
       const std::string key = plan.adapter->fit_sharing_key(plan.runs[i][v].config.resolved);
@@ -234,7 +234,7 @@ std::vector<std::vector<Task>> study_groups(const Plan& plan) {
           groups.push_back({{i, v, s}});
           continue;
         }
-        const auto [it, added] = index.try_emplace({i, s, key}, groups.size());
+        const auto [it, added] = index.try_emplace({i, s}, groups.size());
         if (added) groups.emplace_back();
         groups[it->second].push_back({i, v, s});
       }

@@ -44,9 +44,11 @@ struct RunnerResult {
 RunnerResult execute_runs(const Plan& plan, const std::filesystem::path& out_dir, const std::set<RunKey>& completed,
                           RunLog& log, const RunnerOptions& options, std::ostream& progress);
 
-/// Every run of the study in groups, in plan order (item, then variant, then seed): runs of one
-/// item and seed whose configs give the same fit-sharing key form one group, run one after
-/// another by one worker on one FitCache; a run without a key is a group of one.
+/// Every run of the study in groups, in plan order (item, then variant, then seed): the runs of
+/// one item and seed whose configs give a fit-sharing key form one group, run one after another
+/// by one worker on one FitCache (the runs with the same key share fits; all of them share the
+/// analyses that the pipeline and the metric plugins keep of the item's reference image); a run
+/// without a key is a group of one.
 std::vector<std::vector<Task>> study_groups(const Plan& plan);
 
 /// The groups of slice `shard`: a contiguous stretch, about 1/count of them; slices of every
