@@ -71,7 +71,10 @@ class Coverage {
       : factor_(factor),
         cols_(width * factor),
         rows_(height * factor),
-        cells_(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0) {}
+        cells_(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0),
+        row_v_(static_cast<std::size_t>(rows_)) {
+    for (int r = 0; r < rows_; ++r) row_v_[static_cast<std::size_t>(r)] = (r + 0.5) / factor_ - 0.5;
+  }
 
   /// Marks the subsamples inside { q : (q - centre)^T m^-1 (q - centre) <= 1 }.
   void fill(const Eigen::Vector2d& centre, const Eigen::Matrix2d& m) {
@@ -85,7 +88,7 @@ class Coverage {
     // mid = -(b / a) dy and half = sqrt(a + (b^2 - a d) dy^2) / a.
     const double slope = b / a, inv_a = 1.0 / a, k2 = b * b - a * d;
     for (int r = row_lo; r <= row_hi; ++r) {
-      const double dy = (r + 0.5) / f - 0.5 - centre[1];
+      const double dy = row_v_[static_cast<std::size_t>(r)] - centre[1];
       const double disc = a + k2 * dy * dy;
       if (disc < 0.0) continue;
       const double half = std::sqrt(disc) * inv_a, mid = centre[0] - slope * dy;
@@ -145,6 +148,7 @@ class Coverage {
   int cols_;
   int rows_;
   std::vector<std::uint8_t> cells_;
+  std::vector<double> row_v_;  // v of each subsample row's centre, (r + 1/2) / factor - 1/2
   // Touched box in subsamples (empty while row_lo_ > row_hi_).
   int row_lo_ = std::numeric_limits<int>::max(), row_hi_ = -1;
   int col_lo_ = std::numeric_limits<int>::max(), col_hi_ = -1;
