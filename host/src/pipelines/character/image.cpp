@@ -108,8 +108,25 @@ std::vector<int> read_label_image(const std::filesystem::path& file, int width, 
 }
 
 GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std::string& source) {
+  // A study's variants of one character render one document, one run after another: the last
+  // rendering is kept per thread and reused for an equal document at the same size (`source`
+  // only names the document in errors).
+  struct Last {
+    nlohmann::json stroke_data;
+    int size = 0;
+    GrayImage image;
+    bool valid = false;
+  };
+  thread_local Last last;
+  if (last.valid && last.size == size && last.stroke_data == stroke_data) return last.image;
   const glyph::Glyph g = glyph::parse_glyph(stroke_data, source);
-  return glyph::rasterise(glyph::to_pixels(g, size, size));
+  GrayImage image = glyph::rasterise(glyph::to_pixels(g, size, size));
+  last.valid = false;
+  last.stroke_data = stroke_data;
+  last.size = size;
+  last.image = image;
+  last.valid = true;
+  return image;
 }
 
 void write_image(const GrayImage& image, const std::filesystem::path& file) {
