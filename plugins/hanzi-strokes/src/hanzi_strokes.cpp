@@ -45,6 +45,8 @@ struct Settings {
   double rim_tolerance = 1.5;
   double max_dropped_fraction = 0.05;
   double min_outline_ink = 0.8;
+
+  bool operator==(const Settings&) const = default;
 };
 
 std::string percent(double fraction) {
@@ -59,6 +61,39 @@ class HanziStrokes final : public StrokeExtractor {
 
  protected:
   StrokeSet do_extract(const StrokeInput& input, const RunContext& ctx) override {
+    // A study's variants of one character extract the strokes of one image with one document,
+    // one run after another: the last extraction is kept per thread and reused for the same
+    // settings, image (size and pixels) and document (`source` only names them in errors).
+    struct Last {
+      Settings settings;
+      GrayImage image;
+      nlohmann::json stroke_data;
+      StrokeSet strokes;
+      std::string report;
+      bool valid = false;
+    };
+    thread_local Last last;
+    if (last.valid && last.settings == s_ && last.image.width == input.image.width &&
+        last.image.height == input.image.height && last.image.pixels == input.image.pixels &&
+        last.stroke_data == input.stroke_data) {
+      ctx.report("hanzi-strokes", 1.0, last.report);
+      return last.strokes;
+    }
+    last.valid = false;
+    std::string report;
+    last.strokes = extract(input, report);
+    ctx.report("hanzi-strokes", 1.0, report);
+    last.settings = s_;
+    last.image = input.image;
+    last.stroke_data = input.stroke_data;
+    last.report = std::move(report);
+    last.valid = true;
+    return last.strokes;
+  }
+
+ private:
+  // The extraction itself; `report` gets the progress message.
+  StrokeSet extract(const StrokeInput& input, std::string& report) const {
     const GrayImage& image = input.image;
     const std::string& src = input.source;
     if (input.stroke_data.is_null())
@@ -77,14 +112,12 @@ class HanziStrokes final : public StrokeExtractor {
     StrokeSet out{image.width, image.height, {}};
     for (std::size_t k = 0; k < a.strokes.size(); ++k)
       out.strokes.push_back(make_stroke(a.strokes[k], glyph.medians[k]));
-    ctx.report("hanzi-strokes", 1.0,
-               std::to_string(a.ink) + " ink pixels (threshold " + std::to_string(threshold) +
-                   "): " + std::to_string(a.inside) + " inside outlines, " + std::to_string(a.rim) + " rim, " +
-                   std::to_string(a.dropped) + " dropped");
+    report = std::to_string(a.ink) + " ink pixels (threshold " + std::to_string(threshold) +
+             "): " + std::to_string(a.inside) + " inside outlines, " + std::to_string(a.rim) + " rim, " +
+             std::to_string(a.dropped) + " dropped";
     return out;
   }
 
- private:
   // Rejects stroke data that does not explain the image.
   void check(const Assignment& a, const StrokeInput& input, int threshold) const {
     const std::string& src = input.source;

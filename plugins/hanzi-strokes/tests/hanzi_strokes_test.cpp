@@ -169,3 +169,25 @@ TEST_CASE("a stroke of one pixel is a one-sample stroke; min_stroke_pixels can r
   // With subsampling the single pixel (off the grid) is kept all the same.
   CHECK(extract({img, doc, "dot"}, {{"subsample", 4}}).strokes[0].samples.rows() == 1);
 }
+
+TEST_CASE("an extraction does not depend on the one before (the last one is kept per thread)") {
+  StrokeInput in = character("6c34");
+  const StrokeSet first = extract(in);
+  const auto total = [](const StrokeSet& s) {
+    Eigen::Index n = 0;
+    for (const auto& st : s.strokes) n += st.samples.rows();
+    return n;
+  };
+  CHECK(total(extract(in, {{"subsample", 2}})) < total(first));  // other settings: extracted again
+  CHECK(total(extract(in)) == total(first));
+  // One ink pixel turned to paper: the same image size and document, another image.
+  const auto ink = std::find_if(in.image.pixels.begin(), in.image.pixels.end(), [](std::uint8_t p) { return p < 64; });
+  REQUIRE(ink != in.image.pixels.end());
+  *ink = 255;
+  CHECK(total(extract(in)) == total(first) - 1);
+  // Another document of the same image (one stroke less): rejected, not the kept strokes.
+  StrokeInput fewer = character("6c34");
+  fewer.stroke_data["strokes"].erase(fewer.stroke_data["strokes"].size() - 1);
+  fewer.stroke_data["medians"].erase(fewer.stroke_data["medians"].size() - 1);
+  CHECK_THROWS_AS(extract(fewer), DataError);
+}
