@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages inklearn builds and tests with. Idempotent; needs root (or sudo).
 set -euo pipefail
-PKGS=(cmake g++ make ccache pkg-config
+PKGS=(cmake g++ make ninja-build ccache pkg-config
       libeigen3-dev libopencv-dev libopencv-contrib-dev libceres-dev
       libboost-dev libboost-filesystem-dev catch2 nlohmann-json3-dev libvalijson-dev
       libcli11-dev libspdlog-dev libtbb-dev libmatio-dev zlib1g-dev libbenchmark-dev
