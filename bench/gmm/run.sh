@@ -8,6 +8,8 @@
 set -euo pipefail
 BUILD=$(cd "${1:?usage: bench/gmm/run.sh BUILD_DIR [--sizes LIST] [--iters N] [--reps-scale X]}" && pwd)
 shift
+[ -x "$BUILD/bin/gmm_em_bench" ] ||
+  { echo "bench/gmm/run.sh: $BUILD/bin/gmm_em_bench not found; build it with: cmake --build $BUILD --target gmm_em_bench gmm" >&2; exit 1; }
 HERE=$(cd "$(dirname "$0")" && pwd)
 # Debian's interpreter, the one python3-sklearn installs into (a pyenv python3 may come first on PATH).
 PYTHON=${PYTHON:-/usr/bin/python3}

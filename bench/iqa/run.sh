@@ -10,6 +10,8 @@
 set -euo pipefail
 BUILD=$(cd "${1:?usage: bench/iqa/run.sh BUILD_DIR [--reps N]}" && pwd)
 shift
+[ -x "$BUILD/bin/iqa_bench" ] ||
+  { echo "bench/iqa/run.sh: $BUILD/bin/iqa_bench not found; build it with: cmake --build $BUILD --target iqa_bench iqa" >&2; exit 1; }
 OUT=$(mktemp)
 trap 'rm -f "$OUT"' EXIT
 taskset -c "${IQA_BENCH_CPU:-1}" "$BUILD/bin/iqa_bench" --plugin-dir "$BUILD/lib/inklearn/plugins" "$@" | tee "$OUT"

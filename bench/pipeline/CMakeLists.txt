@@ -25,6 +25,7 @@ endforeach()
 # The 60-character check: every stroke's DMP reproduction within 0.5 % of its length (about 20 s;
 # skipped without the installed hanzi-writer-data package, scripts/setup-hanzi.sh).
 if(INKLEARN_BUILD_TESTS)
+  set_target_properties(character_sweep PROPERTIES EXCLUDE_FROM_ALL OFF)  # the test below runs it
   add_test(NAME e2e.character_dmp_60
     COMMAND character_sweep ${PROJECT_SOURCE_DIR}/configs/default.json --set "/metrics=[]" --set /outputs/figures=false
             --max-dmp-error 0.005)
