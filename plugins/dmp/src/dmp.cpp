@@ -224,9 +224,10 @@ class Dmp final : public inklearn::MovementPrimitive {
 
     // Forcing at every time the integrator evaluates it (see forcing_shape), times the amplitude.
     const bool rk4 = integrator_ == Integrator::kRk4;
-    const Eigen::ArrayXXd forcing =
-        (tau == tau_ && dt == dt_ && own_shape_.size() > 0 ? own_shape_ : forcing_shape(tau, dt)).rowwise() *
-        amp.transpose().array();
+    Eigen::ArrayXXd other_shape;  // for another timing than the demonstration's
+    const Eigen::ArrayXXd& shape =
+        tau == tau_ && dt == dt_ && own_shape_.size() > 0 ? own_shape_ : (other_shape = forcing_shape(tau, dt));
+    const Eigen::ArrayXXd forcing = shape.rowwise() * amp.transpose().array();
 
     inklearn::Trajectory out;
     out.time = t0_ + dt * Eigen::ArrayXd::LinSpaced(n, 0.0, static_cast<double>(n - 1));
@@ -356,7 +357,7 @@ class Dmp final : public inklearn::MovementPrimitive {
   double t0_ = 0, tau_ = 1, dt_ = 0, extent_ = 0;
   Eigen::VectorXd y0_, goal_, z0_, amplitude_value_;
   std::vector<bool> guarded_;
-  Eigen::MatrixXd weights_;  ///< N x D
+  Eigen::MatrixXd weights_;    ///< N x D
   Eigen::ArrayXXd own_shape_;  ///< forcing_shape(tau_, dt_) (empty if that rollout is too long)
 };
 
