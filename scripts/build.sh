@@ -13,7 +13,7 @@ export CCACHE_BASEDIR=$root CCACHE_NOHASHDIR=true
 # objects as soon as their sources are ready, where Make first waits for the target's dependencies
 # to be linked, so both cores stay busy from the first file on.
 generator=()
-[ -f "$build/CMakeCache.txt" ] || ! command -v ninja >/dev/null || generator=(-G Ninja)
+if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
 mkdir -p "$build"
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DINKLEARN_WERROR=ON "$@" >"$build/configure.log" 2>&1 \
   || { cat "$build/configure.log"; echo "build.sh: cmake configure failed (log above)"; exit 1; }
