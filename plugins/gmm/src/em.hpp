@@ -5,10 +5,11 @@
 ///
 /// Layout and arithmetic (per pass over the data, N samples, D dimensions, K components):
 /// - Samples stay where the caller has them (N x D, column-major: each coordinate contiguous).
-/// - Data are processed in blocks of kBlock samples that stay in L1/L2. For each component the
-///   block is whitened by forward substitution with the Cholesky factor L of its covariance,
-///   y = L^-1 (x - mu), one vector operation per (row, column) pair of L, so the Mahalanobis term
-///   is |y|^2. The log-sum-exp over components and the responsibilities follow on the block.
+/// - Data are processed in blocks of kBlock samples that stay in L1/L2 (the kernels of
+///   kernels.hpp, vectorised at the CPU's width). For each component the block is whitened by
+///   forward substitution with the Cholesky factor L of its covariance, y = L^-1 (x - mu), one
+///   vector operation per (row, column) pair of L, so the Mahalanobis term is |y|^2. The
+///   log-sum-exp over components and the responsibilities follow on the block.
 /// - The M-step statistics are accumulated in the same pass, in each component's whitened frame:
 ///   n_k = sum r, s_k = sum r y, S_k = sum r y y^T. With m = s_k / n_k the new parameters are
 ///   mu' = mu + L m and Sigma' = L (S_k / n_k - m m^T) L^T + reg_covar I. The centred statistics
@@ -24,6 +25,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "kernels.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/progress.hpp"
 
@@ -32,11 +34,7 @@ namespace {
 
 /// Sample matrix as handed to a mixture plugin: N x D, column-major, inner stride 1.
 using Samples = Eigen::Ref<const Eigen::MatrixXd>;
-using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
-using ConstArrayMap = Eigen::Map<const Eigen::ArrayXd>;
 
-/// Samples per block of a pass (buffers: (D + 1) K kBlock doubles, e.g. 64 KiB for D = 3, K = 8).
-constexpr Eigen::Index kBlock = 256;
 constexpr double kLog2Pi = 1.8378770664093454836;
 /// A component is empty when its weight (n_k / N) is at most this: nothing left to estimate.
 constexpr double kEmptyWeight = 10.0 * std::numeric_limits<double>::epsilon();
@@ -111,14 +109,14 @@ class Em {
         k_(components),
         reg_covar_(reg_covar),
         factors_(static_cast<std::size_t>(components)),
+        views_(static_cast<std::size_t>(components)),
         y_(kBlock * d_ * k_),
         lp_(kBlock * k_),
         top_(kBlock),
         sum_(kBlock),
-        tmp_(kBlock),
         count_(k_),
         first_(d_, k_),
-        second_(static_cast<std::size_t>(components), Eigen::MatrixXd(d_, d_)) {}
+        second_(d_, d_ * k_) {}
 
   /// Runs EM from `theta` (the K starting components) with the given options.
   /// \throws DataError when a degenerate component cannot be re-seeded (samples spanning fewer
@@ -363,81 +361,28 @@ class Em {
 
   /// One pass over the data with the current factors: returns sum_n log p(x_n); stores the
   /// per-sample values into `per_sample` (length N) when given; accumulates the M-step
-  /// statistics when `accumulate`.
+  /// statistics when `accumulate`. Buffers: (D + 1) K kBlock doubles, e.g. 64 KiB for D = 3,
+  /// K = 8.
   double pass(bool accumulate, double* per_sample) {
     if (accumulate) {
       count_.setZero();
       first_.setZero();
-      for (auto& s : second_) s.setZero();
+      second_.setZero();
     }
-    double total = 0.0;
-    for (Eigen::Index start = 0; start < n_; start += kBlock) {
-      const Eigen::Index len = std::min(kBlock, n_ - start);
-      whiten_block(start, len);
-      total += normalise_block(len, per_sample != nullptr ? per_sample + start : nullptr);
-      if (accumulate) accumulate_block(len);
-    }
-    return total;
-  }
-
-  double* y(int k, Eigen::Index j) { return y_.data() + (static_cast<Eigen::Index>(k) * d_ + j) * kBlock; }
-  double* lp(int k) { return lp_.data() + static_cast<Eigen::Index>(k) * kBlock; }
-
-  /// For every component: y = L^-1 (x - mu) on the block, and lp = log w p(x).
-  void whiten_block(Eigen::Index start, Eigen::Index len) {
     for (int k = 0; k < k_; ++k) {
       const Factor& f = factors_[static_cast<std::size_t>(k)];
-      ArrayMap norm2(lp(k), len);
-      for (Eigen::Index j = 0; j < d_; ++j) {
-        ArrayMap yj(y(k, j), len);
-        yj = (ConstArrayMap(x_.data() + j * x_.outerStride() + start, len) - f.mean[j]) * f.inv_diag[j];
-        for (Eigen::Index i = 0; i < j; ++i) yj -= f.sub(j, i) * ArrayMap(y(k, i), len);
-        if (j == 0)
-          norm2 = yj.square();
-        else
-          norm2 += yj.square();
-      }
-      norm2 = f.log_norm - 0.5 * norm2;
+      views_[static_cast<std::size_t>(k)] = {f.mean.data(), f.inv_diag.data(), f.sub.data(), f.log_norm};
     }
-  }
-
-  /// Turns lp into responsibilities (log-sum-exp per sample); returns the block's log-likelihood.
-  double normalise_block(Eigen::Index len, double* per_sample) {
-    ArrayMap top(top_.data(), len);
-    ArrayMap sum(sum_.data(), len);
-    top = ArrayMap(lp(0), len);
-    for (int k = 1; k < k_; ++k) top = top.max(ArrayMap(lp(k), len));
-    for (int k = 0; k < k_; ++k) {
-      ArrayMap r(lp(k), len);
-      r = (r - top).exp();
-      if (k == 0)
-        sum = r;
-      else
-        sum += r;
+    Block block{nullptr, x_.outerStride(), 0, static_cast<int>(d_), k_, views_.data(),
+                y_.data(), lp_.data(), top_.data(), sum_.data()};
+    double total = 0.0;
+    for (Eigen::Index start = 0; start < n_; start += kBlock) {
+      block.x = x_.data() + start;
+      block.len = std::min<Eigen::Index>(kBlock, n_ - start);
+      total += estep_block(block, per_sample != nullptr ? per_sample + start : nullptr);
+      if (accumulate) accumulate_block(block, count_.data(), first_.data(), second_.data());
     }
-    ArrayMap logp(tmp_.data(), len);
-    logp = top + sum.log();
-    if (per_sample != nullptr) ArrayMap(per_sample, len) = logp;
-    const double block_total = logp.sum();
-    sum = sum.inverse();
-    for (int k = 0; k < k_; ++k) ArrayMap(lp(k), len) *= sum;
-    return block_total;
-  }
-
-  /// Adds the block's n_k, sum r y and sum r y y^T (upper triangle) for every component.
-  void accumulate_block(Eigen::Index len) {
-    ArrayMap weighted(tmp_.data(), len);
-    for (int k = 0; k < k_; ++k) {
-      const ArrayMap r(lp(k), len);
-      Eigen::MatrixXd& s2 = second_[static_cast<std::size_t>(k)];
-      count_[k] += r.sum();
-      for (Eigen::Index i = 0; i < d_; ++i) {
-        const ArrayMap yi(y(k, i), len);
-        weighted = r * yi;
-        first_(i, k) += weighted.sum();
-        for (Eigen::Index j = i; j < d_; ++j) s2(i, j) += (weighted * ArrayMap(y(k, j), len)).sum();
-      }
-    }
+    return total;
   }
 
   /// New parameters from the statistics of the last accumulating pass (whitened frame of the
@@ -452,7 +397,7 @@ class Em {
       if (!(g.weight > kEmptyWeight)) continue;
       const Factor& f = factors_[static_cast<std::size_t>(k)];
       const Eigen::VectorXd shift = first_.col(k) / nk;
-      Eigen::MatrixXd centred = second_[static_cast<std::size_t>(k)].selfadjointView<Eigen::Upper>();
+      Eigen::MatrixXd centred = second_.middleCols(k * d_, d_).selfadjointView<Eigen::Upper>();
       centred = centred / nk - shift * shift.transpose();
       g.mean = f.mean + f.chol * shift;
       g.cov = f.chol * centred * f.chol.transpose();
@@ -466,10 +411,11 @@ class Em {
   int k_;
   double reg_covar_;
   std::vector<Factor> factors_;
-  Eigen::VectorXd y_, lp_, top_, sum_, tmp_;
+  std::vector<ComponentFactor> views_;  ///< the kernels' view of factors_, refreshed per pass
+  Eigen::VectorXd y_, lp_, top_, sum_;
   Eigen::VectorXd count_;
   Eigen::MatrixXd first_;
-  std::vector<Eigen::MatrixXd> second_;
+  Eigen::MatrixXd second_;  ///< D x (K D): component k's sum r y y^T (upper triangle) in columns k D ..
 };
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "em.hpp"
+#include "kernels.hpp"
 #include "inklearn/core/rng.hpp"
 
 namespace inklearn::gmm_plugin {
@@ -29,10 +30,11 @@ struct Clustering {
   double sse = 0.0;         ///< sum of squared distances to the nearest centre
 };
 
-/// Squared distances of every sample to `centre`, written to `out` (length N).
+/// Squared distances of every sample to `centre`, written to `out` (length N; kernels.hpp).
 void squared_distances(const Samples& x, const Eigen::VectorXd& centre, Eigen::ArrayXd& out) {
-  out = (x.col(0).array() - centre[0]).square();
-  for (Eigen::Index j = 1; j < x.cols(); ++j) out += (x.col(j).array() - centre[j]).square();
+  out.resize(x.rows());
+  gmm_plugin::squared_distances(x.data(), x.outerStride(), x.rows(), static_cast<int>(x.cols()), centre.data(),
+                                out.data());
 }
 
 /// Greedy k-means++: each new centre is the best (lowest resulting SSE) of 2 + ln K samples drawn
@@ -89,58 +91,65 @@ Eigen::MatrixXd seed_random(const Samples& x, int k, Rng& rng) {
   return centres;
 }
 
-/// Assigns every sample to its nearest centre (ties: the lowest index). Fills `labels` and
-/// `distance` (squared distance to the nearest centre) and returns how many labels changed.
+/// Assigns every sample to its nearest centre (ties: the lowest index; kernels.hpp). Fills
+/// `labels` and `distance` (squared distance to the nearest centre) and returns how many labels
+/// changed.
 Eigen::Index assign(const Samples& x, const Eigen::MatrixXd& centres, std::vector<int>& labels,
                     Eigen::ArrayXd& distance) {
-  const Eigen::Index n = x.rows(), d = x.cols(), k = centres.cols();
-  Eigen::ArrayXd dist(kBlock), nearest(kBlock), which(kBlock);
+  const Eigen::Index n = x.rows(), k = centres.cols();
+  Eigen::ArrayXd dist(kBlock), which(kBlock);
   Eigen::Index changed = 0;
   for (Eigen::Index start = 0; start < n; start += kBlock) {
     const Eigen::Index len = std::min(kBlock, n - start);
-    for (Eigen::Index c = 0; c < k; ++c) {
-      auto current = dist.head(len);
-      current = (x.col(0).segment(start, len).array() - centres(0, c)).square();
-      for (Eigen::Index j = 1; j < d; ++j) current += (x.col(j).segment(start, len).array() - centres(j, c)).square();
-      if (c == 0) {
-        nearest.head(len) = current;
-        which.head(len).setZero();
-        continue;
-      }
-      // Running minimum and its index, branch-free over disjoint buffers so that GCC vectorises
-      // it (index += closer * (label - index) is exact: small integers times 0 or 1).
-      const auto label = static_cast<double>(c);
-      const double* __restrict candidate = dist.data();
-      double* __restrict best = nearest.data();
-      double* __restrict index = which.data();
-      for (Eigen::Index b = 0; b < len; ++b) {
-        const double value = candidate[b], old = best[b];
-        const auto closer = static_cast<double>(value < old);
-        best[b] = value < old ? value : old;
-        index[b] += closer * (label - index[b]);
-      }
-    }
+    nearest_centres(x.data() + start, x.outerStride(), len, static_cast<int>(x.cols()), centres.data(),
+                    static_cast<int>(k), dist.data(), distance.data() + start, which.data());
     for (Eigen::Index b = 0; b < len; ++b) {
       int& label = labels[static_cast<std::size_t>(start + b)];
       const int best = static_cast<int>(which[b]);
       changed += label != best;
       label = best;
     }
-    distance.segment(start, len) = nearest.head(len);
   }
   return changed;
 }
 
-/// Per-cluster coordinate sums (D x K) and sizes of a labelling.
+/// Sums of coordinate j over the samples [begin, end), all labelled `label`, added in index
+/// order to sums(j, label) for j < D (D known at compile time: the D running sums are independent
+/// chains of additions in registers).
+template <int D>
+void add_run(const Samples& x, Eigen::Index begin, Eigen::Index end, int label, Eigen::MatrixXd& sums) {
+  double running[D];
+  for (int j = 0; j < D; ++j) running[j] = sums(j, label);
+  for (Eigen::Index i = begin; i < end; ++i)
+    for (int j = 0; j < D; ++j) running[j] += x(i, j);
+  for (int j = 0; j < D; ++j) sums(j, label) = running[j];
+}
+
+/// Per-cluster coordinate sums (D x K) and sizes of a labelling. Each sum adds its samples in
+/// index order; a run of equal labels (samples along a stroke) keeps its running sums in
+/// registers instead of storing and reloading them per sample (the same additions).
 void cluster_sums(const Samples& x, const std::vector<int>& labels, Eigen::MatrixXd& sums, Eigen::VectorXd& counts) {
   const Eigen::Index n = x.rows(), d = x.cols();
   sums.setZero();
   counts.setZero();
-  for (Eigen::Index j = 0; j < d; ++j) {
-    const double* xj = x.data() + j * x.outerStride();
-    for (Eigen::Index i = 0; i < n; ++i) sums(j, labels[static_cast<std::size_t>(i)]) += xj[i];
+  for (Eigen::Index i = 0; i < n;) {
+    const int label = labels[static_cast<std::size_t>(i)];
+    Eigen::Index end = i + 1;
+    while (end < n && labels[static_cast<std::size_t>(end)] == label) ++end;
+    switch (d) {
+      case 1: add_run<1>(x, i, end, label, sums); break;
+      case 2: add_run<2>(x, i, end, label, sums); break;
+      case 3: add_run<3>(x, i, end, label, sums); break;
+      default:
+        for (Eigen::Index j = 0; j < d; ++j) {
+          double running = sums(j, label);
+          for (Eigen::Index s = i; s < end; ++s) running += x(s, j);
+          sums(j, label) = running;
+        }
+    }
+    counts[label] += static_cast<double>(end - i);  // exact: whole numbers below 2^53
+    i = end;
   }
-  for (const int label : labels) counts[label] += 1.0;
 }
 
 /// Lloyd iterations from `centres` until no label changes, the centres move less than

@@ -1,0 +1,214 @@
+/// \file kernels.cpp
+/// The EM pass's and k-means' per-block kernels (kernels.hpp): plain loops over the block's samples that GCC
+/// vectorises, compiled twice (x86-64-v3 and generic x86-64) and dispatched when the plugin is
+/// loaded. Both clones do the same IEEE operations in the same order (no FMA contraction:
+/// -ffp-contract=off; sums in a fixed number of lanes), so a fit does not depend on the CPU.
+#include "kernels.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define INKLEARN_GMM_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define INKLEARN_GMM_CLONES
+#endif
+
+namespace inklearn::gmm_plugin {
+namespace {
+
+/// exp(x) for x <= 0 (the log-sum-exp's exponents), in a form GCC vectorises: x = n ln 2 + r
+/// with |r| <= ln 2 / 2 (Cody-Waite split of ln 2), e^r by its Taylor polynomial of degree 13
+/// (truncation below 1e-17 relative), 2^n built in the exponent bits. exp(0) is exactly 1;
+/// x below -708 (where 2^n would leave the normal range) gives 0, and NaN stays NaN.
+[[gnu::always_inline]] inline double exp_nonpositive(double x) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 0x3FE62E42FEE00000: n kLn2Hi is exact
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kShifter = 6755399441055744.0;  // 1.5 2^52: adding it rounds to an integer
+  const double shifted = x * kLog2e + kShifter;
+  const double n = shifted - kShifter;
+  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+  double p = 1.0 / 6227020800.0;  // 1/13!
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const std::int64_t exponent = std::bit_cast<std::int64_t>(shifted) - std::bit_cast<std::int64_t>(kShifter);
+  const double scale = std::bit_cast<double>((exponent + 1023) << 52);
+  return x < -708.0 ? 0.0 : p * scale;
+}
+
+/// SIMD lanes of the sums over samples: eight running sums, lane l taking samples b = l mod 8,
+/// combined pairwise. A fixed number of lanes (not the vector width) keeps the rounding, hence
+/// the fit, the same in both clones: two 4-wide AVX2 vectors or four SSE2 ones (independent
+/// chains of additions either way).
+constexpr std::ptrdiff_t kLanes = 8;
+
+/// Sum of f(b) over b in [0, len), in kLanes lanes.
+template <class F>
+[[gnu::always_inline]] inline double lane_reduce(std::ptrdiff_t len, F f) {
+  double lane[kLanes] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  std::ptrdiff_t b = 0;
+  for (; b + kLanes <= len; b += kLanes)
+    for (std::ptrdiff_t l = 0; l < kLanes; ++l) lane[l] += f(b + l);
+  for (std::ptrdiff_t l = 0; b < len; ++b, ++l) lane[l] += f(b);
+  return ((lane[0] + lane[4]) + (lane[2] + lane[6])) + ((lane[1] + lane[5]) + (lane[3] + lane[7]));
+}
+
+/// Sum of a[0..len).
+[[gnu::always_inline]] inline double lane_sum(const double* __restrict a, std::ptrdiff_t len) {
+  return lane_reduce(len, [a](std::ptrdiff_t b) { return a[b]; });
+}
+
+/// Sum of a[b] c[b] over [0, len).
+[[gnu::always_inline]] inline double lane_dot(const double* __restrict a, const double* __restrict c,
+                                              std::ptrdiff_t len) {
+  return lane_reduce(len, [a, c](std::ptrdiff_t b) { return a[b] * c[b]; });
+}
+
+/// Samples per product of per-sample sums in the log-likelihood: each sum lies in [1, K] and
+/// K <= 1000 (the parameter's bound), so a product of 16 stays below 1e48.
+constexpr std::ptrdiff_t kProductGroup = 16;
+
+}  // namespace
+
+INKLEARN_GMM_CLONES
+double estep_block(const Block& block, double* per_sample) {
+  const std::ptrdiff_t len = block.len, d = block.d;
+  // lp = log w_k - |y|^2 / 2 with y = L^-1 (x - mu), by forward substitution, coordinate by
+  // coordinate over the whole block.
+  for (int k = 0; k < block.k; ++k) {
+    const ComponentFactor& f = block.factors[k];
+    double* __restrict norm2 = block.lp + k * kBlock;
+    for (std::ptrdiff_t j = 0; j < d; ++j) {
+      double* __restrict yj = block.y + (k * d + j) * kBlock;
+      const double* __restrict xj = block.x + j * block.stride;
+      const double mean = f.mean[j], inv = f.inv_diag[j];
+      for (std::ptrdiff_t b = 0; b < len; ++b) yj[b] = (xj[b] - mean) * inv;
+      for (std::ptrdiff_t i = 0; i < j; ++i) {
+        const double s = f.sub[j + i * d];
+        const double* __restrict yi = block.y + (k * d + i) * kBlock;
+        for (std::ptrdiff_t b = 0; b < len; ++b) yj[b] -= s * yi[b];
+      }
+      if (j == 0)
+        for (std::ptrdiff_t b = 0; b < len; ++b) norm2[b] = yj[b] * yj[b];
+      else
+        for (std::ptrdiff_t b = 0; b < len; ++b) norm2[b] += yj[b] * yj[b];
+    }
+    const double log_norm = f.log_norm;
+    for (std::ptrdiff_t b = 0; b < len; ++b) norm2[b] = log_norm - 0.5 * norm2[b];
+  }
+  // Log-sum-exp per sample: top = max_k lp, sum = sum_k e^(lp - top) in [1, K].
+  double* __restrict top = block.top;
+  double* __restrict sum = block.sum;
+  for (std::ptrdiff_t b = 0; b < len; ++b) top[b] = block.lp[b];
+  for (int k = 1; k < block.k; ++k) {
+    const double* __restrict lp = block.lp + k * kBlock;
+    for (std::ptrdiff_t b = 0; b < len; ++b) top[b] = lp[b] > top[b] ? lp[b] : top[b];
+  }
+  for (int k = 0; k < block.k; ++k) {
+    double* __restrict r = block.lp + k * kBlock;
+    for (std::ptrdiff_t b = 0; b < len; ++b) r[b] = exp_nonpositive(r[b] - top[b]);
+    if (k == 0)
+      for (std::ptrdiff_t b = 0; b < len; ++b) sum[b] = r[b];
+    else
+      for (std::ptrdiff_t b = 0; b < len; ++b) sum[b] += r[b];
+  }
+  // sum_b log p(x_b) = sum_b top_b + sum_b log sum_b: the logarithms taken of products of
+  // kProductGroup sums (one log per group instead of one per sample), or per sample when asked.
+  double total = lane_sum(top, len);
+  if (per_sample != nullptr) {
+    for (std::ptrdiff_t b = 0; b < len; ++b) {
+      per_sample[b] = top[b] + std::log(sum[b]);
+      total += std::log(sum[b]);
+    }
+  } else {
+    for (std::ptrdiff_t g = 0; g < len; g += kProductGroup) {
+      const std::ptrdiff_t end = g + kProductGroup < len ? g + kProductGroup : len;
+      double product = 1.0;
+      for (std::ptrdiff_t b = g; b < end; ++b) product *= sum[b];
+      total += std::log(product);
+    }
+  }
+  for (std::ptrdiff_t b = 0; b < len; ++b) sum[b] = 1.0 / sum[b];
+  for (int k = 0; k < block.k; ++k) {
+    double* __restrict r = block.lp + k * kBlock;
+    for (std::ptrdiff_t b = 0; b < len; ++b) r[b] *= sum[b];
+  }
+  return total;
+}
+
+INKLEARN_GMM_CLONES
+void accumulate_block(const Block& block, double* count, double* first, double* second) {
+  const std::ptrdiff_t len = block.len, d = block.d;
+  double* __restrict weighted = block.sum;  // free after estep_block
+  for (int k = 0; k < block.k; ++k) {
+    const double* __restrict r = block.lp + k * kBlock;
+    double* s2 = second + k * d * d;
+    count[k] += lane_sum(r, len);
+    for (std::ptrdiff_t i = 0; i < d; ++i) {
+      const double* __restrict yi = block.y + (k * d + i) * kBlock;
+      for (std::ptrdiff_t b = 0; b < len; ++b) weighted[b] = r[b] * yi[b];
+      first[i + k * d] += lane_sum(weighted, len);
+      for (std::ptrdiff_t j = i; j < d; ++j) s2[i + j * d] += lane_dot(weighted, block.y + (k * d + j) * kBlock, len);
+    }
+  }
+}
+
+namespace {
+
+/// out[b] = sum_j (x_j[b] - centre_j)^2, j = 0, 1, .. in order.
+[[gnu::always_inline]] inline void distances_to(const double* x, std::ptrdiff_t stride, std::ptrdiff_t len, int d,
+                                                const double* centre, double* __restrict out) {
+  const double* __restrict x0 = x;
+  const double c0 = centre[0];
+  for (std::ptrdiff_t b = 0; b < len; ++b) out[b] = (x0[b] - c0) * (x0[b] - c0);
+  for (std::ptrdiff_t j = 1; j < d; ++j) {
+    const double* __restrict xj = x + j * stride;
+    const double cj = centre[j];
+    for (std::ptrdiff_t b = 0; b < len; ++b) out[b] += (xj[b] - cj) * (xj[b] - cj);
+  }
+}
+
+}  // namespace
+
+INKLEARN_GMM_CLONES
+void squared_distances(const double* x, std::ptrdiff_t stride, std::ptrdiff_t len, int d, const double* centre,
+                       double* out) {
+  distances_to(x, stride, len, d, centre, out);
+}
+
+INKLEARN_GMM_CLONES
+void nearest_centres(const double* x, std::ptrdiff_t stride, std::ptrdiff_t len, int d, const double* centres, int k,
+                     double* dist, double* nearest, double* which) {
+  double* __restrict current = dist;
+  double* __restrict best = nearest;
+  double* __restrict index = which;
+  distances_to(x, stride, len, d, centres, best);
+  for (std::ptrdiff_t b = 0; b < len; ++b) index[b] = 0.0;
+  for (int c = 1; c < k; ++c) {
+    distances_to(x, stride, len, d, centres + static_cast<std::ptrdiff_t>(c) * d, current);
+    // Running minimum and its index, branch-free (index += closer (label - index) is exact:
+    // small integers times 0 or 1).
+    const auto label = static_cast<double>(c);
+    for (std::ptrdiff_t b = 0; b < len; ++b) {
+      const double value = current[b], old = best[b];
+      const auto closer = static_cast<double>(value < old);
+      best[b] = value < old ? value : old;
+      index[b] += closer * (label - index[b]);
+    }
+  }
+}
+
+}  // namespace inklearn::gmm_plugin
