@@ -181,32 +181,39 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
   }
   if (o.init == Init::kFcm) {
     Eigen::VectorXd d2;
-    std::vector<Eigen::Vector2d> centres = kmeanspp_seeds(X, K, rng, d2);
-    // One pass per iteration: memberships, and the u^2-weighted sums of the next centres.
-    std::vector<Eigen::Vector2d> sums(static_cast<std::size_t>(K));
-    std::vector<double> mass(static_cast<std::size_t>(K));
+    const std::vector<Eigen::Vector2d> seeds = kmeanspp_seeds(X, K, rng, d2);
+    // Centres and the u^2-weighted sums of the next ones as arrays over the components, so that
+    // the per-sample loops over i vectorise; every value is computed as one sample at a time,
+    // component by component would compute it (the sums over samples keep their order).
+    const auto k = static_cast<std::size_t>(K);
+    std::vector<double> cx(k), cy(k), sx(k), sy(k), mass(k);
+    for (std::size_t i = 0; i < k; ++i) cx[i] = seeds[i][0], cy[i] = seeds[i][1];
     for (int iter = 0; iter < 100; ++iter) {
-      std::fill(sums.begin(), sums.end(), Eigen::Vector2d::Zero());
+      std::fill(sx.begin(), sx.end(), 0.0);
+      std::fill(sy.begin(), sy.end(), 0.0);
       std::fill(mass.begin(), mass.end(), 0.0);
       for (Eigen::Index n = 0; n < N; ++n) {  // m = 2: u_in proportional to 1 / d_in^2
-        double* u = w.col(n).data();
+        double* __restrict u = w.col(n).data();
+        const double x0 = X(n, 0), x1 = X(n, 1);
+        for (std::size_t i = 0; i < k; ++i) {
+          const double dx = x0 - cx[i], dy = x1 - cy[i];
+          u[i] = 1.0 / std::max(dx * dx + dy * dy, 1e-12);
+        }
         double s = 0.0;
-        for (int i = 0; i < K; ++i)
-          s += (u[i] = 1.0 / std::max(squared_distance(X, n, centres[static_cast<std::size_t>(i)]), 1e-12));
-        const Eigen::Vector2d x(X(n, 0), X(n, 1));
-        for (int i = 0; i < K; ++i) {
+        for (std::size_t i = 0; i < k; ++i) s += u[i];
+        for (std::size_t i = 0; i < k; ++i) {
           u[i] /= s;
           const double u2 = u[i] * u[i];
-          sums[static_cast<std::size_t>(i)] += u2 * x;
-          mass[static_cast<std::size_t>(i)] += u2;
+          sx[i] += u2 * x0;
+          sy[i] += u2 * x1;
+          mass[i] += u2;
         }
       }
       double moved = 0.0;
-      for (int i = 0; i < K; ++i) {
-        const auto u = static_cast<std::size_t>(i);
-        const Eigen::Vector2d c = sums[u] / mass[u];
-        moved = std::max(moved, (c - centres[u]).norm());
-        centres[u] = c;
+      for (std::size_t i = 0; i < k; ++i) {
+        const Eigen::Vector2d c(sx[i] / mass[i], sy[i] / mass[i]);
+        moved = std::max(moved, (c - Eigen::Vector2d(cx[i], cy[i])).norm());
+        cx[i] = c[0], cy[i] = c[1];
       }
       if (moved < 1e-6) break;
     }
