@@ -1,6 +1,6 @@
 # Plugin "gmm": full-covariance Gaussian mixture fitted by EM (k-means++ initialisation, BIC model
 # selection). The reference baseline every other mixture plugin is compared against.
-inklearn_add_plugin(gmm SOURCES src/gmm.cpp src/kernels.cpp)
+inklearn_add_plugin(gmm SOURCES src/gmm.cpp src/kernels.cpp LIBS inklearn_simd)
 # kernels.cpp's loops vectorise: -fno-trapping-math lets the exponential's range select be a blend
 # and -fno-math-errno keeps std::log a plain call (neither changes a value); -ffp-contract=off keeps
 # FMA out of the x86-64-v3 clone so that it rounds exactly as the generic one.

@@ -3,7 +3,7 @@
 inklearn_add_plugin(iqa
   SOURCES src/plugins.cpp src/image_ops.cpp src/fft.cpp src/pixel_metrics.cpp src/ssim.cpp
           src/fsim.cpp src/vsi.cpp src/steerable_pyramid.cpp src/information_fidelity.cpp
-  LIBS opencv_core opencv_imgproc)
+  LIBS opencv_core opencv_imgproc inklearn_simd)
 # sqrt without errno lets the per-pixel loops vectorise; results are unchanged. -fopenmp-simd
 # honours `#pragma omp simd reduction` (sums vectorised in lanes; no OpenMP runtime).
 target_compile_options(iqa PRIVATE -fno-math-errno -fopenmp-simd)

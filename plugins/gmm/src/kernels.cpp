@@ -9,11 +9,7 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define INKLEARN_GMM_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define INKLEARN_GMM_CLONES
-#endif
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::gmm_plugin {
 namespace {
@@ -83,7 +79,7 @@ constexpr std::ptrdiff_t kProductGroup = 16;
 
 }  // namespace
 
-INKLEARN_GMM_CLONES
+INKLEARN_SIMD_CLONES
 double estep_block(const Block& block, double* per_sample) {
   const std::ptrdiff_t len = block.len, d = block.d;
   // lp = log w_k - |y|^2 / 2 with y = L^-1 (x - mu), by forward substitution, coordinate by
@@ -149,7 +145,7 @@ double estep_block(const Block& block, double* per_sample) {
   return total;
 }
 
-INKLEARN_GMM_CLONES
+INKLEARN_SIMD_CLONES
 void accumulate_block(const Block& block, double* count, double* first, double* second) {
   const std::ptrdiff_t len = block.len, d = block.d;
   double* __restrict weighted = block.sum;  // free after estep_block
@@ -183,13 +179,13 @@ namespace {
 
 }  // namespace
 
-INKLEARN_GMM_CLONES
+INKLEARN_SIMD_CLONES
 void squared_distances(const double* x, std::ptrdiff_t stride, std::ptrdiff_t len, int d, const double* centre,
                        double* out) {
   distances_to(x, stride, len, d, centre, out);
 }
 
-INKLEARN_GMM_CLONES
+INKLEARN_SIMD_CLONES
 void nearest_centres(const double* x, std::ptrdiff_t stride, std::ptrdiff_t len, int d, const double* centres, int k,
                      double* dist, double* nearest, double* which) {
   double* __restrict current = dist;

@@ -11,7 +11,7 @@
 #include <xmmintrin.h>
 #endif
 
-#include "simd.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::iqa {
 namespace {
@@ -23,7 +23,7 @@ bool fft_side(int n) { return n >= 4 && (n & (n - 1)) == 0; }
 
 }  // namespace
 
-// External linkage keeps the SIMD clones dispatched (simd.hpp).
+// External linkage keeps the SIMD clones dispatched (inklearn/simd/clones.hpp).
 namespace detail {
 
 /// Twiddles w^p, w^2p, w^3p of one radix-4 pass of length n (w = e^{sign 2 pi i / n}).
@@ -235,15 +235,15 @@ template <class T>
 
 }  // namespace
 
-// One SIMD-cloned entry per precision (simd.hpp: clones need external linkage, and GCC clones
-// plain functions, not templates); the template above is inlined into each clone.
+// One SIMD-cloned entry per precision (inklearn/simd/clones.hpp: clones need external linkage,
+// and GCC clones plain functions, not templates); the template above is inlined into each clone.
 namespace detail {
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void transform_columns(const double* in_re, const double* in_im, const double* filter, int n, int width, bool inverse,
                        double scale, bool transpose, double* out_re, double* out_im) {
   transform_columns_impl(in_re, in_im, filter, n, width, inverse, scale, transpose, out_re, out_im);
 }
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void transform_columns(const float* in_re, const float* in_im, const float* filter, int n, int width, bool inverse,
                        float scale, bool transpose, float* out_re, float* out_im) {
   transform_columns_impl(in_re, in_im, filter, n, width, inverse, scale, transpose, out_re, out_im);

@@ -12,7 +12,7 @@
 
 #include "fft.hpp"
 #include "image_ops.hpp"
-#include "simd.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::iqa {
 
@@ -126,7 +126,7 @@ std::shared_ptr<const LogGaborBank> make_bank(int rows, int cols) {
 
 }  // namespace
 
-// External linkage keeps the SIMD clones of phase_congruency dispatched (simd.hpp).
+// External linkage keeps the SIMD clones of phase_congruency dispatched (inklearn/simd/clones.hpp).
 namespace detail {
 
 /// Buffers of one phase-congruency evaluation, reused by the calling thread (float: see
@@ -169,7 +169,7 @@ float select_nonnegative(const std::vector<float>& v, std::size_t k, std::vector
 /// transforms (filter applied inside the FFT) with their sums, the noise threshold, then one
 /// pass for the energy. The transforms and the per-pixel passes run in float (see
 /// docs/metrics.md: FSIM changes < 1e-6); the noise threshold and the final ratio in double.
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
   const int rows = bank.rows, cols = bank.cols;
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
@@ -250,7 +250,7 @@ void phase_congruency(Workspace& ws, const LogGaborBank& bank, cv::Mat& pc) {
 }
 
 /// FSIM's pooling: sum of S_PC S_G PC_max over sum of PC_max (sums in SIMD lanes).
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 double fsim_pooling(const double* px, const double* py, const double* gx, const double* gy, std::size_t n) {
   constexpr double t1 = 0.85, t2 = 160.0;
   double num = 0.0, den = 0.0;

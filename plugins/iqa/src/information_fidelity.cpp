@@ -11,7 +11,7 @@
 
 #include "image_ops.hpp"
 #include "inklearn/core/errors.hpp"
-#include "simd.hpp"
+#include "inklearn/simd/clones.hpp"
 #include "steerable_pyramid.hpp"
 
 namespace inklearn::iqa {
@@ -56,14 +56,14 @@ struct Analysis {
 
 }  // namespace
 
-// External linkage keeps the SIMD clones dispatched (simd.hpp).
+// External linkage keeps the SIMD clones dispatched (inklearn/simd/clones.hpp).
 namespace detail {
 
 /// vifsub_est_M: least-squares gain g and residual variance vv of dist = g * ref + v per block,
 /// from the sums of x, y, xy, xx, yy over the win x win windows centred on the block centres
 /// (1 + M b) of the subbands reflected by (win - 1) / 2 (reflect1). The sums run down the window's
 /// rows first (vectorised over the columns), then along each block row.
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void estimate_channel(const cv::Mat& y, const cv::Mat& yn, int win, cv::Mat& g, cv::Mat& vv) {
   const int h = (win - 1) / 2, start = kM / 2;
   const int by = y.rows / kM, bx = y.cols / kM;
@@ -136,7 +136,7 @@ void estimate_channel(const cv::Mat& y, const cv::Mat& yn, int win, cv::Mat& g, 
 /// refparams_vecgsm: covariance of all (overlapping) M x M blocks of the reference subband, its
 /// eigenvalues, and the multiplier field s^2 = x' C^-1 x / M^2 on the non-overlapping blocks.
 /// The sums run down the rows into per-column accumulators (vectorised), then across them.
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void reference_gsm(const cv::Mat& y, cv::Mat& ss, Vector9& lambda) {
   const int rows = y.rows - kM + 1, cols = y.cols - kM + 1;
   const double count = static_cast<double>(rows) * cols;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "inklearn/core/errors.hpp"
-#include "simd.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::iqa {
 namespace {
@@ -32,7 +32,7 @@ std::array<double, kTaps> gaussian_window() {
 namespace detail {
 
 /// Separable Gaussian filtering restricted to the valid region: (rows-10) x (cols-10), into `out`.
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void filter_valid(const cv::Mat& src, const std::array<double, kTaps>& w, cv::Mat& out) {
   const int hv = src.rows - 2 * kRadius, wv = src.cols - 2 * kRadius;
   thread_local cv::Mat horizontal;

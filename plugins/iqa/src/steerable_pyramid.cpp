@@ -3,7 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include "image_ops.hpp"
-#include "simd.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::iqa {
 namespace {
@@ -109,12 +109,12 @@ cv::Mat padded(const cv::Mat& src, std::vector<double>& buffer) {
 
 }  // namespace
 
-// External linkage keeps the SIMD clones dispatched (simd.hpp).
+// External linkage keeps the SIMD clones dispatched (inklearn/simd/clones.hpp).
 namespace detail {
 
 /// One level: bands 1 and 4 of `lo`, and (if `next` is given) the next level's lo =
 /// (lofilt * lo) at every other row and column from the first (corrDn step [2 2], start [1 1]).
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void pyramid_level(const cv::Mat& lo, PyramidLevel& level, cv::Mat* next) {
   thread_local std::vector<double> pad_buffer, even_buffer, odd_buffer;
   const cv::Mat p = padded(lo, pad_buffer);
@@ -141,7 +141,7 @@ void pyramid_level(const cv::Mat& lo, PyramidLevel& level, cv::Mat* next) {
 }
 
 /// lo0filt * image.
-INKLEARN_IQA_CLONES
+INKLEARN_SIMD_CLONES
 void pyramid_input(const cv::Mat& image, cv::Mat& lo) {
   thread_local std::vector<double> pad_buffer;
   lo.create(image.size(), CV_64F);

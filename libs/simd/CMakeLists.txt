@@ -1,0 +1,5 @@
+# Package "simd": header only. INKLEARN_SIMD_CLONES compiles a function for x86-64-v3 and for
+# generic x86-64 and dispatches by CPU when its library loads (include/inklearn/simd/clones.hpp).
+# Used by the iqa and gmm plugins and by curved-em.
+add_library(inklearn_simd INTERFACE)
+target_include_directories(inklearn_simd INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
