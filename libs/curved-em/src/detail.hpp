@@ -150,6 +150,20 @@ class ProjectionCache {
 /// Samples with a non-zero posterior, per component (the M-step's sparse loops).
 using ActiveSets = std::vector<std::vector<Eigen::Index>>;
 
+/// Samples per block of fcm_pass (its scratch holds K of them).
+constexpr Eigen::Index kFcmBlock = 64;
+
+/// One pass of fuzzy C-means (m = 2) over N samples at (x0[n], x1[n]) with K centres (cx, cy):
+/// the memberships u_in = (1 / max(d_in^2, 1e-12)) / sum_j (1 / max(d_jn^2, 1e-12)) go to w (K x N,
+/// column-major) unless w is null; sum_n u_in^2 x_n and sum_n u_in^2 are added to (sx, sy) and
+/// mass unless sx is null. The
+/// sum over j runs in index order and the sums over n in sample order, as one sample at a time,
+/// component by component would compute them. `scratch` holds K kFcmBlock values. Cloned by CPU
+/// (inklearn/simd/clones.hpp) with the same bits on every CPU (-ffp-contract=off in init.cpp's
+/// flags).
+void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy,
+              double* w, double* sx, double* sy, double* mass, double* scratch);
+
 /// Initial M-step weights (K x N) of the chosen init.
 Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng);
 

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "detail.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::curved::detail {
 namespace {
@@ -162,6 +163,71 @@ class Lloyd {
 
 }  // namespace
 
+namespace {
+
+// Adds the block's u^2 x, u^2 y and u^2 of G components (from i0) to their sums: 3 G running
+// sums in registers, each over the samples in order (independent chains of additions).
+template <int G>
+[[gnu::always_inline]] inline void add_fcm_sums(const double* __restrict u, const double* __restrict a,
+                                                const double* __restrict b, Eigen::Index len, int i0,
+                                                double* __restrict sx, double* __restrict sy,
+                                                double* __restrict mass) {
+  double ax[G], ay[G], am[G];
+  for (int j = 0; j < G; ++j) ax[j] = sx[i0 + j], ay[j] = sy[i0 + j], am[j] = mass[i0 + j];
+  for (Eigen::Index n = 0; n < len; ++n)
+    for (int j = 0; j < G; ++j) {
+      const double v = u[(i0 + j) * kFcmBlock + n];
+      const double u2 = v * v;
+      ax[j] += u2 * a[n];
+      ay[j] += u2 * b[n];
+      am[j] += u2;
+    }
+  for (int j = 0; j < G; ++j) sx[i0 + j] = ax[j], sy[i0 + j] = ay[j], mass[i0 + j] = am[j];
+}
+
+}  // namespace
+
+INKLEARN_SIMD_CLONES
+void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy,
+              double* w, double* sx, double* sy, double* mass, double* scratch) {
+  double sum[kFcmBlock];
+  for (Eigen::Index start = 0; start < N; start += kFcmBlock) {
+    const Eigen::Index len = std::min(kFcmBlock, N - start);
+    const double* __restrict a = x0 + start;
+    const double* __restrict b = x1 + start;
+    // Across the block's samples: 1 / max(d^2, 1e-12) per component, their sum in component order,
+    // the memberships.
+    for (int i = 0; i < K; ++i) {
+      double* __restrict u = scratch + i * kFcmBlock;
+      const double ci = cx[i], di = cy[i];
+      for (Eigen::Index n = 0; n < len; ++n) {
+        const double dx = a[n] - ci, dy = b[n] - di;
+        u[n] = 1.0 / std::max(dx * dx + dy * dy, 1e-12);
+      }
+    }
+    for (Eigen::Index n = 0; n < len; ++n) sum[n] = scratch[n];
+    for (int i = 1; i < K; ++i) {
+      const double* __restrict u = scratch + i * kFcmBlock;
+      for (Eigen::Index n = 0; n < len; ++n) sum[n] += u[n];
+    }
+    for (int i = 0; i < K; ++i) {
+      double* __restrict u = scratch + i * kFcmBlock;
+      for (Eigen::Index n = 0; n < len; ++n) u[n] /= sum[n];
+      if (w != nullptr)
+        for (Eigen::Index n = 0; n < len; ++n) w[i + (start + n) * K] = u[n];
+    }
+    if (sx == nullptr) continue;
+    int i0 = 0;
+    for (; i0 + 4 <= K; i0 += 4) add_fcm_sums<4>(scratch, a, b, len, i0, sx, sy, mass);
+    switch (K - i0) {
+      case 3: add_fcm_sums<3>(scratch, a, b, len, i0, sx, sy, mass); break;
+      case 2: add_fcm_sums<2>(scratch, a, b, len, i0, sx, sy, mass); break;
+      case 1: add_fcm_sums<1>(scratch, a, b, len, i0, sx, sy, mass); break;
+      default: break;
+    }
+  }
+}
+
 // Initial M-step weights (K x N) of the chosen init.
 Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng) {
   const Eigen::Index N = X.rows();
@@ -182,33 +248,19 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
   if (o.init == Init::kFcm) {
     Eigen::VectorXd d2;
     const std::vector<Eigen::Vector2d> seeds = kmeanspp_seeds(X, K, rng, d2);
-    // Centres and the u^2-weighted sums of the next ones as arrays over the components, so that
-    // the per-sample loops over i vectorise; every value is computed as one sample at a time,
-    // component by component would compute it (the sums over samples keep their order).
     const auto k = static_cast<std::size_t>(K);
-    std::vector<double> cx(k), cy(k), sx(k), sy(k), mass(k);
+    std::vector<double> cx(k), cy(k), sx(k), sy(k), mass(k), scratch(k * kFcmBlock);
     for (std::size_t i = 0; i < k; ++i) cx[i] = seeds[i][0], cy[i] = seeds[i][1];
+    const Eigen::VectorXd x0 = X.col(0), x1 = X.col(1);
+    std::vector<double> last_cx, last_cy;  // the centres of the last pass, whose memberships are kept
     for (int iter = 0; iter < 100; ++iter) {
       std::fill(sx.begin(), sx.end(), 0.0);
       std::fill(sy.begin(), sy.end(), 0.0);
       std::fill(mass.begin(), mass.end(), 0.0);
-      for (Eigen::Index n = 0; n < N; ++n) {  // m = 2: u_in proportional to 1 / d_in^2
-        double* __restrict u = w.col(n).data();
-        const double x0 = X(n, 0), x1 = X(n, 1);
-        for (std::size_t i = 0; i < k; ++i) {
-          const double dx = x0 - cx[i], dy = x1 - cy[i];
-          u[i] = 1.0 / std::max(dx * dx + dy * dy, 1e-12);
-        }
-        double s = 0.0;
-        for (std::size_t i = 0; i < k; ++i) s += u[i];
-        for (std::size_t i = 0; i < k; ++i) {
-          u[i] /= s;
-          const double u2 = u[i] * u[i];
-          sx[i] += u2 * x0;
-          sy[i] += u2 * x1;
-          mass[i] += u2;
-        }
-      }
+      fcm_pass(x0.data(), x1.data(), N, K, cx.data(), cy.data(), nullptr, sx.data(), sy.data(), mass.data(),
+               scratch.data());
+      last_cx = cx;
+      last_cy = cy;
       double moved = 0.0;
       for (std::size_t i = 0; i < k; ++i) {
         const Eigen::Vector2d c(sx[i] / mass[i], sy[i] / mass[i]);
@@ -217,6 +269,8 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
       }
       if (moved < 1e-6) break;
     }
+    fcm_pass(x0.data(), x1.data(), N, K, last_cx.data(), last_cy.data(), w.data(), nullptr, nullptr, nullptr,
+             scratch.data());
     return w.array().square().matrix();
   }
   double best = std::numeric_limits<double>::infinity();
