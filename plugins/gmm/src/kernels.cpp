@@ -1,8 +1,9 @@
 /// \file kernels.cpp
-/// The EM pass's and k-means' per-block kernels (kernels.hpp): plain loops over the block's samples that GCC
-/// vectorises, compiled twice (x86-64-v3 and generic x86-64) and dispatched when the plugin is
-/// loaded. Both clones do the same IEEE operations in the same order (no FMA contraction:
-/// -ffp-contract=off; sums in a fixed number of lanes), so a fit does not depend on the CPU.
+/// The EM pass's and k-means' per-block kernels (kernels.hpp): plain loops over the block's
+/// samples that GCC vectorises, compiled twice (x86-64-v3 and generic x86-64) and dispatched when
+/// the plugin is loaded. Both clones do the same IEEE operations in the same order (no FMA
+/// contraction: -ffp-contract=off; sums in a fixed number of lanes), so a fit does not depend on
+/// the CPU. tests/kernels_tests.cpp checks them against direct computations.
 #include "kernels.hpp"
 
 #include <bit>
