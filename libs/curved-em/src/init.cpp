@@ -161,10 +161,6 @@ class Lloyd {
   std::vector<double> counts_, shift_, half_gap_;
 };
 
-}  // namespace
-
-namespace {
-
 // Adds the block's u^2 x, u^2 y and u^2 of G components (from i0) to their sums: 3 G running
 // sums in registers, each over the samples in order (independent chains of additions).
 template <int G>

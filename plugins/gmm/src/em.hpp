@@ -25,9 +25,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include "kernels.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/progress.hpp"
+#include "kernels.hpp"
 
 namespace inklearn::gmm_plugin {
 namespace {

@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 
 #include "em.hpp"
-#include "kernels.hpp"
 #include "inklearn/core/rng.hpp"
+#include "kernels.hpp"
 
 namespace inklearn::gmm_plugin {
 namespace {
