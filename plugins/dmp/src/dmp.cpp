@@ -209,13 +209,12 @@ class Dmp final : public inklearn::MovementPrimitive {
       throw inklearn::ConfigError("dmp rollout: dt must be a finite number (<= 0 for the demonstration's step)");
     const double tau = tau_ * spec.time_scale;
     const double dt = spec.dt > 0 ? spec.dt : dt_;
-    const double steps = std::round(tau / dt);
     if (!(integration_steps(tau, dt) < kMaxRolloutSteps))
       throw inklearn::ConfigError("dmp rollout: dt = " + std::to_string(dt) + " over a duration of " +
                                   std::to_string(tau) + " needs more than 1e7 integration steps; use a larger dt");
-    const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(steps) + 1);
-    const Eigen::Index m = (n - 1) * substeps_;  // integration steps
-    const double h = dt / substeps_;
+    const Timing timing = timing_of(tau, dt);
+    const Eigen::Index n = timing.n, m = timing.m;
+    const double h = timing.h;
 
     // The new amplitude; dimensions guarded at learning keep amplitude 1 (no spatial scaling).
     Eigen::VectorXd amp = raw_amplitude(start, goal);
@@ -287,16 +286,25 @@ class Dmp final : public inklearn::MovementPrimitive {
   /// Integration steps of a rollout of duration tau at output step dt.
   double integration_steps(double tau, double dt) const { return std::round(tau / dt) * substeps_; }
 
+  /// The grid of a rollout of duration tau at output step dt: n output points (at least 2), m
+  /// integration steps of length h.
+  struct Timing {
+    Eigen::Index n, m;
+    double h;
+  };
+  Timing timing_of(double tau, double dt) const {
+    const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(std::round(tau / dt)) + 1);
+    return {n, (n - 1) * substeps_, dt / substeps_};
+  }
+
   /// The forcing term without the amplitude, (Psi w / Psi 1) x, at every time the integrator of a
   /// rollout of duration tau and output step dt evaluates it: the step starts (Euler) or starts,
   /// midpoints and ends (RK4); accumulated one basis column at a time.
   Eigen::ArrayXXd forcing_shape(double tau, double dt) const {
-    const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(std::round(tau / dt)) + 1);
-    const Eigen::Index m = (n - 1) * substeps_;
-    const double h = dt / substeps_;
+    const Timing timing = timing_of(tau, dt);
     const bool rk4 = integrator_ == Integrator::kRk4;
-    const Eigen::Index n_eval = rk4 ? 2 * m + 1 : m;
-    const double eval_step = rk4 ? 0.5 * h : h;
+    const Eigen::Index n_eval = rk4 ? 2 * timing.m + 1 : timing.m;
+    const double eval_step = rk4 ? 0.5 * timing.h : timing.h;
     const Eigen::ArrayXd x =
         (-alpha_x_ / tau * eval_step * Eigen::ArrayXd::LinSpaced(n_eval, 0.0, static_cast<double>(n_eval - 1))).exp();
     Eigen::MatrixXd weighted = Eigen::MatrixXd::Zero(n_eval, weights_.cols());
