@@ -247,13 +247,13 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
     const auto k = static_cast<std::size_t>(K);
     std::vector<double> cx(k), cy(k), sx(k), sy(k), mass(k), scratch(k * kFcmBlock);
     for (std::size_t i = 0; i < k; ++i) cx[i] = seeds[i][0], cy[i] = seeds[i][1];
-    const Eigen::VectorXd x0 = X.col(0), x1 = X.col(1);
+    const double *x0 = X.col(0).data(), *x1 = X.col(1).data();  // contiguous columns (inner stride 1)
     std::vector<double> last_cx, last_cy;  // the centres of the last pass, whose memberships are kept
     for (int iter = 0; iter < 100; ++iter) {
       std::fill(sx.begin(), sx.end(), 0.0);
       std::fill(sy.begin(), sy.end(), 0.0);
       std::fill(mass.begin(), mass.end(), 0.0);
-      fcm_pass(x0.data(), x1.data(), N, K, cx.data(), cy.data(), nullptr, sx.data(), sy.data(), mass.data(),
+      fcm_pass(x0, x1, N, K, cx.data(), cy.data(), nullptr, sx.data(), sy.data(), mass.data(),
                scratch.data());
       last_cx = cx;
       last_cy = cy;
@@ -265,7 +265,7 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
       }
       if (moved < 1e-6) break;
     }
-    fcm_pass(x0.data(), x1.data(), N, K, last_cx.data(), last_cy.data(), w.data(), nullptr, nullptr, nullptr,
+    fcm_pass(x0, x1, N, K, last_cx.data(), last_cy.data(), w.data(), nullptr, nullptr, nullptr,
              scratch.data());
     return w.array().square().matrix();
   }

@@ -74,8 +74,8 @@ template <class F>
   return lane_reduce(len, [a, c](std::ptrdiff_t b) { return a[b] * c[b]; });
 }
 
-/// Samples per product of per-sample sums in the log-likelihood: each sum lies in [1, K] and
-/// K <= 1000 (the parameter's bound), so a product of 16 stays below 1e48.
+/// Samples per product of per-sample sums in the log-likelihood: each sum lies in [1, K], so a
+/// product of 16 stays finite for any K below 1e19 (1e48 at the parameter's bound K = 1000).
 constexpr std::ptrdiff_t kProductGroup = 16;
 
 }  // namespace
