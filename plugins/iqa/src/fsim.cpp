@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -269,41 +270,51 @@ double fsim_pooling(const double* px, const double* py, const double* gx, const 
 
 namespace {
 
-/// Phase congruency of two images of one size: one packed FFT of x + i y gives both spectra.
-void phase_congruency_pair(const cv::Mat& x, const cv::Mat& y, const LogGaborBank& bank, cv::Mat& pc_x, cv::Mat& pc_y) {
+/// Phase congruency of one image: the forward transform of the real image, its spectrum made
+/// exactly Hermitian, then the filter bank (phase_congruency).
+void phase_congruency_of(const cv::Mat& x, const LogGaborBank& bank, cv::Mat& pc) {
   thread_local detail::Workspace ws;
   thread_local std::vector<float> zr, zi;
   const int rows = x.rows, cols = x.cols;
   const std::size_t n = x.total();
-  // Every filter is 0 at frequency 0, so the means can be removed first: the float transform's
+  // Every filter is 0 at frequency 0, so the mean can be removed first: the float transform's
   // rounding then scales with the image's contrast, not with its (white) background level.
-  const double mx = cv::mean(x)[0], my = cv::mean(y)[0];
+  const double mx = cv::mean(x)[0];
   zr.resize(n);
-  zi.resize(n);
-  const double *px = x.ptr<double>(), *py = y.ptr<double>();
-  for (std::size_t k = 0; k < n; ++k) {
-    zr[k] = static_cast<float>(px[k] - mx);
-    zi[k] = static_cast<float>(py[k] - my);
-  }
+  zi.assign(n, 0.0f);
+  const double* px = x.ptr<double>();
+  for (std::size_t k = 0; k < n; ++k) zr[k] = static_cast<float>(px[k] - mx);
   dft2_transposed(zr, zi, rows, cols, false);
   ws.spec_re.resize(n);
   ws.spec_im.resize(n);
-  // Z = X + iY with X, Y real: X(k) = (Z(k) + conj Z(-k)) / 2, Y(k) = (Z(k) - conj Z(-k)) / 2i.
-  auto unpack = [&](bool second) {
-    for (int j = 0; j < cols; ++j) {
-      const int nj = (cols - j) % cols;
-      for (int i = 0; i < rows; ++i) {
-        const std::size_t t = static_cast<std::size_t>(j) * rows + i;
-        const std::size_t m = static_cast<std::size_t>(nj) * rows + static_cast<std::size_t>((rows - i) % rows);
-        ws.spec_re[t] = second ? 0.5f * (zi[t] + zi[m]) : 0.5f * (zr[t] + zr[m]);
-        ws.spec_im[t] = second ? 0.5f * (zr[m] - zr[t]) : 0.5f * (zi[t] - zi[m]);
-      }
+  // X(k) = (Z(k) + conj Z(-k)) / 2: the spectrum of the real image without the transform's
+  // rounding in its anti-Hermitian part.
+  for (int j = 0; j < cols; ++j) {
+    const int nj = (cols - j) % cols;
+    for (int i = 0; i < rows; ++i) {
+      const std::size_t t = static_cast<std::size_t>(j) * rows + i;
+      const std::size_t m = static_cast<std::size_t>(nj) * rows + static_cast<std::size_t>((rows - i) % rows);
+      ws.spec_re[t] = 0.5f * (zr[t] + zr[m]);
+      ws.spec_im[t] = 0.5f * (zi[t] - zi[m]);
     }
-  };
-  unpack(false);
-  detail::phase_congruency(ws, bank, pc_x);
-  unpack(true);
-  detail::phase_congruency(ws, bank, pc_y);
+  }
+  detail::phase_congruency(ws, bank, pc);
+}
+
+/// What FSIM computes from one (pooled) image alone: its phase congruency and gradient magnitude.
+struct Side {
+  cv::Mat image;  ///< the pooled image they were computed from
+  cv::Mat pc, gm;
+};
+
+void analyse_side(const cv::Mat& x, const LogGaborBank& bank, Side& side) {
+  phase_congruency_of(x, bank, side.pc);
+  scharr_magnitude(x, side.gm);
+}
+
+bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
+  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
 }
 
 }  // namespace
@@ -334,12 +345,17 @@ double fsim(const cv::Mat& ref, const cv::Mat& dist) {
   const int f = std::max(1, round_half_even(std::min(ref.rows, ref.cols) / 256.0));
   const cv::Mat x = average_pool(ref, f), y = average_pool(dist, f);
   const auto bank = bank_for(x.rows, x.cols);
-  thread_local cv::Mat pc_x, pc_y, gm_x, gm_y;
-  phase_congruency_pair(x, y, *bank, pc_x, pc_y);
-  scharr_magnitude(x, gm_x);
-  scharr_magnitude(y, gm_y);
-  return detail::fsim_pooling(pc_x.ptr<double>(), pc_y.ptr<double>(), gm_x.ptr<double>(), gm_y.ptr<double>(),
-                              x.total());
+  // The reference's side is kept per thread and reused while the reference stays the same (a
+  // study's variants of one character compare their renderings with one demonstration). It is
+  // computed from the reference alone, so a reused side has the same bits as a new one.
+  thread_local Side reference, test;
+  if (!same_pixels(reference.image, x)) {
+    analyse_side(x, *bank, reference);
+    x.copyTo(reference.image);
+  }
+  analyse_side(y, *bank, test);
+  return detail::fsim_pooling(reference.pc.ptr<double>(), test.pc.ptr<double>(), reference.gm.ptr<double>(),
+                              test.gm.ptr<double>(), x.total());
 }
 
 }  // namespace inklearn::iqa

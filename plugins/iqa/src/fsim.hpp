@@ -11,7 +11,9 @@
 
 namespace inklearn::iqa {
 
-/// FSIM of two CV_64F images (0..255) of equal size; symmetric in its arguments. Thread-safe.
+/// FSIM of two CV_64F images (0..255) of equal size; symmetric in its arguments (each image's
+/// phase congruency and gradient come from that image alone). Thread-safe. The reference's
+/// side is kept per thread and reused while the next call has the same reference pixels.
 /// The filter bank of an image size (with its noise statistics: 16 inverse transforms, ~60 ms
 /// at 256 x 256) is built once per process and size and shared by every caller (the last
 /// kCachedBanks sizes are kept), so plugin instances created per run do not rebuild it.

@@ -175,10 +175,10 @@ TEST_CASE("VIF, IFC and VOI are evaluated with the reference first") {
   CHECK(metric("voi")->evaluate(ref, noise).value == Approx(metric("voi")->evaluate(noise, ref).value).epsilon(1e-12));
 }
 
-TEST_CASE("VIF and IFC do not depend on what was evaluated before (the reference analysis kept per thread)") {
+TEST_CASE("VIF, IFC and FSIM do not depend on what was evaluated before (the reference analysis kept per thread)") {
   GrayImage ref = from_mat(read_gray("ref_water.png"));
   const GrayImage blur = from_mat(read_gray("dist_blur.png")), noise = from_mat(read_gray("dist_noise.png"));
-  for (const std::string id : {"vif", "ifc"}) {
+  for (const std::string id : {"vif", "ifc", "fsim"}) {
     CAPTURE(id);
     const auto m = metric(id);
     const double first = m->evaluate(ref, blur).value;
@@ -192,6 +192,18 @@ TEST_CASE("VIF and IFC do not depend on what was evaluated before (the reference
     CHECK(m->evaluate(ref, blur).value == changed);
     ref.pixels[1000] ^= 0x40;
     CHECK(m->evaluate(ref, blur).value == first);
+  }
+}
+
+TEST_CASE("FSIM is symmetric to the bit: each image's side comes from that image alone") {
+  const GrayImage ref = from_mat(read_gray("ref_water.png"));
+  for (const char* name : {"dist_blur.png", "dist_noise.png"}) {
+    CAPTURE(name);
+    const GrayImage other = from_mat(read_gray(name));
+    const auto m = metric("fsim");
+    const double forward = m->evaluate(ref, other).value;
+    CHECK(forward < 1.0);
+    CHECK(m->evaluate(other, ref).value == forward);
   }
 }
 
