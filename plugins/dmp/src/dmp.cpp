@@ -9,7 +9,8 @@
 // method.md §6: that dimension then does not scale spatially).
 //
 // Learning (vectorised, no per-sample work: the products Psi^T (x . F) and Psi^T x^2 of the T x N
-// activations, accumulated one basis column at a time so Psi is never stored):
+// activations, accumulated one basis column at a time so Psi is never stored; each column is
+// evaluated only over its span, the samples where it can change the sums, see Dmp::activation):
 // velocities and accelerations of the demo are the derivatives of the quadratic through each sample
 // and its two neighbours (the first and last three samples at the ends: velocity second-order
 // accurate everywhere, the end accelerations equal their neighbours'); f_target = tau^2 y'' -
@@ -26,6 +27,7 @@
 #include <cmath>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,8 +46,11 @@ using inklearn::ParamType;
 constexpr double kGuardRelative = 1e-6;     // amplitude guard, relative to the demo's extent
 constexpr double kMaxRolloutSteps = 1e7;    // refuses rollouts that would not fit in memory
 constexpr double kMinLogActivation = -500;  // floor of log psi_i (see Dmp::activation)
+// log of a relative size below half an ulp of a double (e^-40 = 4.2e-18 < 2^-54): activations
+// that much below a sum's smallest possible value do not change it (see Dmp::activation).
+constexpr double kLogNegligible = -40;
 // psi_i where the exponent is at the floor. Eigen's vectorised exp and std::exp agree on it (a
-// test checks), so it does not matter which of the two a whole-vector evaluation would have used.
+// test checks), so it does not matter which of the two a whole-vector evaluation would use.
 const double kMinActivation = std::exp(kMinLogActivation);
 
 constexpr ParamSpec kParams[] = {
@@ -140,12 +145,13 @@ class Dmp final : public inklearn::MovementPrimitive {
         amplitude_(parse_amplitude(p.string("amplitude"))),
         demo_velocity_(p.string("initial_velocity") == "demo"),
         integrator_(p.string("integrator") == "rk4" ? Integrator::kRk4 : Integrator::kEuler),
-        substeps_(static_cast<int>(p.integer("substeps"))) {
+        substeps_(static_cast<int>(p.integer("substeps"))),
+        width_scale_(p.number("width_scale")) {
     // Centres equally spaced in time, c_i = exp(-alpha_x (i-1)/(N-1)); h_i = s / (c_{i+1} - c_i)^2.
     centres_ = (-alpha_x_ * Eigen::ArrayXd::LinSpaced(n_basis_, 0.0, 1.0)).exp();
     widths_.resize(n_basis_);
     widths_.head(n_basis_ - 1) =
-        p.number("width_scale") / (centres_.tail(n_basis_ - 1) - centres_.head(n_basis_ - 1)).square();
+        width_scale_ / (centres_.tail(n_basis_ - 1) - centres_.head(n_basis_ - 1)).square();
     widths_[n_basis_ - 1] = widths_[n_basis_ - 2];
   }
 
@@ -181,13 +187,26 @@ class Dmp final : public inklearn::MovementPrimitive {
     // Psi^T (x . F) and Psi^T x^2, accumulated one basis column at a time (Psi is never stored).
     const Eigen::MatrixXd xf = (f_target.array().colwise() * x).matrix();
     const Eigen::VectorXd x2 = x.square().matrix();
+    // Prefix sums of xf and x^2 (row k: the sum over samples 0..k-1): the samples outside a
+    // basis' span all count as the floor e^-500, so they add the floor times their sum.
+    Eigen::MatrixXd xf_before(n + 1, d);
+    Eigen::VectorXd x2_before(n + 1);
+    xf_before.row(0).setZero();
+    x2_before[0] = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      xf_before.row(k + 1) = xf_before.row(k) + xf.row(k);
+      x2_before[k + 1] = x2_before[k] + x2[k];
+    }
     Eigen::MatrixXd num(n_basis_, d);
-    Eigen::ArrayXd den(n_basis_), exponent(n);
+    Eigen::ArrayXd den(n_basis_);
     Eigen::VectorXd psi(n);
     for (int i = 0; i < n_basis_; ++i) {
-      activation(x, i, exponent, psi);
-      num.row(i).noalias() = psi.transpose() * xf;
-      den[i] = psi.dot(x2);
+      const Span sp = activation(x, i, psi);
+      const Eigen::Index len = sp.hi - sp.lo;
+      num.row(i).noalias() = psi.segment(sp.lo, len).transpose() * xf.middleRows(sp.lo, len);
+      num.row(i) += kMinActivation * (xf_before.row(sp.lo) + (xf_before.row(n) - xf_before.row(sp.hi)));
+      den[i] = psi.segment(sp.lo, len).dot(x2.segment(sp.lo, len)) +
+               kMinActivation * (x2_before[sp.lo] + (x2_before[n] - x2_before[sp.hi]));
     }
     // den > 0: every activation is at least e^-500. A basis far from every sample (many more
     // bases than samples) thus gets the unweighted least-squares weight, not 0/0.
@@ -309,35 +328,66 @@ class Dmp final : public inklearn::MovementPrimitive {
         (-alpha_x_ / tau * eval_step * Eigen::ArrayXd::LinSpaced(n_eval, 0.0, static_cast<double>(n_eval - 1))).exp();
     Eigen::MatrixXd weighted = Eigen::MatrixXd::Zero(n_eval, weights_.cols());
     Eigen::VectorXd total = Eigen::VectorXd::Zero(n_eval);
-    Eigen::ArrayXd exponent(n_eval);
     Eigen::VectorXd psi(n_eval);
+    // Each basis is evaluated over its span only; outside it, it counts as the floor e^-500 at
+    // every sample, added through a difference table (row k changes the floor's sum from sample k on):
+    // three updates per basis instead of one per sample.
+    const Eigen::Index d = weights_.cols();
+    Eigen::MatrixXd floor_step = Eigen::MatrixXd::Zero(n_eval + 1, d);
+    Eigen::VectorXd floor_count = Eigen::VectorXd::Zero(n_eval + 1);
     for (int i = 0; i < n_basis_; ++i) {
-      activation(x, i, exponent, psi);
-      weighted.noalias() += psi * weights_.row(i);
-      total += psi;
+      const Span sp = activation(x, i, psi);
+      const Eigen::Index len = sp.hi - sp.lo;
+      weighted.middleRows(sp.lo, len).noalias() += psi.segment(sp.lo, len) * weights_.row(i);
+      total.segment(sp.lo, len) += psi.segment(sp.lo, len);
+      for (const auto& [row, sign] : {std::pair{Eigen::Index{0}, 1.0}, {sp.lo, -1.0}, {sp.hi, 1.0}}) {
+        floor_step.row(row) += sign * weights_.row(i);
+        floor_count[row] += sign;
+      }
+    }
+    Eigen::RowVectorXd floor_sum = Eigen::RowVectorXd::Zero(d);
+    double floor_n = 0.0;
+    for (Eigen::Index k = 0; k < n_eval; ++k) {
+      floor_sum += floor_step.row(k);
+      floor_n += floor_count[k];
+      weighted.row(k) += kMinActivation * floor_sum;
+      total[k] += kMinActivation * floor_n;
     }
     return weighted.array().colwise() * (x / total.array());
   }
 
-  /// Activation of basis i at the phases x: exp(-h_i (x - c_i)^2), vectorised (`exponent` is
-  /// scratch space of x's size). The exponent is clamped at kMinLogActivation: far-away bases then
-  /// weigh e^-500 instead of underflowing (libm's slow path), which changes no sum (the nearest
-  /// basis always weighs at least e^(-width_scale/4) >= e^-250). Only the span between the first
-  /// and the last exponent above the floor goes through exp, the rest is kMinActivation; the span
-  /// starts at an even index and ends at an even one or at the end, so every element is computed
-  /// by the same exp (Eigen's two-lane packet, or std::exp for the last element of an odd size) as
-  /// when the whole vector is evaluated at once: the same values.
-  void activation(const Eigen::ArrayXd& x, int i, Eigen::ArrayXd& exponent, Eigen::VectorXd& psi) const {
-    const Eigen::Index n = x.size();
-    exponent = -widths_[i] * (x - centres_[i]).square();
-    Eigen::Index lo = 0, hi = n;
-    while (lo < n && !(exponent[lo] > kMinLogActivation)) ++lo;
-    while (hi > lo && !(exponent[hi - 1] > kMinLogActivation)) --hi;
-    lo -= lo % 2;
-    if (hi < n) hi += (hi - lo) % 2;
-    psi.head(lo).setConstant(kMinActivation);
-    psi.segment(lo, hi - lo) = exponent.segment(lo, hi - lo).max(kMinLogActivation).exp().matrix();
-    psi.tail(n - hi).setConstant(kMinActivation);
+  /// The samples [lo, hi) where a basis is evaluated; it weighs the floor e^-500 elsewhere.
+  struct Span {
+    Eigen::Index lo, hi;
+  };
+
+  /// Activation of basis i at the phases x (decreasing, as exp(-alpha_x t / tau) is):
+  /// exp(-h_i (x - c_i)^2), clamped below at e^kMinLogActivation, so far-away bases weigh e^-500
+  /// instead of underflowing (libm's slow path). Only the span where the activation can change a
+  /// sum is evaluated, into psi's segment [lo, hi) (psi has x's size); the other samples count as
+  /// the floor. A sum over samples (learning) is at least the basis' largest activation on x,
+  /// e^top; a sum over bases (the forcing) at least e^-width_scale at every phase (the nearer of
+  /// the two bases around it is within half the larger spacing). Activations below
+  /// e^kLogNegligible times the smaller of the two leave every sum unchanged (up to its own
+  /// rounding), so the span is the phases where the exponent is above cut = min(top,
+  /// -width_scale) + kLogNegligible (at least the floor), found by binary search; its margin of 1 past cut keeps the samples at its edges
+  /// below cut, so a phase misplaced by a rounding error changes nothing.
+  Span activation(const Eigen::ArrayXd& x, int i, Eigen::VectorXd& psi) const {
+    const double c = centres_[i], h = widths_[i];
+    const double* first = x.data();
+    const double* last = first + x.size();
+    const Eigen::Index nearest = std::partition_point(first, last, [&](double v) { return v >= c; }) - first;
+    double top = kMinLogActivation;
+    for (const Eigen::Index k : {nearest - 1, nearest})
+      if (k >= 0 && k < x.size()) top = std::max(top, -h * (x[k] - c) * (x[k] - c));
+    const double cut = std::max(kMinLogActivation, std::min(top, -width_scale_) + kLogNegligible);
+    const double r = std::sqrt((1.0 - cut) / h);
+    // x decreasing: first the phases above c + r, then the span, then those below c - r.
+    const Eigen::Index lo = std::partition_point(first, last, [&](double v) { return v >= c + r; }) - first;
+    const Eigen::Index hi = std::partition_point(first + lo, last, [&](double v) { return v > c - r; }) - first;
+    psi.segment(lo, hi - lo) =
+        (-h * (x.segment(lo, hi - lo) - c).square()).max(kMinLogActivation).exp().matrix();
+    return {lo, hi};
   }
 
   /// Raw forcing amplitude per dimension for a start and goal (before the guard).
@@ -360,6 +410,7 @@ class Dmp final : public inklearn::MovementPrimitive {
   bool demo_velocity_;
   Integrator integrator_;
   int substeps_;
+  double width_scale_;
   Eigen::ArrayXd centres_, widths_;
   // Learnt from the demonstration.
   double t0_ = 0, tau_ = 1, dt_ = 0, extent_ = 0;

@@ -3,6 +3,7 @@
 // RK4), and checks what LWR recovers from it.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -302,4 +303,57 @@ TEST_CASE("Eigen's vectorised exp and std::exp agree at the activation floor e^-
   // two-lane packets and a scalar tail).
   const Eigen::ArrayXd floor = Eigen::ArrayXd::Constant(5, -500.0).exp();
   for (Eigen::Index i = 0; i < floor.size(); ++i) CHECK(floor[i] == std::exp(-500.0));
+}
+
+TEST_CASE("weights and rollout equal the method's formulas evaluated with every activation") {
+  // A quadratic demo: its three-point derivatives are exact, so the forcing target is known here.
+  // The plugin evaluates each basis only where it is above the floor e^-500; this evaluates every
+  // activation, psi = exp(max(-h (x - c)^2, -500)), and checks that the weights and the Euler
+  // rollout are the same up to rounding, for wide bases and for narrow ones (mostly at the floor).
+  const double tau = 2.0, az = 25.0, bz = az / 4.0, ax = az / 3.0;
+  const Eigen::Vector2d y0(1.0, -1.0), b(2.0, 0.5), c2(3.0, -2.0);  // y = y0 + b t + c2 t^2
+  const int n = 801, n_basis = 150, substeps = 2;
+  const Trajectory demo = sample(n, tau, [&](double t) { return Eigen::Vector2d(y0 + b * t + c2 * t * t); });
+  const Eigen::Vector2d g = demo.position.row(n - 1).transpose();
+  const double amp = (g - y0).norm();  // "uniform" amplitude
+  for (const double width_scale : {1.0, 300.0}) {
+    CAPTURE(width_scale);
+    const auto dmp = make_dmp({{"n_basis", n_basis}, {"width_scale", width_scale}, {"substeps", substeps}});
+    dmp->learn(demo, {});
+    const nlohmann::json p = dmp->parameters();
+    const Eigen::ArrayXd centres = json_vector(p["centres"]).array(), widths = json_vector(p["widths"]).array();
+    const auto psi_at = [&](double x) { return (-widths * (x - centres).square()).max(-500.0).exp().eval(); };
+    const Eigen::ArrayXd x = (-ax / tau * demo.time.array()).exp();
+    Eigen::ArrayXXd w(n_basis, 2);
+    for (int j = 0; j < 2; ++j) {
+      Eigen::ArrayXd num = Eigen::ArrayXd::Zero(n_basis), den = Eigen::ArrayXd::Zero(n_basis);
+      for (int t = 0; t < n; ++t) {
+        const double tt = demo.time[t], y = demo.position(t, j), vel = b[j] + 2.0 * c2[j] * tt, acc = 2.0 * c2[j];
+        const double f = tau * tau * acc - az * (bz * (g[j] - y) - tau * vel);
+        const Eigen::ArrayXd psi = psi_at(x[t]);
+        num += psi * x[t] * f;
+        den += psi * x[t] * x[t];
+      }
+      w.col(j) = num / den / amp;
+      const Eigen::ArrayXd learnt = json_vector(p["weights"][static_cast<std::size_t>(j)]).array();
+      CHECK((learnt - w.col(j)).abs().maxCoeff() <= 1e-9 * w.col(j).abs().maxCoeff());
+    }
+    // The semi-implicit Euler rollout at the demo's timing with these weights.
+    const Trajectory r = dmp->rollout({});
+    REQUIRE(r.steps() == n);
+    const double h = tau / (n - 1) / substeps;
+    double worst = 0.0;
+    for (int j = 0; j < 2; ++j) {
+      double y = y0[j], z = tau * b[j];  // z(0) = tau y'(0)
+      for (int s = 0; s < (n - 1) * substeps; ++s) {
+        const double xs = std::exp(-ax / tau * (s * h));
+        const Eigen::ArrayXd psi = psi_at(xs);
+        const double f = (psi * w.col(j)).sum() / psi.sum() * xs * amp;
+        z += h * (az * (bz * (g[j] - y) - z) + f) / tau;
+        y += h * z / tau;
+        if ((s + 1) % substeps == 0) worst = std::max(worst, std::abs(y - r.position((s + 1) / substeps, j)));
+      }
+    }
+    CHECK(worst <= 1e-9 * extent(demo));
+  }
 }
