@@ -86,14 +86,15 @@ class EStep {
           post(i, n) = 0.0;
           continue;
         }
-        const double e = std::exp(lw(i, n) - best);
+        // exp(0) = 1 exactly: the best term needs no call, and neither does log(s) when it is alone.
+        const double e = lw(i, n) == best ? 1.0 : std::exp(lw(i, n) - best);
         post(i, n) = e;
         s += e;
         active[static_cast<std::size_t>(i)].push_back(n);
       }
       const double inv = 1.0 / s;
       for (int i = 0; i < K; ++i) post(i, n) *= inv;
-      logp[n] = best + std::log(s);
+      logp[n] = s == 1.0 ? best : best + std::log(s);
       total += logp[n];
     }
     return total;
