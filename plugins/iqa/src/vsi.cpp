@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <utility>
 #include <vector>
 
 #include "fft.hpp"
@@ -131,9 +133,9 @@ cv::Mat vsi_pool(const cv::Mat& m, int f) {
 
 }  // namespace
 
-void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, cv::Mat& vs_b) {
+void sdsp_saliency(const cv::Mat& gray, cv::Mat& vs_out) {
   // The filter is real and even, so it maps real planes to real planes: two planes share one
-  // complex transform (u + iv), and the six L, a, b planes of both images need three.
+  // complex transform (u + iv), and the L, a, b planes need two (L + ia, and b alone).
   // It is symmetric in (i, j), so it also serves the transposed spectrum layout. It is 0 at
   // frequency 0, so the planes' means can be removed first; the transforms then run in float
   // (their rounding scales with the planes' contrast; VSI changes < 1e-6, docs/metrics.md).
@@ -142,95 +144,108 @@ void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, 
     return std::vector<float>(lg.begin<double>(), lg.end<double>());
   }();
   static const cv::Mat prior = location_prior();
-  const cv::Mat work_a = resize_bilinear(gray_a, kSdspSide, kSdspSide, false);
-  const cv::Mat work_b = resize_bilinear(gray_b, kSdspSide, kSdspSide, false);
-  thread_local std::array<cv::Mat, 3> lab_a, lab_b;
-  lab_planes(work_a, lab_a);
-  lab_planes(work_b, lab_b);
-  const std::array<const cv::Mat*, 6> planes = {&lab_a[0], &lab_a[1], &lab_a[2], &lab_b[0], &lab_b[1], &lab_b[2]};
+  const cv::Mat work = resize_bilinear(gray, kSdspSide, kSdspSide, false);
+  thread_local std::array<cv::Mat, 3> lab;
+  lab_planes(work, lab);
   const std::size_t n = static_cast<std::size_t>(kSdspSide) * kSdspSide;
-  thread_local cv::Mat s_f_a, s_f_b, vs;
-  s_f_a.create(kSdspSide, kSdspSide, CV_64F);
-  s_f_b.create(kSdspSide, kSdspSide, CV_64F);
-  s_f_a.setTo(0.0);
-  s_f_b.setTo(0.0);
+  thread_local cv::Mat s_f, vs;
+  s_f.create(kSdspSide, kSdspSide, CV_64F);
+  s_f.setTo(0.0);
   thread_local std::vector<float> re, im;
   re.resize(n);
   im.resize(n);
-  for (std::size_t pair = 0; pair < 3; ++pair) {
-    const cv::Mat& u = *planes[2 * pair];
-    const cv::Mat& v = *planes[2 * pair + 1];
-    const double mu = cv::mean(u)[0], mv = cv::mean(v)[0];
-    const double *pu = u.ptr<double>(), *pv = v.ptr<double>();
+  double* sf = s_f.ptr<double>();
+  for (const auto& [u, v] : {std::pair{&lab[0], &lab[1]}, std::pair{&lab[2], static_cast<cv::Mat*>(nullptr)}}) {
+    const double mu = cv::mean(*u)[0], mv = v ? cv::mean(*v)[0] : 0.0;
+    const double* pu = u->ptr<double>();
+    const double* pv = v ? v->ptr<double>() : nullptr;
     for (std::size_t k = 0; k < n; ++k) {
       re[k] = static_cast<float>(pu[k] - mu);
-      im[k] = static_cast<float>(pv[k] - mv);
+      im[k] = pv ? static_cast<float>(pv[k] - mv) : 0.0f;
     }
     dft2_transposed(re, im, kSdspSide, kSdspSide, false);
     dft2_transposed(re.data(), im.data(), log_gabor.data(), kSdspSide, kSdspSide, true, re.data(), im.data());
-    // Squared band-passed values: plane 2*pair goes to its image, plane 2*pair+1 to its own.
-    double* su = (2 * pair < 3 ? s_f_a : s_f_b).ptr<double>();
-    double* sv = (2 * pair + 1 < 3 ? s_f_a : s_f_b).ptr<double>();
-    for (std::size_t k = 0; k < n; ++k) {
-      su[k] += static_cast<double>(re[k]) * re[k];
-      sv[k] += static_cast<double>(im[k]) * im[k];
-    }
+    // Squared band-passed values of both planes (the imaginary part is 0 for b alone, up to
+    // rounding of a zero plane: it is left out).
+    for (std::size_t k = 0; k < n; ++k) sf[k] += static_cast<double>(re[k]) * re[k];
+    if (pv)
+      for (std::size_t k = 0; k < n; ++k) sf[k] += static_cast<double>(im[k]) * im[k];
   }
-  auto finish = [&](cv::Mat& s_f, std::array<cv::Mat, 3>& lab, const cv::Mat& gray, cv::Mat& out) {
-    cv::sqrt(s_f, s_f);
-    // Colour prior on the min-max normalised a and b planes.
-    normalise(lab[1]);
-    normalise(lab[2]);
-    vs.create(kSdspSide, kSdspSide, CV_64F);
-    const double *a = lab[1].ptr<double>(), *b = lab[2].ptr<double>();
-    const double *f = s_f.ptr<double>(), *d = prior.ptr<double>();
-    double* o = vs.ptr<double>();
-    for (std::size_t k = 0; k < n; ++k) {
-      // exp(-t) < 2^-54 for t > 40, so 1 - exp(-t) rounds to 1, and it is exactly 0 for t = 0
-      // (a and b at their minimum, as on a gray image's background): the call is skipped in
-      // both cases without changing a bit.
-      const double t = (a[k] * a[k] + b[k] * b[k]) / (kSigmaC * kSigmaC);
-      const double s_c = t > 40.0 ? 1.0 : t == 0.0 ? 0.0 : 1.0 - std::exp(-t);
-      o[k] = f[k] * d[k] * s_c;
-    }
-    resize_bilinear(vs, gray.rows, gray.cols, true).copyTo(out);
-    normalise(out);
-  };
-  finish(s_f_a, lab_a, gray_a, vs_a);
-  finish(s_f_b, lab_b, gray_b, vs_b);
+  cv::sqrt(s_f, s_f);
+  // Colour prior on the min-max normalised a and b planes.
+  normalise(lab[1]);
+  normalise(lab[2]);
+  vs.create(kSdspSide, kSdspSide, CV_64F);
+  const double *a = lab[1].ptr<double>(), *b = lab[2].ptr<double>();
+  const double* d = prior.ptr<double>();
+  double* o = vs.ptr<double>();
+  for (std::size_t k = 0; k < n; ++k) {
+    // exp(-t) < 2^-54 for t > 40, so 1 - exp(-t) rounds to 1, and it is exactly 0 for t = 0
+    // (a and b at their minimum, as on a gray image's background): the call is skipped in
+    // both cases without changing a bit.
+    const double t = (a[k] * a[k] + b[k] * b[k]) / (kSigmaC * kSigmaC);
+    const double s_c = t > 40.0 ? 1.0 : t == 0.0 ? 0.0 : 1.0 - std::exp(-t);
+    o[k] = sf[k] * d[k] * s_c;
+  }
+  resize_bilinear(vs, gray.rows, gray.cols, true).copyTo(vs_out);
+  normalise(vs_out);
 }
+
+namespace {
+
+/// What VSI computes from one image alone, pooled: its saliency, the LMN planes' M and N, and
+/// the gradient magnitude of L.
+struct Side {
+  cv::Mat image;  ///< the image they were computed from
+  cv::Mat vs, m, n, gm;
+};
+
+void analyse_side(const cv::Mat& g, int f, Side& side) {
+  cv::Mat vs;
+  sdsp_saliency(g, vs);
+  side.vs = vsi_pool(vs, f);
+  // LMN of (v, v, v): L = 0.06 v + 0.63 v + 0.27 v, M = 0.30 v + 0.04 v - 0.35 v,
+  // N = 0.34 v - 0.6 v + 0.17 v (piq's matrix applied to a gray pixel).
+  std::array<cv::Mat, 3> p;
+  for (auto& m : p) m.create(g.size(), CV_64F);
+  const double* v = g.ptr<double>();
+  double *l = p[0].ptr<double>(), *m = p[1].ptr<double>(), *n = p[2].ptr<double>();
+  const std::size_t total = g.total();  // hoisted: cv::Mat::total is not inlined
+  for (std::size_t k = 0; k < total; ++k) {
+    l[k] = 0.06 * v[k] + 0.63 * v[k] + 0.27 * v[k];
+    m[k] = 0.30 * v[k] + 0.04 * v[k] - 0.35 * v[k];
+    n[k] = 0.34 * v[k] - 0.6 * v[k] + 0.17 * v[k];
+  }
+  scharr_magnitude(vsi_pool(p[0], f), side.gm);
+  side.m = vsi_pool(p[1], f);
+  side.n = vsi_pool(p[2], f);
+}
+
+bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
+  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+}  // namespace
 
 double vsi(const cv::Mat& ref, const cv::Mat& dist) {
   const int f = std::max(1, round_half_even(std::min(ref.rows, ref.cols) / 256.0));
-  thread_local cv::Mat vs1, vs2, gm1, gm2;
-  thread_local std::array<cv::Mat, 3> lmn1, lmn2;
-  sdsp_saliency(ref, dist, vs1, vs2);
-  vs1 = vsi_pool(vs1, f);
-  vs2 = vsi_pool(vs2, f);
-  // LMN of (v, v, v): L = 0.06 v + 0.63 v + 0.27 v, M = 0.30 v + 0.04 v - 0.35 v,
-  // N = 0.34 v - 0.6 v + 0.17 v (piq's matrix applied to a gray pixel).
-  auto lmn = [f](const cv::Mat& g, std::array<cv::Mat, 3>& p) {
-    for (auto& m : p) m.create(g.size(), CV_64F);
-    const double* v = g.ptr<double>();
-    double *l = p[0].ptr<double>(), *m = p[1].ptr<double>(), *n = p[2].ptr<double>();
-    const std::size_t total = g.total();  // hoisted: cv::Mat::total is not inlined
-    for (std::size_t k = 0; k < total; ++k) {
-      l[k] = 0.06 * v[k] + 0.63 * v[k] + 0.27 * v[k];
-      m[k] = 0.30 * v[k] + 0.04 * v[k] - 0.35 * v[k];
-      n[k] = 0.34 * v[k] - 0.6 * v[k] + 0.17 * v[k];
-    }
-    for (auto& plane : p) plane = vsi_pool(plane, f);
-  };
-  lmn(ref, lmn1);
-  lmn(dist, lmn2);
-  scharr_magnitude(lmn1[0], gm1);
-  scharr_magnitude(lmn2[0], gm2);
+  // The reference's side is kept per thread and reused while the reference stays the same (a
+  // study's variants of one character); it comes from the reference alone, so reuse gives the
+  // same bits.
+  thread_local Side reference, test;
+  if (!same_pixels(reference.image, ref)) {
+    analyse_side(ref, f, reference);
+    ref.copyTo(reference.image);
+  }
+  analyse_side(dist, f, test);
   auto sim = [](double a, double b, double c) { return (2.0 * a * b + c) / (a * a + b * b + c); };
-  const double *v1 = vs1.ptr<double>(), *v2 = vs2.ptr<double>(), *g1 = gm1.ptr<double>(), *g2 = gm2.ptr<double>();
-  const double *m1 = lmn1[1].ptr<double>(), *m2 = lmn2[1].ptr<double>();
-  const double *n1 = lmn1[2].ptr<double>(), *n2 = lmn2[2].ptr<double>();
+  const double *v1 = reference.vs.ptr<double>(), *v2 = test.vs.ptr<double>();
+  const double *g1 = reference.gm.ptr<double>(), *g2 = test.gm.ptr<double>();
+  const double *m1 = reference.m.ptr<double>(), *m2 = test.m.ptr<double>();
+  const double *n1 = reference.n.ptr<double>(), *n2 = test.n.ptr<double>();
   double num = 0.0, den = 0.0;
-  const std::size_t total = vs1.total();  // hoisted: cv::Mat::total is not inlined
+  const std::size_t total = reference.vs.total();  // hoisted: cv::Mat::total is not inlined
   for (std::size_t k = 0; k < total; ++k) {
     const double s_c = sim(m1[k], m2[k], kC3) * sim(n1[k], n2[k], kC3);
     const double s = sim(v1[k], v2[k], kC1) * power(sim(g1[k], g2[k], kC2), kAlpha) * real_power(s_c, kBeta);

@@ -9,11 +9,12 @@
 
 namespace inklearn::iqa {
 
-/// SDSP visual saliency maps (0..1) of two gray CV_64F images (0..255) replicated to RGB
-/// (computed together: they share Fourier transforms).
-void sdsp_saliency(const cv::Mat& gray_a, const cv::Mat& gray_b, cv::Mat& vs_a, cv::Mat& vs_b);
+/// SDSP visual saliency map (0..1) of a gray CV_64F image (0..255) replicated to RGB.
+void sdsp_saliency(const cv::Mat& gray, cv::Mat& vs);
 
-/// VSI of two CV_64F gray images (0..255) of equal size; symmetric in its arguments.
+/// VSI of two CV_64F gray images (0..255) of equal size; symmetric in its arguments (each
+/// image's saliency, LMN planes and gradient come from that image alone). Thread-safe. The
+/// reference's side is kept per thread and reused while the next call has the same reference.
 double vsi(const cv::Mat& ref, const cv::Mat& dist);
 
 }  // namespace inklearn::iqa

@@ -175,10 +175,10 @@ TEST_CASE("VIF, IFC and VOI are evaluated with the reference first") {
   CHECK(metric("voi")->evaluate(ref, noise).value == Approx(metric("voi")->evaluate(noise, ref).value).epsilon(1e-12));
 }
 
-TEST_CASE("VIF, IFC and FSIM do not depend on what was evaluated before (the reference analysis kept per thread)") {
+TEST_CASE("VIF, IFC, FSIM and VSI do not depend on what was evaluated before (the reference analysis kept per thread)") {
   GrayImage ref = from_mat(read_gray("ref_water.png"));
   const GrayImage blur = from_mat(read_gray("dist_blur.png")), noise = from_mat(read_gray("dist_noise.png"));
-  for (const std::string id : {"vif", "ifc", "fsim"}) {
+  for (const std::string id : {"vif", "ifc", "fsim", "vsi"}) {
     CAPTURE(id);
     const auto m = metric(id);
     const double first = m->evaluate(ref, blur).value;
@@ -195,15 +195,18 @@ TEST_CASE("VIF, IFC and FSIM do not depend on what was evaluated before (the ref
   }
 }
 
-TEST_CASE("FSIM is symmetric to the bit: each image's side comes from that image alone") {
+TEST_CASE("FSIM and VSI are symmetric to the bit: each image's side comes from that image alone") {
   const GrayImage ref = from_mat(read_gray("ref_water.png"));
   for (const char* name : {"dist_blur.png", "dist_noise.png"}) {
     CAPTURE(name);
     const GrayImage other = from_mat(read_gray(name));
-    const auto m = metric("fsim");
-    const double forward = m->evaluate(ref, other).value;
-    CHECK(forward < 1.0);
-    CHECK(m->evaluate(other, ref).value == forward);
+    for (const std::string id : {"fsim", "vsi"}) {
+      CAPTURE(id);
+      const auto m = metric(id);
+      const double forward = m->evaluate(ref, other).value;
+      CHECK(forward < 1.0);
+      CHECK(m->evaluate(other, ref).value == forward);
+    }
   }
 }
 
