@@ -101,6 +101,7 @@ struct Work {
   // Derived by prepare():
   double log_norm = 0.0;  // log alpha + log of the density's normaliser
   double inv_s1 = 1.0, inv_s2 = 1.0;
+  double bound_s = 2.0, bound_shift = 0.0;  // CURVED: s1 + s2 and s2 / (2 s1 c) (the E-step's bound)
   double p00 = 1.0, p01 = 0.0, p11 = 1.0;  // LINEAR precision
 };
 

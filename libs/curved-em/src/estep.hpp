@@ -12,11 +12,11 @@ namespace inklearn::curved::detail {
 // every root has |l1| >= |z| and l2^2 = (y1 - z)^2 + (y2 - b - c z^2)^2, so its exponent is at
 // least max(y1^2 / (S1 + S2), min_{u >= 0} u / S1 + (e0 - c u)^2 / S2) with e0 = y2 - b.
 inline double curved_bound(const Work& k, double y1, double y2, double log_roots) {
-  const double a = y1 * y1 / (k.s1 + k.s2);
+  const double a = y1 * y1 / k.bound_s;
   const double e0 = y2 - k.b;
   double h = e0 * e0 * k.inv_s2;
   if (k.c != 0.0) {
-    const double u = (e0 - 0.5 * k.s2 * k.inv_s1 / k.c) / k.c;
+    const double u = (e0 - k.bound_shift) / k.c;
     if (u > 0.0) {
       const double r = e0 - k.c * u;
       h = u * k.inv_s1 + r * r * k.inv_s2;
@@ -92,8 +92,10 @@ class EStep {
         s += e;
         active[static_cast<std::size_t>(i)].push_back(n);
       }
-      const double inv = 1.0 / s;
-      for (int i = 0; i < K; ++i) post(i, n) *= inv;
+      if (s != 1.0) {  // s = 1: the best term alone, already exactly 1
+        const double inv = 1.0 / s;
+        for (int i = 0; i < K; ++i) post(i, n) *= inv;
+      }
       logp[n] = s == 1.0 ? best : best + std::log(s);
       total += logp[n];
     }

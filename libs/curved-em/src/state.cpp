@@ -13,6 +13,8 @@ void prepare(Work& k) {
   if (k.type == AxisType::kCurved) {
     k.inv_s1 = 1.0 / k.s1;
     k.inv_s2 = 1.0 / k.s2;
+    k.bound_s = k.s1 + k.s2;
+    k.bound_shift = k.c != 0.0 ? 0.5 * k.s2 * k.inv_s1 / k.c : 0.0;
     k.log_norm = log_alpha - kLog2Pi - 0.5 * std::log(k.s1 * k.s2);
   } else {
     const double det = k.S.determinant();
