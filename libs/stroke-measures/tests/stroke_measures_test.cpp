@@ -1,6 +1,8 @@
 // Known answers of the stroke measures: a straight line turns 0, a circle 2 pi per 2 pi r, a
 // reversed stroke runs the other way, DTW and Frechet of polylines worked out by hand.
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 
 #include <catch2/catch.hpp>
 
@@ -98,6 +100,45 @@ TEST_CASE("DTW and discrete Frechet of known polylines") {
   CHECK(dtw_mean(line({{0, 0}, {3, 0}}), a) == Approx(0.5));
   CHECK(discrete_frechet(line({{0, 0}, {3, 0}}), a) == Approx(1.0));
   CHECK_THROWS_AS(dtw_mean(Polyline(0, 2), a), inklearn::DataError);
+}
+
+TEST_CASE("DTW equals the full cost matrix's recurrence to the bit") {
+  // The textbook recurrence over the whole n x m matrix, ties to the fewest steps (the diagonal
+  // first, then the row above, then the left cell), against the library's two rows at a time.
+  const auto full = [](const Polyline& a, const Polyline& b) {
+    const Eigen::Index n = a.rows(), m = b.rows();
+    Eigen::MatrixXd cost(n, m);
+    Eigen::MatrixXi steps(n, m);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const double d = (a.row(i) - b.row(j)).norm();
+        if (i == 0 && j == 0) {
+          cost(i, j) = d, steps(i, j) = 1;
+          continue;
+        }
+        double best = std::numeric_limits<double>::infinity();
+        int s = 0;
+        const auto consider = [&](double c, int k) {
+          if (c < best || (c == best && k < s)) best = c, s = k;
+        };
+        if (i > 0 && j > 0) consider(cost(i - 1, j - 1), steps(i - 1, j - 1));
+        if (i > 0) consider(cost(i - 1, j), steps(i - 1, j));
+        if (j > 0) consider(cost(i, j - 1), steps(i, j - 1));
+        cost(i, j) = best + d, steps(i, j) = s + 1;
+      }
+    return cost(n - 1, m - 1) / steps(n - 1, m - 1);
+  };
+  std::srand(7);
+  for (int n = 1; n <= 13; ++n)
+    for (int m = 1; m <= 9; ++m) {
+      CAPTURE(n, m);
+      // Integer coordinates make exact ties between paths common.
+      Polyline a(n, 2), b(m, 2);
+      for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = std::rand() % 4;
+      for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = std::rand() % 4;
+      CHECK(dtw_mean(a, b) == full(a, b));
+      CHECK(dtw_mean(b, a) == full(b, a));
+    }
 }
 
 TEST_CASE("assignment finds the cheapest one-to-one matching") {
