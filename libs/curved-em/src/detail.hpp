@@ -2,7 +2,7 @@
 // Internals of the curved-axis EM engine (method.md §2), split along the sections of the algorithm:
 //   geometry.cpp   projections onto a parabola, parabola least squares, second moments
 //   state.cpp      the working component state (Work) and its conversion to and from Component
-//   estep.hpp      the pruned E-step
+//   estep.hpp      the pruned E-step (its per-component pass over the samples: estep_terms.cpp)
 //   mstep.hpp      the M-step (frame, parabola, degenerate rule, variances, m_step_guard)
 //   init.cpp       initial partitions (k-means++ with Lloyd/Hamerly, chunks, fuzzy C-means)
 //   fuzzy.cpp      the fuzzy C-means phase of FGMM (§2.6)
@@ -164,6 +164,13 @@ constexpr Eigen::Index kFcmBlock = 64;
 /// flags).
 void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy,
               double* w, double* sx, double* sy, double* mass, double* scratch);
+
+/// The E-step's pass of component k over N samples at (x0[n], x1[n]): a LINEAR component's log
+/// term log_norm + max(-maha / 2, kLogFloor) into term; a CURVED one's local coordinates into
+/// (y1, y2) and the upper bound of its log term (EStep's curved_bound) into term. Cloned by CPU
+/// with the same bits on every CPU, the same as one sample at a time (-ffp-contract=off).
+void estep_terms(const double* x0, const double* x1, Eigen::Index N, const Work& k, double log_roots, double* term,
+                 double* y1, double* y2);
 
 /// Initial M-step weights (K x N) of the chosen init.
 Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng);

@@ -8,26 +8,13 @@
 
 namespace inklearn::curved::detail {
 
-// Upper bound of log(alpha p) of a CURVED component at local point y (see docs/curved-mixtures.md):
-// every root has |l1| >= |z| and l2^2 = (y1 - z)^2 + (y2 - b - c z^2)^2, so its exponent is at
-// least max(y1^2 / (S1 + S2), min_{u >= 0} u / S1 + (e0 - c u)^2 / S2) with e0 = y2 - b.
-inline double curved_bound(const Work& k, double y1, double y2, double log_roots) {
-  const double a = y1 * y1 / k.bound_s;
-  const double e0 = y2 - k.b;
-  double h = e0 * e0 * k.inv_s2;
-  if (k.c != 0.0) {
-    const double u = (e0 - k.bound_shift) / k.c;
-    if (u > 0.0) {
-      const double r = e0 - k.c * u;
-      h = u * k.inv_s1 + r * r * k.inv_s2;
-    }
-  }
-  return k.log_norm + log_roots - 0.5 * std::max(a, h);
-}
-
 /// Evaluates log(alpha_i p_i(x_n)) for all pairs with pruning; fills lw (K x N, -inf = pruned),
 /// the posteriors (K x N; 0 below e^-prune of the sample's best term), their active sets and
-/// log p(x_n); returns the log-likelihood.
+/// log p(x_n); returns the log-likelihood. First, per component over all samples (estep_terms,
+/// vectorised): a LINEAR component's log term, a CURVED one's local coordinates and an upper
+/// bound of its log term (docs/curved-mixtures.md). Then per sample: the CURVED terms in the
+/// order of their bounds, each evaluated exactly (a projection) unless its bound is already
+/// e^-prune below the best term so far.
 class EStep {
  public:
   EStep(curve::ProjectionRule rule, double prune) : rule_(rule), prune_(prune), log_roots_(std::log(max_roots(rule))) {}
@@ -36,47 +23,47 @@ class EStep {
              Eigen::MatrixXd& lw, Eigen::MatrixXd& post, Eigen::VectorXd& logp, ActiveSets& active) {
     const int K = static_cast<int>(comps.size());
     const Eigen::Index N = X.rows();
+    const auto KN = static_cast<std::size_t>(K) * static_cast<std::size_t>(N);
     lw.resize(K, N);
     post.resize(K, N);
     active.resize(static_cast<std::size_t>(K));
     for (auto& a : active) a.clear();
     logp.resize(N);
-    bound_.resize(static_cast<std::size_t>(K));
-    y1_.resize(static_cast<std::size_t>(K));
-    y2_.resize(static_cast<std::size_t>(K));
+    term_.resize(KN);
+    y1_.resize(KN);
+    y2_.resize(KN);
+    const double *x0 = X.data(), *x1 = X.data() + X.outerStride();  // columns with inner stride 1
+    for (int i = 0; i < K; ++i) {
+      const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(N);
+      estep_terms(x0, x1, N, comps[static_cast<std::size_t>(i)], log_roots_, &term_[at], &y1_[at], &y2_[at]);
+    }
+    const auto slot = [N](int i, Eigen::Index n) {
+      return static_cast<std::size_t>(i) * static_cast<std::size_t>(N) + static_cast<std::size_t>(n);
+    };
     double total = 0.0;
     for (Eigen::Index n = 0; n < N; ++n) {
-      const double x0 = X(n, 0), x1 = X(n, 1);
       double best = kNegInf;
-      int first = -1;
+      int first = -1;  // the CURVED component of the highest bound (the lowest index among equals)
       for (int i = 0; i < K; ++i) {
-        const Work& k = comps[static_cast<std::size_t>(i)];
-        const auto u = static_cast<std::size_t>(i);
-        const double d0 = x0 - k.T[0], d1 = x1 - k.T[1];
-        if (k.type == AxisType::kLinear) {
-          const double maha = k.p00 * d0 * d0 + 2.0 * k.p01 * d0 * d1 + k.p11 * d1 * d1;
-          lw(i, n) = k.log_norm + std::max(-0.5 * maha, kLogFloor);
-          best = std::max(best, lw(i, n));
-          bound_[u] = kNegInf;
-          continue;
+        const double t = term_[slot(i, n)];
+        if (comps[static_cast<std::size_t>(i)].type == AxisType::kLinear) {
+          lw(i, n) = t;
+          best = std::max(best, t);
+        } else if (first < 0 || t > term_[slot(first, n)]) {
+          first = i;
         }
-        y1_[u] = k.Q(0, 0) * d0 + k.Q(0, 1) * d1;
-        y2_[u] = k.Q(1, 0) * d0 + k.Q(1, 1) * d1;
-        bound_[u] = curved_bound(k, y1_[u], y2_[u], log_roots_);
-        if (first < 0 || bound_[u] > bound_[static_cast<std::size_t>(first)]) first = i;
       }
       if (first >= 0) {
-        const auto f = static_cast<std::size_t>(first);
-        lw(first, n) = bound_[f] < best - prune_ ? kNegInf : exact(first, n, comps, cache);
+        lw(first, n) = term_[slot(first, n)] < best - prune_ ? kNegInf : exact(first, n, comps, cache, slot(first, n));
         best = std::max(best, lw(first, n));
         for (int i = 0; i < K; ++i) {
-          const auto u = static_cast<std::size_t>(i);
-          if (i == first || comps[u].type == AxisType::kLinear) continue;
-          if (bound_[u] < best - prune_) {
+          if (i == first || comps[static_cast<std::size_t>(i)].type == AxisType::kLinear) continue;
+          const std::size_t at = slot(i, n);
+          if (term_[at] < best - prune_) {
             lw(i, n) = kNegInf;
             continue;
           }
-          lw(i, n) = exact(i, n, comps, cache);
+          lw(i, n) = exact(i, n, comps, cache, at);
           best = std::max(best, lw(i, n));
         }
       }
@@ -103,16 +90,15 @@ class EStep {
   }
 
  private:
-  double exact(int i, Eigen::Index n, const std::vector<Work>& comps, ProjectionCache& cache) {
-    const auto u = static_cast<std::size_t>(i);
-    const Work& k = comps[u];
-    return k.log_norm + log_kernel(cache.get(i, n, k, y1_[u], y2_[u], rule_), k.inv_s1, k.inv_s2);
+  double exact(int i, Eigen::Index n, const std::vector<Work>& comps, ProjectionCache& cache, std::size_t at) {
+    const Work& k = comps[static_cast<std::size_t>(i)];
+    return k.log_norm + log_kernel(cache.get(i, n, k, y1_[at], y2_[at], rule_), k.inv_s1, k.inv_s2);
   }
 
   curve::ProjectionRule rule_;
   double prune_;
   double log_roots_;
-  std::vector<double> bound_, y1_, y2_;
+  std::vector<double> term_, y1_, y2_;  // per component (K rows of N): estep_terms' output
 };
 
 }  // namespace inklearn::curved::detail
