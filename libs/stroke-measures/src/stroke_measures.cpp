@@ -7,6 +7,7 @@
 #include <string>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace inklearn::stroke_measures {
 namespace {
@@ -107,12 +108,34 @@ Polyline resample(const Polyline& p, double spacing) {
 // DTW and Frechet run over the cost matrix row by row, keeping only the previous row: the
 // distances of a point of a to all of b (vectorised), then the recurrence (no n x m matrices).
 
-// d[j] = |a_i - b_j|, the squares summed in column order as (a.row(i) - b.row(j)).norm() does.
-void distances(const Polyline& a, Eigen::Index i, const Polyline& b, Eigen::ArrayXd& d) {
-  d = (b.col(0).array() - a(i, 0)).square();
-  for (Eigen::Index k = 1; k < b.cols(); ++k) d += (b.col(k).array() - a(i, k)).square();
-  d = d.sqrt();
+namespace detail {
+
+// d[j] = |p - b_j| for the m points of b (column k at b + k * stride), the squares summed in
+// column order as (a.row(i) - b.row(j)).norm() does. Cloned by CPU (sqrt is exact in every clone).
+INKLEARN_SIMD_CLONES
+void point_distances(const double* b, Eigen::Index m, Eigen::Index stride, Eigen::Index dims, const double* p,
+                     Eigen::Index p_stride, double* __restrict d) {
+  const double p0 = p[0];
+  for (Eigen::Index j = 0; j < m; ++j) d[j] = (b[j] - p0) * (b[j] - p0);
+  for (Eigen::Index k = 1; k < dims; ++k) {
+    const double* __restrict bk = b + k * stride;
+    const double pk = p[k * p_stride];
+    for (Eigen::Index j = 0; j < m; ++j) d[j] += (bk[j] - pk) * (bk[j] - pk);
+  }
+  for (Eigen::Index j = 0; j < m; ++j) d[j] = std::sqrt(d[j]);
 }
+
+}  // namespace detail
+
+namespace {
+
+// d[j] = |a_i - b_j| over the points of b.
+void distances(const Polyline& a, Eigen::Index i, const Polyline& b, Eigen::ArrayXd& d) {
+  d.resize(b.rows());
+  detail::point_distances(b.data(), b.rows(), b.outerStride(), b.cols(), a.data() + i, a.outerStride(), d.data());
+}
+
+}  // namespace
 
 double dtw_mean(const Polyline& a, const Polyline& b) {
   check_pair(a, b, "dtw");
