@@ -3,10 +3,10 @@
 #include <map>
 #include <set>
 #include <system_error>
-#include <thread>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "io/for_each_index.hpp"
 #include "report/data.hpp"
 #include "report/images.hpp"
 
@@ -215,19 +215,6 @@ void states_part(const StudyFolder& f, nlohmann::json& out) {
                    {"folder_missing", counts[3]},
                    {"summary_written", f.summary_written},
                    {"notes", f.notes}};
-}
-
-// Runs fn(k) for k < n on the machine's cores (reading and encoding pictures and JSON files of
-// independent runs); fn must only write its own slot k.
-template <class Fn>
-void for_each_index(std::size_t n, const Fn& fn) {
-  const std::size_t threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < std::min<std::size_t>(threads, n); ++t)
-    pool.emplace_back([&, t] {
-      for (std::size_t k = t; k < n; k += threads) fn(k);
-    });
-  for (auto& th : pool) th.join();
 }
 
 // Thumbnails of the chosen units: [demonstration, result of each variant] ("" = none).

@@ -11,6 +11,7 @@
 #include "inklearn/host/compare.hpp"
 #include "inklearn/host/schemas.hpp"
 #include "inklearn/host/study.hpp"
+#include "io/for_each_index.hpp"
 
 namespace inklearn::host::study {
 namespace {
@@ -340,10 +341,13 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
   check_names(plan, check);
   choose_figure_items(plan, study_dir, data_override.has_value(), check);
 
+  // Every run checked and resolved, the items on the machine's cores (the study's first invalid
+  // run, in item order, is the one reported).
   plan.runs.resize(plan.items.size());
-  for (std::size_t i = 0; i < plan.items.size(); ++i)
+  for_each_index(plan.items.size(), [&](std::size_t i) {
     for (std::size_t v = 0; v < plan.variants.size(); ++v)
       plan.runs[i].push_back(prepare_run(plan, plan.variants[v], v, plan.items[i], base, check));
+  });
   return plan;
 }
 
