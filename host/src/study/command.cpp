@@ -211,7 +211,8 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
     throw ConfigError("--slurm: not with --shard, --summary-only or --slurm-task (it makes the shards itself)");
   if (!options.slurm_task.empty()) runner.only = slurm_task_runs(options.slurm_task);
   if (options.slurm) require_slurm(options.partition);  // before anything is written
-  const Plan plan = make_plan(options.study_file, options.data, options.plugin_dirs);
+  const Plan plan =
+      make_plan(options.study_file, options.data, options.plugin_dirs, runner.only ? &*runner.only : nullptr);
   apply_limits(plan, options, runner);
   const fs::path dir = fs::absolute(options.out).lexically_normal();
   if (options.summary_only) return summary_only(plan, dir, out);

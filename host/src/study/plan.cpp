@@ -220,6 +220,7 @@ void choose_figure_items(Plan& plan, const fs::path& study_dir, bool data_overri
 PreparedRun prepare_run(const Plan& plan, const Variant& v, std::size_t vi, const Item& item, const Base& base,
                         const Checker& check) {
   PreparedRun run;
+  run.prepared = true;
   run.config.file = base.file;
   run.config.dir = base.dir;
   nlohmann::json slots = nlohmann::json::array();
@@ -275,7 +276,7 @@ nlohmann::json Plan::identity() const {
 }
 
 Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_override,
-               const std::vector<fs::path>& cli_plugin_dirs) {
+               const std::vector<fs::path>& cli_plugin_dirs, const std::set<RunKey>* only) {
   Plan plan;
   plan.study_file = fs::absolute(study_file).lexically_normal();
   const Checker check{plan.study_file};
@@ -341,12 +342,21 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
   check_names(plan, check);
   choose_figure_items(plan, study_dir, data_override.has_value(), check);
 
-  // Every run checked and resolved, the items on the machine's cores (the study's first invalid
-  // run, in item order, is the one reported).
+  // Every run (or every run asked for) checked and resolved, the items on the machine's cores
+  // (the study's first invalid run, in item order, is the one reported).
+  const auto wanted = [&](std::size_t i, std::size_t v) {
+    if (only == nullptr || i == 0 || (plan.panel_item && *plan.panel_item == i) ||
+        std::find(plan.grid_items.begin(), plan.grid_items.end(), i) != plan.grid_items.end())
+      return true;
+    for (const std::uint64_t seed : plan.seeds)
+      if (only->count(RunKey{plan.items[i].key, plan.variants[v].name, seed}) != 0) return true;
+    return false;
+  };
   plan.runs.resize(plan.items.size());
   for_each_index(plan.items.size(), [&](std::size_t i) {
     for (std::size_t v = 0; v < plan.variants.size(); ++v)
-      plan.runs[i].push_back(prepare_run(plan, plan.variants[v], v, plan.items[i], base, check));
+      plan.runs[i].push_back(wanted(i, v) ? prepare_run(plan, plan.variants[v], v, plan.items[i], base, check)
+                                          : PreparedRun{});
   });
   return plan;
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "inklearn/core/loader.hpp"
 #include "inklearn/host/config.hpp"
 #include "inklearn/host/pipeline.hpp"
+#include "inklearn/host/study_runs.hpp"
 #include "study/adapter.hpp"
 
 namespace inklearn::host::study {
@@ -35,9 +37,11 @@ struct Variant {
 };
 
 /// One run's config, checked: LoadedConfig with defaults filled and its resolved plugin slots.
+/// Not prepared (empty) when make_plan was asked for other runs only.
 struct PreparedRun {
   LoadedConfig config;
   std::vector<ResolvedSlot> slots;
+  bool prepared = false;
 };
 
 struct Plan {
@@ -64,7 +68,11 @@ struct Plan {
 };
 
 /// Loads and checks `study_file`. \throws ConfigError "<file>: <pointer>: <what is wrong>".
+/// With `only` (a Slurm task's runs), the study is checked as a whole but the runs' configs only
+/// for those runs, the first item's and the figures' items (what the task runs and what its
+/// summary reads): the submission checked every run, and a task of a large study should not
+/// spend longer on the whole study's configs than on its own runs.
 Plan make_plan(const std::filesystem::path& study_file, const std::optional<std::filesystem::path>& data_override,
-               const std::vector<std::filesystem::path>& cli_plugin_dirs);
+               const std::vector<std::filesystem::path>& cli_plugin_dirs, const std::set<RunKey>* only = nullptr);
 
 }  // namespace inklearn::host::study

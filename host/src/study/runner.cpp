@@ -150,6 +150,7 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const T
                  stages = nlohmann::json::object();
   try {
     const PreparedRun& prepared = plan.runs[t.item][t.variant];
+    if (!prepared.prepared) throw AlgorithmError("the study plan did not prepare this run (" + folder.string() + ")");
     LoadedConfig config = prepared.config;
     config.document["seed"] = seed;
     config.resolved["seed"] = seed;
