@@ -2,6 +2,7 @@
 #include "inklearn/core/loader.hpp"
 
 #include <dlfcn.h>
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,7 +11,9 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
+#include <map>
 #include <sstream>
 
 #include <boost/dll/runtime_symbol_info.hpp>
@@ -52,27 +55,6 @@ std::vector<std::filesystem::path> PluginRegistry::default_search_path() {
   return out;
 }
 
-void PluginRegistry::add_directory(const std::filesystem::path& dir) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) {
-    rejected_.push_back({dir.string(), "plugin folder does not exist or is not a folder"});
-    return;
-  }
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("inklearn_plugin_", 0) == 0 && e.path().extension() == ".so") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
-    try {
-      load_file(f);
-    } catch (const PluginLoadError& e) {
-      rejected_.push_back({f.string(), e.what()});
-    }
-  }
-}
-
 namespace {
 
 // A descriptor string: present and at most kMaxManifestText characters before its terminator.
@@ -90,39 +72,81 @@ void keep_loaded(const std::string& path) {
   if (pinned != nullptr) ::dlclose(pinned);
 }
 
-// Loads `path` and reads its manifest in a forked child first: a library that crashes (or exits)
-// in its static constructors or its manifest function takes down only the child, and the host
-// refuses it with the signal instead of dying. Whatever else is wrong is left to the real load,
-// which reports it with a better message. fork() is safe here because plugins are loaded before
-// any worker thread starts (the child only runs the dynamic loader and the manifest function).
-void probe_in_child(const std::string& path) {
-  const pid_t pid = ::fork();
-  if (pid < 0) return;  // no process to spare: load in-process, unprotected
-  if (pid == 0) {
-    // Die of the signal itself (not a sanitizer's or debugger's handler), without a core file.
-    const rlimit no_core{0, 0};
-    ::setrlimit(RLIMIT_CORE, &no_core);
-    for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(sig, SIG_DFL);
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (handle != nullptr)
-      if (auto* manifest = reinterpret_cast<ManifestFunction*>(::dlsym(handle, kManifestSymbol))) (void)manifest();
-    ::_exit(0);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return;
+// Why a probe child stopped before it had loaded every library: its wait status as a refusal.
+std::string refusal(const std::string& path, int status) {
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     const char* name = ::sigabbrev_np(sig);
-    throw PluginLoadError(path + ": crashed while loading (signal " + std::to_string(sig) + ", SIG" +
-                          (name != nullptr ? name : "?") +
-                          ", in its static constructors or manifest function); the host did not load it. "
-                          "Fix the plugin or remove it from the plugin path");
+    return path + ": crashed while loading (signal " + std::to_string(sig) + ", SIG" + (name != nullptr ? name : "?") +
+           ", in its static constructors or manifest function); the host did not load it. "
+           "Fix the plugin or remove it from the plugin path";
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    throw PluginLoadError(path + ": ended the process while loading (exit status " +
-                          std::to_string(WEXITSTATUS(status)) +
-                          ", from its static constructors or manifest function); the host did not load it");
+  return path + ": ended the process while loading (exit status " +
+         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+         ", from its static constructors or manifest function); the host did not load it";
+}
+
+// Loads `paths` and reads their manifests in a forked child first, in order: a library that
+// crashes (or exits) in its static constructors or its manifest function takes down only the
+// child, and the host refuses it instead of dying. The child writes each library's index to a
+// pipe before loading it, and their count once all are loaded; when it stops short, the last
+// index it wrote is the culprit, and a new child goes on with the libraries after it. Returns the
+// refusal of each refused index. Whatever else is wrong is left to the real load, which reports it
+// with a better message. fork() is safe here because plugins are loaded before any worker thread
+// starts (the child only runs the dynamic loader and the manifest functions).
+std::map<std::size_t, std::string> probe_in_child(const std::vector<std::string>& paths) {
+  std::map<std::size_t, std::string> refused;
+  for (std::size_t from = 0; from < paths.size();) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) return refused;  // no pipe to spare: load in-process, unprotected
+    const pid_t pid = ::fork();
+    if (pid < 0) {  // no process to spare: likewise
+      ::close(fds[0]);
+      ::close(fds[1]);
+      return refused;
+    }
+    if (pid == 0) {
+      ::close(fds[0]);
+      // Die of the signal itself (not a sanitizer's or debugger's handler), without a core file.
+      const rlimit no_core{0, 0};
+      ::setrlimit(RLIMIT_CORE, &no_core);
+      for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(sig, SIG_DFL);
+      const auto say = [&](std::uint64_t k) {
+        if (::write(fds[1], &k, sizeof k) != static_cast<ssize_t>(sizeof k)) ::_exit(0);
+      };
+      for (std::size_t k = from; k < paths.size(); ++k) {
+        say(k);
+        void* handle = ::dlopen(paths[k].c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (handle != nullptr)
+          if (auto* manifest = reinterpret_cast<ManifestFunction*>(::dlsym(handle, kManifestSymbol))) (void)manifest();
+      }
+      say(paths.size());
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::uint64_t last = from, k = 0;
+    bool heard = false;
+    for (;;) {
+      const ssize_t n = ::read(fds[0], &k, sizeof k);
+      if (n == static_cast<ssize_t>(sizeof k)) {
+        last = k;
+        heard = true;
+      } else if (n < 0 && errno == EINTR) {
+        continue;
+      } else {
+        break;
+      }
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0)
+      if (errno != EINTR) return refused;
+    if (heard && last == paths.size()) break;  // every library loaded in the child
+    if (!heard) return refused;                // the child said nothing: leave it to the real loads
+    refused[last] = refusal(paths[last], status);
+    from = last + 1;
+  }
+  return refused;
 }
 
 }  // namespace
@@ -175,6 +199,39 @@ std::vector<const PluginDescriptor*> check_manifest(const PluginManifest* m, con
   return found;
 }
 
+void PluginRegistry::add_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    rejected_.push_back({dir.string(), "plugin folder does not exist or is not a folder"});
+    return;
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("inklearn_plugin_", 0) == 0 && e.path().extension() == ".so") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> paths;  // absolute, as load_file names them; the ones not loaded yet
+  std::vector<std::filesystem::path> named;
+  for (const auto& f : files) {
+    const std::string path = std::filesystem::absolute(f).lexically_normal().string();
+    if (std::none_of(plugins_.begin(), plugins_.end(), [&](const PluginInfo& p) { return p.path == path; }))
+      paths.push_back(path), named.push_back(f);
+  }
+  const std::map<std::size_t, std::string> refused = probe_in_child(paths);
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    if (const auto it = refused.find(k); it != refused.end()) {
+      rejected_.push_back({named[k].string(), it->second});
+      continue;
+    }
+    try {
+      load_probed(paths[k]);
+    } catch (const PluginLoadError& e) {
+      rejected_.push_back({named[k].string(), e.what()});
+    }
+  }
+}
+
 void PluginRegistry::load_file(const std::filesystem::path& file) {
   const std::string path = std::filesystem::absolute(file).lexically_normal().string();
   for (const auto& p : plugins_)
@@ -182,7 +239,12 @@ void PluginRegistry::load_file(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw PluginLoadError(path + ": no such plugin file; check the path or INKLEARN_PLUGIN_PATH");
-  probe_in_child(path);
+  const std::map<std::size_t, std::string> refused = probe_in_child({path});
+  if (!refused.empty()) throw PluginLoadError(refused.begin()->second);
+  load_probed(path);
+}
+
+void PluginRegistry::load_probed(const std::string& path) {
   auto library = std::make_shared<Library>();
   try {
     // The throwing overload: its message carries dlerror() (the error_code one does not, 1.74).

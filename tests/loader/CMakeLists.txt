@@ -42,3 +42,16 @@ set_target_properties(fixture_crashing_mixture PROPERTIES LIBRARY_OUTPUT_DIRECTO
 inklearn_add_plugin(fixture_crash SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/crash_on_load.cpp)
 set_target_properties(fixture_crash PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${fixture_root}/crash-on-load EXCLUDE_FROM_ALL ON)
 add_dependencies(loader_tests fixture_crash)
+# One folder of four, probed in one child: a good library, one that crashes, one that exits, a
+# good one; the probe must name the two and go on past each.
+loader_fixture(fixture_mixed_first mixed [[FIXTURE_ID="first"]])
+set_target_properties(fixture_mixed_first PROPERTIES OUTPUT_NAME a_first)
+loader_fixture(fixture_mixed_last mixed [[FIXTURE_ID="last"]])
+set_target_properties(fixture_mixed_last PROPERTIES OUTPUT_NAME z_last)
+foreach(kind crash exit)
+  inklearn_add_plugin(fixture_mixed_${kind} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/crash_on_load.cpp)
+  set_target_properties(fixture_mixed_${kind} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${fixture_root}/mixed
+    OUTPUT_NAME m_${kind} EXCLUDE_FROM_ALL ON)
+  add_dependencies(loader_tests fixture_mixed_${kind})
+endforeach()
+target_compile_definitions(fixture_mixed_exit PRIVATE FIXTURE_EXIT)

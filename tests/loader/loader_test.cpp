@@ -126,6 +126,21 @@ TEST_CASE("a library that crashes in its static constructor is refused; the host
   CHECK_FALSE(reg.contains("crash-on-load"));
 }
 
+TEST_CASE("one probe of a folder names the library that crashes and the one that exits, and goes on") {
+  PluginRegistry reg;
+  reg.add_directory(kFixtures / "mixed");  // a_first, m_crash, m_exit, z_last
+  REQUIRE(reg.rejected().size() == 2);
+  CHECK_THAT(reg.rejected()[0].reason,
+             Contains("inklearn_plugin_m_crash.so") && Contains("crashed while loading (signal 11, SIGSEGV"));
+  CHECK_THAT(reg.rejected()[1].reason,
+             Contains("inklearn_plugin_m_exit.so") && Contains("ended the process while loading (exit status 0"));
+  CHECK(reg.contains("first"));
+  CHECK(reg.contains("last"));
+  // One file on its own gets the same probe.
+  PluginRegistry one;
+  CHECK_THROWS_WITH(one.load_file(kFixtures / "mixed" / "inklearn_plugin_m_exit.so"), Contains("ended the process"));
+}
+
 TEST_CASE("manifests that lie are refused by check_manifest with the reason") {
   using inklearn::ParamSpec;
   using inklearn::ParamType;

@@ -40,10 +40,12 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
   static std::vector<std::filesystem::path> default_search_path();
 
   /// Loads every `inklearn_plugin_*.so` in `dir` (not recursive). Files that fail are recorded in
-  /// rejected() and do not stop the scan. A missing folder is recorded as rejected too.
+  /// rejected() and do not stop the scan. A missing folder is recorded as rejected too. The
+  /// crash probe (see load_file) loads the folder's files in one forked child, not one each.
   /// A second plugin with an id already loaded is rejected, naming both files.
   void add_directory(const std::filesystem::path& dir);
-  /// Loads one plugin library (all the plugins it holds).
+  /// Loads one plugin library (all the plugins it holds), after loading it in a forked child
+  /// first: a library that crashes or exits while it loads takes down only the child.
   /// \throws PluginLoadError naming the file, the reason and a fix.
   void load_file(const std::filesystem::path& file);
 
@@ -70,6 +72,7 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
   template <class T>
   static PluginKind kind_of();
   struct Library;
+  void load_probed(const std::string& path);  // load_file after the probe (absolute path)
   std::vector<std::shared_ptr<Library>> libraries_;
   std::vector<PluginInfo> plugins_;
   std::vector<RejectedPlugin> rejected_;
