@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <boost/dll/runtime_symbol_info.hpp>
@@ -149,6 +150,18 @@ std::map<std::size_t, std::string> probe_in_child(const std::vector<std::string>
   return refused;
 }
 
+// The libraries add_directory has just probed in one child, while it loads them: load_file then
+// does not probe them again. Per thread, set for the scope of one add_directory.
+thread_local const std::set<std::string>* probed_together = nullptr;
+
+struct ProbedTogether {
+  explicit ProbedTogether(const std::set<std::string>& paths) : before(probed_together) { probed_together = &paths; }
+  ~ProbedTogether() { probed_together = before; }
+  ProbedTogether(const ProbedTogether&) = delete;
+  ProbedTogether& operator=(const ProbedTogether&) = delete;
+  const std::set<std::string>* before;
+};
+
 }  // namespace
 
 std::vector<const PluginDescriptor*> check_manifest(const PluginManifest* m, const std::string& path,
@@ -219,13 +232,17 @@ void PluginRegistry::add_directory(const std::filesystem::path& dir) {
       paths.push_back(path), named.push_back(f);
   }
   const std::map<std::size_t, std::string> refused = probe_in_child(paths);
+  std::set<std::string> probed;
+  for (std::size_t k = 0; k < paths.size(); ++k)
+    if (refused.count(k) == 0) probed.insert(paths[k]);
+  const ProbedTogether scope(probed);
   for (std::size_t k = 0; k < paths.size(); ++k) {
     if (const auto it = refused.find(k); it != refused.end()) {
       rejected_.push_back({named[k].string(), it->second});
       continue;
     }
     try {
-      load_probed(paths[k]);
+      load_file(paths[k]);
     } catch (const PluginLoadError& e) {
       rejected_.push_back({named[k].string(), e.what()});
     }
@@ -239,12 +256,10 @@ void PluginRegistry::load_file(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw PluginLoadError(path + ": no such plugin file; check the path or INKLEARN_PLUGIN_PATH");
-  const std::map<std::size_t, std::string> refused = probe_in_child({path});
-  if (!refused.empty()) throw PluginLoadError(refused.begin()->second);
-  load_probed(path);
-}
-
-void PluginRegistry::load_probed(const std::string& path) {
+  if (probed_together == nullptr || probed_together->count(path) == 0) {
+    const std::map<std::size_t, std::string> refused = probe_in_child({path});
+    if (!refused.empty()) throw PluginLoadError(refused.begin()->second);
+  }
   auto library = std::make_shared<Library>();
   try {
     // The throwing overload: its message carries dlerror() (the error_code one does not, 1.74).

@@ -72,7 +72,6 @@ class INKLEARN_CORE_EXPORT PluginRegistry {
   template <class T>
   static PluginKind kind_of();
   struct Library;
-  void load_probed(const std::string& path);  // load_file after the probe (absolute path)
   std::vector<std::shared_ptr<Library>> libraries_;
   std::vector<PluginInfo> plugins_;
   std::vector<RejectedPlugin> rejected_;
