@@ -5,7 +5,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -302,19 +301,14 @@ void phase_congruency_of(const cv::Mat& x, const LogGaborBank& bank, cv::Mat& pc
 }
 
 /// What FSIM computes from one (pooled) image alone: its phase congruency and gradient magnitude.
-struct Side {
+struct FsimSide {
   cv::Mat image;  ///< the pooled image they were computed from
   cv::Mat pc, gm;
 };
 
-void analyse_side(const cv::Mat& x, const LogGaborBank& bank, Side& side) {
+void fsim_side(const cv::Mat& x, const LogGaborBank& bank, FsimSide& side) {
   phase_congruency_of(x, bank, side.pc);
   scharr_magnitude(x, side.gm);
-}
-
-bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
-  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
 }
 
 }  // namespace
@@ -348,12 +342,12 @@ double fsim(const cv::Mat& ref, const cv::Mat& dist) {
   // The reference's side is kept per thread and reused while the reference stays the same (a
   // study's variants of one character compare their renderings with one demonstration). It is
   // computed from the reference alone, so a reused side has the same bits as a new one.
-  thread_local Side reference, test;
+  thread_local FsimSide reference, test;
   if (!same_pixels(reference.image, x)) {
-    analyse_side(x, *bank, reference);
+    fsim_side(x, *bank, reference);
     x.copyTo(reference.image);
   }
-  analyse_side(y, *bank, test);
+  fsim_side(y, *bank, test);
   return detail::fsim_pooling(reference.pc.ptr<double>(), test.pc.ptr<double>(), reference.gm.ptr<double>(),
                               test.gm.ptr<double>(), x.total());
 }

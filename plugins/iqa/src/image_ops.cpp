@@ -2,6 +2,7 @@
 
 #include <cfenv>
 #include <cmath>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 
@@ -49,6 +50,11 @@ cv::Mat average_pool(const cv::Mat& src, int f) {
       out.at<double>(y, x) = s * scale;
     }
   return out;
+}
+
+bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
+  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
 }
 
 int round_half_even(double x) {

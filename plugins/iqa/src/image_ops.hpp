@@ -33,6 +33,10 @@ void scharr_magnitude(const cv::Mat& src, cv::Mat& out);
 /// floor(cols/f). Returns `src` itself for f == 1.
 cv::Mat average_pool(const cv::Mat& src, int f);
 
+/// True when `a` is not empty and has the size, type and bytes of `b` (both continuous): the
+/// per-thread caches of a reference's analysis (FSIM, VSI, VIF/IFC) key on it.
+bool same_pixels(const cv::Mat& a, const cv::Mat& b);
+
 /// Python's round() of a non-negative double: halves go to the even neighbour.
 int round_half_even(double x);
 

@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -231,10 +230,6 @@ bool analysable(int side) {
   return true;
 }
 
-bool same_image(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && std::memcmp(a.data, b.data, a.total()) == 0;
-}
-
 /// What VIF and IFC compute from the reference alone: its pyramid, and per subband the GSM
 /// multiplier field on the valid blocks, the eigenvalues, and VIF's denominator.
 struct Reference {
@@ -251,7 +246,7 @@ struct Reference {
 /// pair made from the previous one stay valid.
 const Reference& reference_analysis(const cv::Mat& ref_u8) {
   thread_local Reference r;
-  if (!r.image.empty() && same_image(r.image, ref_u8)) return r;
+  if (same_pixels(r.image, ref_u8)) return r;
   r = Reference{};
   cv::Mat ref;
   ref_u8.convertTo(ref, CV_64F);
@@ -329,7 +324,7 @@ const Analysis& shared_analysis(const cv::Mat& ref_u8, const cv::Mat& dist_u8, F
     Analysis stats;
   };
   thread_local Entry entry;
-  if (entry.kept && entry.computed_by != metric && same_image(entry.ref, ref_u8) && same_image(entry.dist, dist_u8)) {
+  if (entry.kept && entry.computed_by != metric && same_pixels(entry.ref, ref_u8) && same_pixels(entry.dist, dist_u8)) {
     entry.kept = false;
     return entry.stats;
   }

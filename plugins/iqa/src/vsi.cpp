@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -195,12 +194,12 @@ namespace {
 
 /// What VSI computes from one image alone, pooled: its saliency, the LMN planes' M and N, and
 /// the gradient magnitude of L.
-struct Side {
+struct VsiSide {
   cv::Mat image;  ///< the image they were computed from
   cv::Mat vs, m, n, gm;
 };
 
-void analyse_side(const cv::Mat& g, int f, Side& side) {
+void vsi_side(const cv::Mat& g, int f, VsiSide& side) {
   cv::Mat vs;
   sdsp_saliency(g, vs);
   side.vs = vsi_pool(vs, f);
@@ -221,11 +220,6 @@ void analyse_side(const cv::Mat& g, int f, Side& side) {
   side.n = vsi_pool(p[2], f);
 }
 
-bool same_pixels(const cv::Mat& a, const cv::Mat& b) {
-  return !a.empty() && a.size() == b.size() && a.type() == b.type() &&
-         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
-}
-
 }  // namespace
 
 double vsi(const cv::Mat& ref, const cv::Mat& dist) {
@@ -233,12 +227,12 @@ double vsi(const cv::Mat& ref, const cv::Mat& dist) {
   // The reference's side is kept per thread and reused while the reference stays the same (a
   // study's variants of one character); it comes from the reference alone, so reuse gives the
   // same bits.
-  thread_local Side reference, test;
+  thread_local VsiSide reference, test;
   if (!same_pixels(reference.image, ref)) {
-    analyse_side(ref, f, reference);
+    vsi_side(ref, f, reference);
     ref.copyTo(reference.image);
   }
-  analyse_side(dist, f, test);
+  vsi_side(dist, f, test);
   auto sim = [](double a, double b, double c) { return (2.0 * a * b + c) / (a * a + b * b + c); };
   const double *v1 = reference.vs.ptr<double>(), *v2 = test.vs.ptr<double>();
   const double *g1 = reference.gm.ptr<double>(), *g2 = test.gm.ptr<double>();
