@@ -6,9 +6,9 @@
 #include <string>
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/thinning/thinning.hpp"
 
 namespace inklearn::registration::detail {
 namespace {
@@ -31,8 +31,9 @@ Points thin(const cv::Mat& mask) {
   // A margin of 2 px: thinning treats the box's edge as paper only where there is paper.
   const cv::Rect box =
       (cv::boundingRect(mask) + cv::Point(-2, -2) + cv::Size(4, 4)) & cv::Rect(0, 0, mask.cols, mask.rows);
-  cv::Mat skeleton;
-  cv::ximgproc::thinning(mask(box), skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
+  cv::Mat skeleton = mask(box).clone();
+  thinning::thin(skeleton.data, skeleton.rows, skeleton.cols, static_cast<std::ptrdiff_t>(skeleton.step),
+                 thinning::Method::ZhangSuen);
   std::vector<cv::Point> pixels;
   cv::findNonZero(skeleton, pixels);
   Points out(static_cast<Eigen::Index>(pixels.size()), 2);

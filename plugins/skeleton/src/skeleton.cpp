@@ -1,6 +1,6 @@
 /// \file skeleton.cpp
 /// Plugin "skeleton": strokes from a character image alone (stroke data optional). Binarise (Otsu),
-/// thin (OpenCV ximgproc: Zhang-Suen or Guo-Hall), build the skeleton graph and prune its spurs
+/// thin (Zhang-Suen or Guo-Hall, package thinning), build the skeleton graph and prune its spurs
 /// (graph.hpp), join branches through junctions by direction continuity (join.hpp), order and
 /// direct the strokes by the writing rules of method.md §1 (rules.hpp), and give each ink pixel to
 /// the stroke nearest to it within the ink. A stroke's median is its skeleton chain, smoothed.
@@ -15,13 +15,13 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc.hpp>
 
 #include "corners.hpp"
 #include "graph.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/stroke_extractor.hpp"
 #include "inklearn/core/plugin.hpp"
+#include "inklearn/thinning/thinning.hpp"
 #include "join.hpp"
 #include "prior.hpp"
 #include "rules.hpp"
@@ -33,7 +33,7 @@ constexpr ParamSpec kParams[] = {
     {"threshold", ParamType::kInteger, "\"auto\"", 1, 255, nullptr, true,
      "Ink is gray < threshold; \"auto\" takes Otsu's threshold of the image."},
     {"thinning", ParamType::kEnum, "\"zhang-suen\"", 0, 0, "zhang-suen|guo-hall", false,
-     "Thinning algorithm of OpenCV ximgproc."},
+     "Thinning algorithm (the same pixels as OpenCV ximgproc's)."},
     {"prune_length", ParamType::kNumber, "1.25", 0, 100, nullptr, false,
      "Spurs (junction-to-end branches) shorter than this many stroke widths are removed; the stroke "
      "width is estimated as twice the median distance from the skeleton to the paper."},
@@ -88,7 +88,7 @@ constexpr ParamSpec kParams[] = {
 
 struct Settings {
   int threshold = 0;  // 0: Otsu
-  int thinning = cv::ximgproc::THINNING_ZHANGSUEN;
+  thinning::Method thinning = thinning::Method::ZhangSuen;
   double prune_length = 1.25;  // stroke widths
   double short_branch = 2.5;   // stroke widths
   JoinOptions join;
@@ -189,10 +189,10 @@ class Skeleton final : public StrokeExtractor {
     if (cv::countNonZero(ink) == 0) throw DataError(input.source + ": the image has no ink (a blank page?)");
 
     // Thin with a one-pixel paper border so that strokes touching the image edge thin properly.
-    cv::Mat padded, thin;
+    cv::Mat padded;
     cv::copyMakeBorder(ink, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-    cv::ximgproc::thinning(padded, thin, s_.thinning);
-    cv::Mat skeleton = thin(cv::Rect(1, 1, ink.cols, ink.rows)).clone();
+    thinning::thin(padded.data, padded.rows, padded.cols, static_cast<std::ptrdiff_t>(padded.step), s_.thinning);
+    cv::Mat skeleton = padded(cv::Rect(1, 1, ink.cols, ink.rows)).clone();
     if (cv::countNonZero(skeleton) == 0) skeleton = ink.clone();  // Zhang-Suen can erase a 2x2 blob whole
 
     const cv::Mat thickness = paper_distance(ink);
@@ -294,7 +294,7 @@ class Skeleton final : public StrokeExtractor {
 Plugin* create(const Params& p) {
   Settings s;
   s.threshold = p.is_auto("threshold") ? 0 : static_cast<int>(p.integer("threshold"));
-  s.thinning = p.string("thinning") == "guo-hall" ? cv::ximgproc::THINNING_GUOHALL : cv::ximgproc::THINNING_ZHANGSUEN;
+  s.thinning = p.string("thinning") == "guo-hall" ? thinning::Method::GuoHall : thinning::Method::ZhangSuen;
   s.prune_length = p.number("prune_length");
   s.short_branch = p.number("short_branch");
   s.join.short_turn_deg = p.number("short_join_angle");
