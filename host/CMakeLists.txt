@@ -51,7 +51,11 @@ target_compile_definitions(inklearn_host_lib PRIVATE INKLEARN_HOST_VERSION="${PR
 target_link_libraries(inklearn_host_lib
   PUBLIC inklearn_core CLI11::CLI11
   PUBLIC inklearn_glyph inklearn_time_encoding inklearn_deviation inklearn_registration inklearn_stroke_measures
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs ${MATIO_LIBRARY} ZLIB::ZLIB)
+  PRIVATE opencv_core opencv_imgproc ${MATIO_LIBRARY} ZLIB::ZLIB ${CMAKE_DL_LIBS})
+# The image codecs are a library of their own, opened at the first image read or written
+# (src/io/codecs.hpp); whatever links the host library gets it built.
+add_subdirectory(codecs)
+add_dependencies(inklearn_host_lib inklearn_codecs)
 
 add_executable(inklearn src/cli/main.cpp)
 target_link_libraries(inklearn PRIVATE inklearn_host_lib)

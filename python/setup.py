@@ -1,8 +1,9 @@
 """Installs the inklearn Python module with pip: `pip install --no-build-isolation .` from this
 folder (docs/python.md). Builds the CMake target inklearn_python of the repository (the module
 and every plugin) into $INKLEARN_BUILD_DIR (default: the repository's build/, reused when it is
-already there), then packages the module, its pure-Python files, the core library (inklearn/_lib)
-and the plugins (inklearn/plugins). Nothing is downloaded: build isolation would need the network."""
+already there), then packages the module, its pure-Python files, the core library and the image
+codecs (inklearn/_lib) and the plugins (inklearn/plugins). Nothing is downloaded: build isolation
+would need the network."""
 import os
 import shutil
 import subprocess
@@ -39,7 +40,7 @@ class BuildWithCMake(build_py):
         for f in (build / "python" / "inklearn").glob("_inklearn*.so"):
             shutil.copy2(f, package / f.name)
         (package / "_lib").mkdir(exist_ok=True)
-        for f in (build / "lib").glob("libinklearn_core.so*"):
+        for f in [*(build / "lib").glob("libinklearn_core.so*"), build / "lib" / "libinklearn_codecs.so"]:
             shutil.copy2(f, package / "_lib" / f.name, follow_symlinks=True)
         shutil.copytree(build / "lib" / "inklearn" / "plugins", package / "plugins", dirs_exist_ok=True)
 

@@ -234,6 +234,15 @@ elseif(CASE STREQUAL "plugins_json")
   if(at EQUAL -1 OR NOT additional STREQUAL "OFF")
     message(FATAL_ERROR "describe/schema gmm: unexpected output\n${d_out}\n${s_out}")
   endif()
+  # A command that touches no image leaves OpenCV's image codecs (and the ~120 libraries they
+  # bring) unloaded: they are opened at the first image read or written (host/src/io/codecs.hpp).
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_DEBUG=libs ${INKLEARN} plugins
+    RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE loaded)
+  string(FIND "${loaded}" "libopencv_imgcodecs" codecs_at)
+  string(FIND "${loaded}" "libinklearn_core" core_at)
+  if(NOT rc EQUAL 0 OR core_at EQUAL -1 OR NOT codecs_at EQUAL -1)
+    message(FATAL_ERROR "inklearn plugins (rc ${rc}) loaded OpenCV's image codecs, or LD_DEBUG showed nothing")
+  endif()
 
 else()
   message(FATAL_ERROR "unknown e2e case '${CASE}'")

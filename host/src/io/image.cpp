@@ -6,7 +6,7 @@
 #include <fstream>
 #include <system_error>
 
-#include <opencv2/imgcodecs.hpp>
+#include "io/codecs.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
@@ -240,7 +240,7 @@ LoadedImage load_gray_image(const std::filesystem::path& file) {
   check_image_header(file, "not a readable image");
   cv::Mat m;
   try {
-    m = cv::imread(name, cv::IMREAD_UNCHANGED);
+    m = codecs::read(name, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw DataError(name + ": not a readable image (" + e.what() + ")");
   }

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgcodecs.hpp>
+#include "io/codecs.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
@@ -301,7 +301,7 @@ void draw_legend(cv::Mat& img, const Legend& legend, const cv::Rect& box) {
 void write_png(const cv::Mat& img, const std::filesystem::path& file) {
   bool ok = false;
   try {
-    ok = cv::imwrite(file.string(), img);
+    ok = codecs::write(file.string(), img);
   } catch (const cv::Exception& e) {
     throw DataError(file.string() + ": cannot write the PNG: " + e.what());
   }

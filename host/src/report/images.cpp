@@ -7,7 +7,7 @@
 #include <system_error>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
+#include "io/codecs.hpp"
 #include <opencv2/imgproc.hpp>
 
 namespace inklearn::host::report {
@@ -30,7 +30,7 @@ std::string base64(const unsigned char* data, std::size_t size) {
 std::string thumbnail_uri(const std::filesystem::path& file, int size, bool gray) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return "";
-  cv::Mat image = cv::imread(file.string(), gray ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  cv::Mat image = codecs::read(file.string(), gray ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   if (image.empty()) return "";
   const double scale = std::min(1.0, static_cast<double>(size) / std::max(image.cols, image.rows));
   if (scale < 1.0) {
@@ -39,7 +39,7 @@ std::string thumbnail_uri(const std::filesystem::path& file, int size, bool gray
     image = small;
   }
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 6})) return "";
+  if (!codecs::encode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 6})) return "";
   return "data:image/png;base64," + base64(png.data(), png.size());
 }
 

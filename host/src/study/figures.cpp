@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
+#include "io/codecs.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
@@ -66,7 +66,7 @@ constexpr int kCell = 200, kHead = 28, kSide = 90;
 void put_cell(cv::Mat& canvas, int row, int col, const fs::path& image, const std::string& note, int left = kSide) {
   const cv::Rect cell(left + col * kCell, kHead + row * kCell, kCell, kCell);
   cv::rectangle(canvas, cell, cv::Scalar(200, 200, 200), 1);
-  cv::Mat im = image.empty() ? cv::Mat() : cv::imread(image.string(), cv::IMREAD_COLOR);
+  cv::Mat im = image.empty() ? cv::Mat() : codecs::read(image.string(), cv::IMREAD_COLOR);
   if (im.empty()) {
     cv::putText(canvas, note, {cell.x + 10, cell.y + kCell / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 160),
                 1, cv::LINE_AA);
@@ -115,13 +115,13 @@ void grid(const Plan& plan, const Results& r, const fs::path& out_dir, const fs:
       put_cell(canvas, row, col, report.result, "no image");
     }
   }
-  if (!cv::imwrite(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
+  if (!codecs::write(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
 }
 
 // The strokes of a character run (strokes/NN/samples.csv: u, v, ...), each in its palette colour,
 // on a white canvas the size of the demonstration.
 fs::path draw_strokes(const fs::path& run_dir, const fs::path& demonstration, const fs::path& file) {
-  const cv::Mat demo = cv::imread(demonstration.string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat demo = codecs::read(demonstration.string(), cv::IMREAD_GRAYSCALE);
   if (demo.empty()) return {};
   cv::Mat canvas(demo.size(), CV_8UC3, cv::Scalar(255, 255, 255));
   for (int k = 1;; ++k) {
@@ -137,7 +137,7 @@ fs::path draw_strokes(const fs::path& run_dir, const fs::path& demonstration, co
         canvas.at<cv::Vec3b>(row, col) = cv::Vec3b(c.b, c.g, c.r);
     }
   }
-  if (!cv::imwrite(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
+  if (!codecs::write(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
   return file;
 }
 
@@ -182,7 +182,7 @@ void panel(const Plan& plan, const Results& r, const fs::path& out_dir, const fs
     label(canvas, cells[c].title, {col * kCell + 8, kHead - 9});
     put_cell(canvas, 0, col, cells[c].image, cells[c].note, 0);
   }
-  if (!cv::imwrite(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
+  if (!codecs::write(file.string(), canvas)) throw DataError(file.string() + ": cannot write the figure");
 }
 
 }  // namespace

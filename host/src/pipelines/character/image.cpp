@@ -2,7 +2,7 @@
 // rendering it from outlines, writing PNGs and scaling an image about a centre.
 #include <cstring>
 
-#include <opencv2/imgcodecs.hpp>
+#include "io/codecs.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "inklearn/core/errors.hpp"
@@ -33,7 +33,7 @@ InputImage read_image(const std::filesystem::path& file) {
   check_image_header(file, "cannot read the image");
   cv::Mat m;
   try {
-    m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    m = codecs::read(file.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw DataError(file.string() + ": cannot read the image: " + e.what());
   }
@@ -88,7 +88,7 @@ std::vector<int> read_label_image(const std::filesystem::path& file, int width, 
   check_image_header(file, "cannot read the label image");
   cv::Mat m;
   try {
-    m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    m = codecs::read(file.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw DataError(file.string() + ": cannot read the label image: " + e.what());
   }
@@ -132,7 +132,7 @@ GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std
 void write_image(const GrayImage& image, const std::filesystem::path& file) {
   bool ok = false;
   try {
-    ok = cv::imwrite(file.string(), to_mat(image));
+    ok = codecs::write(file.string(), to_mat(image));
   } catch (const cv::Exception& e) {
     throw DataError(file.string() + ": cannot write the PNG: " + e.what());
   }
