@@ -481,6 +481,17 @@ elseif(CASE STREQUAL "bench_shard")  # --shard I/N + bench merge = one run; bad 
                   RESULT_VARIABLE r_rc OUTPUT_VARIABLE r_out ERROR_VARIABLE r_err)
   expect_fail(r "--slurm: Slurm's client programs are not on PATH (missing: sbatch, squeue, scontrol, sinfo)")
   expect_no_results(${WORK}/slurm-less)
+  # SLURM_CONF naming no file: refused at once (Slurm's clients would retry it for a minute). The
+  # programs on PATH are stand-ins that fail if run: the check comes before any of them.
+  foreach(p sbatch squeue scontrol sinfo)
+    file(WRITE ${WORK}/fake-slurm/${p} "#!/bin/sh\nexit 1\n")
+    file(CHMOD ${WORK}/fake-slurm/${p} PERMISSIONS OWNER_READ OWNER_EXECUTE)
+  endforeach()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PATH=${WORK}/fake-slurm SLURM_CONF=${WORK}/no-such.conf ${INKLEARN}
+                          bench ${WORK}/tiny.json --out ${WORK}/slurm-less --slurm
+                  RESULT_VARIABLE r_rc OUTPUT_VARIABLE r_out ERROR_VARIABLE r_err)
+  expect_fail(r "--slurm: SLURM_CONF names ${WORK}/no-such.conf, which is not a file")
+  expect_no_results(${WORK}/slurm-less)
 
 else()
   message(FATAL_ERROR "unknown e2e case '${CASE}'")

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <ctime>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <map>
 #include <ostream>
@@ -210,9 +211,20 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
   if (options.slurm && (!options.shard.empty() || options.summary_only || !options.slurm_task.empty()))
     throw ConfigError("--slurm: not with --shard, --summary-only or --slurm-task (it makes the shards itself)");
   if (!options.slurm_task.empty()) runner.only = slurm_task_runs(options.slurm_task);
-  if (options.slurm) require_slurm(options.partition);  // before anything is written
-  const Plan plan =
-      make_plan(options.study_file, options.data, options.plugin_dirs, runner.only ? &*runner.only : nullptr);
+  // With --slurm, the cluster is asked (scontrol, sinfo: waiting on the controller) while the
+  // study is planned; a missing or unreachable Slurm is still the error reported, before anything
+  // is written.
+  std::future<SlurmCluster> cluster;
+  if (options.slurm) cluster = std::async(std::launch::async, read_slurm_cluster, options.partition);
+  const Plan plan = [&] {
+    try {
+      return make_plan(options.study_file, options.data, options.plugin_dirs, runner.only ? &*runner.only : nullptr);
+    } catch (...) {
+      if (cluster.valid()) cluster.get();  // throws first when Slurm is what is missing
+      throw;
+    }
+  }();
+  const SlurmCluster slurm_cluster = cluster.valid() ? cluster.get() : SlurmCluster{};
   apply_limits(plan, options, runner);
   const fs::path dir = fs::absolute(options.out).lexically_normal();
   if (options.summary_only) return summary_only(plan, dir, out);
@@ -229,7 +241,7 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
   }
   if (options.resume && options.slurm_task.empty()) drop_runs_without_folder(plan, dir, log, err, options.quiet);
   const RunLogContents before = read_run_log(log_file);
-  if (options.slurm) return submit_to_slurm(options, plan, dir, completed_runs(before), out, err);
+  if (options.slurm) return submit_to_slurm(options, slurm_cluster, plan, dir, completed_runs(before), out, err);
   const RunnerResult r = execute_runs(plan, dir, completed_runs(before), log, runner, err);
   out << "runs: " << r.ran << " run now (" << r.failed << " failed), " << r.skipped << " already done, of " << r.total
       << (runner.shard.count > 1 ? " in shard " + options.shard : std::string()) << " (" << std::fixed

@@ -1,13 +1,16 @@
 // Studies on Slurm (see slurm.hpp).
 #include "study/slurm.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -35,17 +38,35 @@ struct Output {
   std::string text;  // stdout and stderr
 };
 
+// Runs a Slurm client program (found on PATH, no shell between) and collects what it prints.
 Output run(const std::vector<std::string>& argv) {
-  std::string cmd;
-  for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + quote(a);
   Output o;
-  std::FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) return o;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) o.text.append(buf, n);
-  const int status = ::pclose(p);
-  o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return o;
+  posix_spawn_file_actions_t actions;
+  ::posix_spawn_file_actions_init(&actions);
+  ::posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  ::posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  ::posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int spawned = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  ::posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (spawned == 0) {
+    char buf[4096];
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) != 0;) {
+      if (n > 0)
+        o.text.append(buf, static_cast<std::size_t>(n));
+      else if (errno != EINTR)
+        break;
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  if (spawned == 0 && ::waitpid(pid, &status, 0) == pid) o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return o;
 }
 
@@ -59,12 +80,9 @@ bool on_path(const std::string& program) {
 
 std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
 
-// What the cluster allows and holds: scontrol show config and sinfo.
-struct Cluster {
-  std::size_t max_array_size = 1001, max_job_count = 10000, cpus = 1;
-};
+}  // namespace
 
-Cluster read_cluster(const std::string& partition) {
+SlurmCluster read_slurm_cluster(const std::string& partition) {
   std::string missing;
   for (const char* p : {"sbatch", "squeue", "scontrol", "sinfo"})
     if (!on_path(p)) missing += std::string(missing.empty() ? "" : ", ") + p;
@@ -72,11 +90,18 @@ Cluster read_cluster(const std::string& partition) {
     throw ConfigError("--slurm: Slurm's client programs are not on PATH (missing: " + missing +
                       "); install slurm-client on this machine and point SLURM_CONF at the cluster, or run "
                       "without --slurm (--jobs N, or --shard I/N with any other scheduler)");
+  // Slurm's clients retry a missing configuration file for a minute before they give up.
+  if (const char* conf = std::getenv("SLURM_CONF"); conf != nullptr && *conf != '\0') {
+    std::error_code ec;
+    if (!fs::is_regular_file(conf, ec))
+      throw ConfigError(std::string("--slurm: SLURM_CONF names ") + conf +
+                        ", which is not a file; point it at the cluster's slurm.conf (or unset it for the default)");
+  }
   const Output config = run({"scontrol", "show", "config"});
   if (config.rc != 0)
     throw ConfigError("--slurm: cannot reach the Slurm controller (scontrol show config: " + first_line(config.text) +
                       "); is slurmctld running, and SLURM_CONF right?");
-  Cluster c;
+  SlurmCluster c;
   std::istringstream lines(config.text);
   for (std::string line; std::getline(lines, line);) {
     const std::size_t eq = line.find('=');
@@ -95,6 +120,8 @@ Cluster read_cluster(const std::string& partition) {
     c.cpus = std::max<std::size_t>(1, std::strtoull(info.text.c_str() + slash + 1, nullptr, 10));
   return c;
 }
+
+namespace {
 
 nlohmann::json key_json(const RunKey& k) { return nlohmann::json::array({k.item, k.variant, k.seed}); }
 
@@ -170,7 +197,7 @@ std::string common_command(const StudyOptions& o, const fs::path& dir) {
 // Waits until the summary is written: the marker of the submission's last task is there and its
 // arrays have left the queue (a resubmission would refuse jobs still queued), or the summary job
 // has ended (a task was killed or failed, so no task wrote the summary). The marker is looked at
-// every 100 ms; squeue is asked quickly at first and after each change of the jobs' states,
+// every 25 ms; squeue is asked quickly at first and after each change of the jobs' states,
 // slowing to every 2 s while nothing changes, so that a long study keeps the controller no busier
 // than before, and at every look once the marker is there.
 void wait_for(const std::vector<std::string>& jobs, const std::string& summary_job, const fs::path& dir,
@@ -178,7 +205,7 @@ void wait_for(const std::vector<std::string>& jobs, const std::string& summary_j
   std::string ids;
   for (const auto& j : jobs) ids += j + ",";
   ids += summary_job;
-  constexpr std::chrono::milliseconds kLook(100), kFirst(200), kSlowest(2000);
+  constexpr std::chrono::milliseconds kLook(25), kFirst(200), kSlowest(2000);
   std::chrono::milliseconds delay = kFirst, waited = kFirst;
   std::string last, printed;
   for (;; std::this_thread::sleep_for(kLook), waited += kLook) {
@@ -219,7 +246,7 @@ struct Packing {
 };
 
 Packing pack_runs(const StudyOptions& o, const Plan& plan, const fs::path& dir, const std::set<RunKey>& done,
-                  const Cluster& cluster) {
+                  const SlurmCluster& cluster) {
   std::set<RunKey> skip = done;
   for (const RunKey& k : running_now(plan, dir)) skip.insert(k);
   Packing p;
@@ -330,11 +357,8 @@ void record_submission(const Submission& s, const Packing& p, const std::vector<
 
 }  // namespace
 
-void require_slurm(const std::string& partition) { read_cluster(partition); }
-
-void submit_to_slurm(const StudyOptions& o, const Plan& plan, const fs::path& dir, const std::set<RunKey>& done,
-                     std::ostream& out, std::ostream& err) {
-  const Cluster cluster = read_cluster(o.partition);
+void submit_to_slurm(const StudyOptions& o, const SlurmCluster& cluster, const Plan& plan, const fs::path& dir,
+                     const std::set<RunKey>& done, std::ostream& out, std::ostream& err) {
   refuse_if_queued(dir);
   const Packing p = pack_runs(o, plan, dir, done, cluster);
   if (p.tasks.empty()) {
