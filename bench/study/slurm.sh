@@ -6,8 +6,10 @@
 # STUDY (default configs/table2-60.json) REPS times (default 2) with `--slurm --cpus-per-task C`
 # and with `--jobs J` in turn (C = J = the machine's cores), checks that the two give the same
 # per-run metrics and summary.md, stops the cluster and prints one JSON line: the median wall
-# times and the extra share of --slurm. Needs root and the Debian packages slurmctld slurmd
-# slurm-client munge.
+# times, the extra share of --slurm, Slurm's own queue wait (from the manifest, written just before
+# sbatch, to the first task's log, which slurmstepd creates as the task starts: the controller
+# starts batch jobs on its once-a-second background pass, so this is 0-1 s) and the extra share
+# without that wait. Needs root and the Debian packages slurmctld slurmd slurm-client munge.
 #
 # Usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK] [REPS]
 set -euo pipefail
@@ -33,24 +35,33 @@ for rep in $(seq "$REPS"); do
   t1=$(date +%s.%N)
   "$BUILD/bin/inklearn" bench "$STUDY" --out "$OUT/jobs" --jobs "$CORES" -q > "$OUT/jobs.out"
   t2=$(date +%s.%N)
-  times+=("$t0,$t1,$t2")
+  # Slurm's own wait: from the manifest (written just before sbatch) to the first task's log,
+  # which slurmstepd creates as it starts the task (its birth time; 0 where the file system keeps none).
+  logs=("$OUT"/slurm/slurm/logs/*_0.out)
+  queued=$(stat -c %.9W "${logs[0]}" 2>/dev/null || echo 0),$(stat -c %.9Y "$OUT"/slurm/slurm/submission-1.json)
+  times+=("$t0,$t1,$t2,$queued")
 done
 /usr/bin/python3 - "$OUT" "$STUDY" "$CORES" "${times[@]}" <<'PY'
 import json, statistics, sys
 out, study, cores = sys.argv[1], sys.argv[2], int(sys.argv[3])
 reps = [tuple(map(float, t.split(","))) for t in sys.argv[4:]]
+waits = [born - manifest for *_, born, manifest in reps if born > 0]
 def metrics(d):
     rows = [json.loads(l) for l in open(f"{out}/{d}/runs.jsonl")]
     return {(r["item"], r["variant"], r["seed"]): r.get("metrics") for r in rows}, len(rows)
 ms, ns = metrics("slurm")
 mj, nj = metrics("jobs")
 same_summary = open(f"{out}/slurm/summary.md").read() == open(f"{out}/jobs/summary.md").read()
-slurm = [t1 - t0 for t0, t1, _ in reps]
-jobs = [t2 - t1 for _, t1, t2 in reps]
+slurm = [t1 - t0 for t0, t1, *_ in reps]
+jobs = [t2 - t1 for _, t1, t2, *_ in reps]
 slurm_s, jobs_s = statistics.median(slurm), statistics.median(jobs)
 print(json.dumps({"bench": "study-slurm", "study": study, "cores": cores, "runs": ns, "reps": len(reps),
                   "slurm_wall_s": round(slurm_s, 2), "jobs_wall_s": round(jobs_s, 2),
                   "slurm_all_s": [round(x, 2) for x in slurm], "jobs_all_s": [round(x, 2) for x in jobs],
-                  "slurm_extra": round(slurm_s / jobs_s - 1, 4), "same_metrics": ms == mj and ns == nj,
+                  "slurm_extra": round(slurm_s / jobs_s - 1, 4),
+                  "slurm_queue_wait_s": round(statistics.median(waits), 3) if waits else None,
+                  "slurm_extra_without_queue_wait": (round(statistics.median(
+                      [(s - w) / j - 1 for s, w, j in zip(slurm, waits, jobs)]), 4) if len(waits) == len(reps) else None),
+                  "same_metrics": ms == mj and ns == nj,
                   "same_summary": same_summary}))
 PY
