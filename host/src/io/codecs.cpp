@@ -6,24 +6,36 @@
 #include <mutex>
 
 #include "inklearn/core/errors.hpp"
+#include "inklearn/core/plugin.hpp"
 #include "io/codecs_abi.hpp"
 
 namespace inklearn::host::codecs {
 namespace {
 
-// Opens the library once per process. By name: the dynamic linker looks along the calling
-// object's run path, where libinklearn_core.so was found (the build's lib/, an installation's
-// lib/, a Python package's _lib/).
+// The library is installed beside libinklearn_core.so (the build's lib/, an installation's lib/,
+// a Python package's _lib/): its path from the object that holds one of core's functions. Not the
+// dynamic linker's search by name alone: that follows the run path of dlopen's caller, which is
+// the sanitizer runtime when dlopen is intercepted (ASan), not this program.
+std::string beside_core() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&core_build_id), &info) == 0 || info.dli_fname == nullptr) return "";
+  return (std::filesystem::path(info.dli_fname).parent_path() / kLibraryName).string();
+}
+
+// Opens the library once per process: beside core, else by name along the search path.
 const Table& table() {
   static std::once_flag once;
   static const Table* t = nullptr;
   static std::string error;
   std::call_once(once, [] {
-    void* lib = ::dlopen(kLibraryName, RTLD_NOW | RTLD_LOCAL);
+    const std::string path = beside_core();
+    void* lib = path.empty() ? nullptr : ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (lib == nullptr) lib = ::dlopen(kLibraryName, RTLD_NOW | RTLD_LOCAL);
     if (lib == nullptr) {
       const char* e = ::dlerror();
       error = std::string(kLibraryName) + ": cannot open the image codecs (" + (e ? e : "unknown error") +
-              "); it belongs beside libinklearn_core.so: reinstall or rebuild inklearn";
+              "); it belongs beside libinklearn_core.so" + (path.empty() ? "" : " (" + path + ")") +
+              ": reinstall or rebuild inklearn";
       return;
     }
     using Accessor = const Table* (*)();
