@@ -6,11 +6,10 @@
 # STUDY (default configs/table2-60.json) REPS times (default 2) with `--slurm --cpus-per-task C`
 # and with `--jobs J` (C = J = the machine's cores), the two taking turns going first, checks
 # that the two give the same per-run metrics and summary.md, stops the cluster and prints one
-# JSON line: the median wall
-# times, the extra share of --slurm, Slurm's own queue wait (from the manifest, written just before
-# sbatch, to the first task's log, which slurmstepd creates as the task starts: the controller
-# starts batch jobs on its once-a-second background pass, so this is 0-1 s) and the extra share
-# without that wait. Needs root and the Debian packages slurmctld slurmd slurm-client munge.
+# JSON line: the median wall times, the extra share of --slurm, Slurm's own queue wait (from the
+# manifest, written just before sbatch, to the first task's log, which slurmstepd creates as the
+# task starts: the controller starts batch jobs on its once-a-second background pass, so this is
+# 0-1 s) and the extra share without that wait. Needs root and the Debian packages slurmctld slurmd slurm-client munge.
 #
 # Usage: bench/study/slurm.sh BUILD_DIR [STUDY.json] [RUNS_PER_TASK] [REPS]
 set -euo pipefail

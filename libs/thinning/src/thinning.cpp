@@ -50,13 +50,14 @@ const std::array<Table, 2>& tables(Method method) {
 
 void thin(std::uint8_t* pixels, int rows, int cols, std::ptrdiff_t stride, Method method) {
   if (rows <= 0 || cols <= 0) return;
-  // The mask as 0/1 with a one-pixel frame of paper, so that every neighbour read is in bounds.
-  const std::ptrdiff_t w = cols + 2;
-  std::vector<std::uint8_t> ink(static_cast<std::size_t>(w * (rows + 2)), 0);
+  // The mask as 0/1, contiguous. Only interior pixels are ever deleted, so every neighbour of a
+  // live pixel is inside the image.
+  const std::ptrdiff_t w = cols;
+  std::vector<std::uint8_t> ink(static_cast<std::size_t>(w * rows), 0);
   std::vector<std::ptrdiff_t> live;  // interior ink pixels (indices into `ink`) not yet deleted
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
-      const std::ptrdiff_t i = (r + 1) * w + c + 1;
+      const std::ptrdiff_t i = r * w + c;
       ink[static_cast<std::size_t>(i)] = pixels[r * stride + c] >= 128;
       if (ink[static_cast<std::size_t>(i)] && r > 0 && r < rows - 1 && c > 0 && c < cols - 1) live.push_back(i);
     }
@@ -83,7 +84,7 @@ void thin(std::uint8_t* pixels, int rows, int cols, std::ptrdiff_t stride, Metho
   }
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c)
-      pixels[r * stride + c] = ink[static_cast<std::size_t>((r + 1) * w + c + 1)] ? 255 : 0;
+      pixels[r * stride + c] = ink[static_cast<std::size_t>(r * w + c)] ? 255 : 0;
 }
 
 }  // namespace inklearn::thinning
