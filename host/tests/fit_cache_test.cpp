@@ -69,3 +69,34 @@ TEST_CASE("FitCache caches nothing when the fit throws", "[fit_cache]") {
             .iterations == 7);
   CHECK(cache.reused() == 0);
 }
+
+TEST_CASE("FitCache reuses a regression only for the same key, samples and median", "[fit_cache]") {
+  FitCache cache;
+  int calls = 0;
+  const auto compute = [&] {
+    inklearn::host::StrokeRegression g;
+    g.regression.time = Eigen::VectorXd::Constant(1, ++calls);
+    return g;
+  };
+  Eigen::MatrixXd x(3, 2), m(2, 2);
+  x << 0, 1, 2, 3, 4, 5;
+  m << 0, 0, 4, 5;
+  const auto get = [&](const std::string& key, const Eigen::MatrixXd& s, const Eigen::MatrixXd& med) {
+    return cache.regression(key, s, med, compute).regression.time[0];
+  };
+  CHECK(get("gmm 1 gmr", x, m) == 1);
+  CHECK(get("gmm 1 gmr", x, m) == 1);
+  CHECK(cache.reused_regressions() == 1);
+  CHECK(get("gmm 1 fgmr", x, m) == 2);  // other settings
+  Eigen::MatrixXd m2 = m;
+  m2(1, 0) = std::nextafter(4.0, 5.0);
+  CHECK(get("gmm 1 gmr", x, m2) == 3);  // another median
+  CHECK(get("gmm 1 gmr", x.topRows(2), m) == 4);  // other samples
+  CHECK(calls == 4);
+  CHECK(cache.reused() == 0);  // fits and regressions are counted apart
+  CHECK_THROWS_AS(cache.regression("thrown", x, m,
+                                   []() -> inklearn::host::StrokeRegression { throw std::runtime_error("no"); }),
+                  std::runtime_error);
+  CHECK(get("thrown", x, m) == 5);  // nothing was cached for the throw
+  CHECK(cache.reused_regressions() == 1);
+}

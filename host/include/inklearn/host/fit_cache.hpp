@@ -6,7 +6,9 @@
 /// fits instead of repeating them. A fit is reused only when everything it depends on is the
 /// same: the plugin, its resolved parameters, the seed and the samples, bit for bit. Fits are
 /// deterministic for a seed (tests/conformance checks it for every mixture plugin), so a reused
-/// fit is the fit the run would have computed.
+/// fit is the fit the run would have computed. What a stroke's fit leads to before the variants
+/// part (its time encoding, joint model and regression: GMM and GMM+DA differ only after them) is
+/// kept the same way, keyed by everything it depends on.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -17,8 +19,17 @@
 #include <nlohmann/json.hpp>
 
 #include "inklearn/core/kinds/mixture_model.hpp"
+#include "inklearn/core/types.hpp"
+#include "inklearn/time_encoding/time_encoding.hpp"
 
 namespace inklearn::host {
+
+/// A stroke's time encoding, the joint model built from it and the regression on t.
+struct StrokeRegression {
+  TimeEncoding time;
+  Mixture joint;
+  Trajectory regression;
+};
 
 /// Not thread-safe: one cache per worker and group of runs.
 class FitCache {
@@ -30,14 +41,28 @@ class FitCache {
   /// How many get() calls returned a cached fit.
   std::size_t reused() const { return reused_; }
 
+  /// The cached regression of the stroke with `samples` and `median` whose fit and regression
+  /// settings `key` names in full (the caller's duty: the fit's plugin, parameters and seed, the
+  /// time encoding's, joint model's and regressor's settings), else `compute()`, then cached.
+  StrokeRegression regression(const std::string& key, const Eigen::MatrixXd& samples, const Eigen::MatrixXd& median,
+                              const std::function<StrokeRegression()>& compute);
+  /// How many regression() calls returned a cached regression.
+  std::size_t reused_regressions() const { return reused_regressions_; }
+
  private:
   struct Entry {
     std::string key;  // plugin id, seed and the parameters' canonical JSON
     Eigen::MatrixXd samples;
     FitResult fit;
   };
+  struct RegressionEntry {
+    std::string key;
+    Eigen::MatrixXd samples, median;
+    StrokeRegression result;
+  };
   std::vector<Entry> entries_;
-  std::size_t reused_ = 0;
+  std::vector<RegressionEntry> regressions_;
+  std::size_t reused_ = 0, reused_regressions_ = 0;
 };
 
 }  // namespace inklearn::host

@@ -1,6 +1,7 @@
 // Learning one stroke: mixture fit, time encoding, regression on t, deviation analysis, the DMP
 // and its generalisation (docs/character-pipeline.md).
 #include <cmath>
+#include <cstdio>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/trajectory_metrics.hpp"
@@ -17,7 +18,7 @@ double path_length(const Eigen::MatrixXd& p) {
 
 std::string stroke_name(int index) { return "stroke " + std::to_string(index + 1); }
 
-Trajectory regress(const StrokeResult& r, const Options& o, const Plugins& plugins) {
+Trajectory regress(const StrokeRegression& r, const Options& o, const Plugins& plugins) {
   const double duration = r.time.diagnostics.duration;
   const int steps = o.steps ? *o.steps : std::max(3, static_cast<int>(std::ceil(duration / o.step - 1e-9)) + 1);
   auto regressor =
@@ -93,6 +94,19 @@ void learn_primitive(StrokeResult& r, const Options& o, const Plugins& plugins, 
   r.generalised_end_error = (r.generalised.position.row(r.generalised.steps() - 1).transpose() - r.new_end).norm();
 }
 
+// Every value the time encoding, joint model and regression of stroke r depend on besides its
+// samples and median (FitCache::regression): its fit's plugin, parameters and seed, and the
+// settings of the three steps (doubles in hexadecimal, exact).
+std::string regression_key(const StrokeResult& r, const Options& o, const Plugins& plugins, const RunContext& ctx) {
+  const TimeEncodingOptions& t = o.time_encoding;
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers, "%d %d %a %a %d %a %d %d %a", static_cast<int>(t.ordering),
+                static_cast<int>(t.offsets), t.duration, t.min_time_var, o.steps ? *o.steps : -1, o.step,
+                static_cast<int>(o.model), o.em_iterations, o.joint_reg);
+  return plugins.mixture.id + '\n' + std::to_string(ctx.seed) + '\n' + r.fit_params.dump() + '\n' +
+         plugins.regressor.id + '\n' + plugins.regressor.params.dump() + '\n' + numbers;
+}
+
 }  // namespace
 
 StrokeResult learn_stroke(int index, const Stroke& stroke, const Options& options, const Plugins& plugins,
@@ -104,15 +118,26 @@ StrokeResult learn_stroke(int index, const Stroke& stroke, const Options& option
   fit_stroke_mixture(r, options, plugins, ctx);
   clock.lap("fit");
 
-  r.time = encode_time(stroke.samples, stroke.median, r.fit.mixture, r.fit.axes, options.time_encoding);
-  if (!(r.time.diagnostics.duration > 0.0))
-    throw DataError(stroke_name(index) + ": its " + std::to_string(stroke.samples.rows()) +
-                    (stroke.samples.rows() == 1 ? " sample encodes" : " samples encode") +
-                    " no time span (a dot); raise character.min_stroke_samples to leave it out");
-  clock.lap("time_encoding");
-
-  r.joint = joint_model(options.model, stroke.samples, r.fit, r.time, options.em_iterations, options.joint_reg);
-  r.regression = regress(r, options, plugins);
+  // Time encoding, joint model and regression; taken from the study's cache when an earlier run
+  // of the group did them with the same fit and settings (GMM+DA after GMM).
+  const auto compute = [&] {
+    StrokeRegression g;
+    g.time = encode_time(stroke.samples, stroke.median, r.fit.mixture, r.fit.axes, options.time_encoding);
+    if (!(g.time.diagnostics.duration > 0.0))
+      throw DataError(stroke_name(index) + ": its " + std::to_string(stroke.samples.rows()) +
+                      (stroke.samples.rows() == 1 ? " sample encodes" : " samples encode") +
+                      " no time span (a dot); raise character.min_stroke_samples to leave it out");
+    clock.lap("time_encoding");
+    g.joint = joint_model(options.model, stroke.samples, r.fit, g.time, options.em_iterations, options.joint_reg);
+    g.regression = regress(g, options, plugins);
+    return g;
+  };
+  StrokeRegression g = plugins.fits ? plugins.fits->regression(regression_key(r, options, plugins, ctx),
+                                                               stroke.samples, stroke.median, compute)
+                                    : compute();
+  r.time = std::move(g.time);
+  r.joint = std::move(g.joint);
+  r.regression = std::move(g.regression);
   clock.lap("regression");
 
   if (options.deviation) {
