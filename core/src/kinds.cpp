@@ -16,12 +16,14 @@
 namespace inklearn {
 namespace {
 
-void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string& what) {
+// The message is `what` followed by `detail`, built only for an error: the checks run per step of
+// every trajectory.
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string& what, const char* detail = "") {
   if (!m.allFinite()) {
     for (Eigen::Index r = 0; r < m.rows(); ++r)
       for (Eigen::Index c = 0; c < m.cols(); ++c)
         if (!std::isfinite(m(r, c)))
-          throw DataError(what + " has a non-finite value (NaN or inf) at row " + std::to_string(r) + ", column " +
+          throw DataError(what + detail + " has a non-finite value (NaN or inf) at row " + std::to_string(r) + ", column " +
                           std::to_string(c));
   }
 }
@@ -137,8 +139,8 @@ StrokeSet StrokeExtractor::extract(const StrokeInput& input, const RunContext& c
     const std::string name = input.source + ": stroke " + std::to_string(i + 1);
     if (st.samples.rows() == 0 || st.samples.cols() != 2) throw DataError(name + " has no ink samples");
     if (st.median.rows() < 2 || st.median.cols() != 2) throw DataError(name + " has no direction (median < 2 points)");
-    require_finite(st.samples, name + " samples");
-    require_finite(st.median, name + " median");
+    require_finite(st.samples, name, " samples");
+    require_finite(st.median, name, " median");
   }
   return s;
 }
@@ -154,10 +156,10 @@ GrayImage Renderer::render(const RenderRequest& request) const {
     if (t.covariance.size() != static_cast<std::size_t>(t.steps()))
       throw DataError(name + " has " + std::to_string(t.covariance.size()) + " covariances for " +
                       std::to_string(t.steps()) + " steps");
-    require_finite(t.position, name + " positions");
+    require_finite(t.position, name, " positions");
     for (const auto& c : t.covariance) {
       if (c.rows() != 2 || c.cols() != 2) throw DataError(name + " covariances must be 2 x 2");
-      require_finite(c, name + " covariance");
+      require_finite(c, name, " covariance");
     }
   }
   GrayImage out = plugin_firewall(*this, "render", [&] { return do_render(request); });
@@ -202,14 +204,14 @@ void check_execution_request(const ExecutionRequest& q) {
     if (t.position.cols() != 2 || t.steps() < 2) throw DataError(name + " needs at least 2 steps of (u, v) positions");
     if (t.time.size() != t.steps() || t.covariance.size() != static_cast<std::size_t>(t.steps()))
       throw DataError(name + " needs one time stamp and one covariance per step");
-    require_finite(t.position, name + " positions");
-    require_finite(t.time, name + " time");
+    require_finite(t.position, name, " positions");
+    require_finite(t.time, name, " time");
     for (Eigen::Index j = 1; j < t.time.size(); ++j)
       if (!(t.time[j] > t.time[j - 1]))
         throw DataError(name + ": time is not strictly increasing at step " + std::to_string(j));
     for (const auto& c : t.covariance) {
       if (c.rows() != 2 || c.cols() != 2) throw DataError(name + " covariances must be 2 x 2");
-      require_finite(c, name + " covariance");
+      require_finite(c, name, " covariance");
     }
     for (Eigen::Index j = 0; j < t.steps(); ++j) {
       const double u = t.position(j, 0), v = t.position(j, 1);

@@ -28,10 +28,25 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-GrayImage render(const Plugins& plugins, const std::vector<Trajectory>& strokes, int width, int height) {
+// Renders trajectory `which` (learnt or generalised) of every stroke. The trajectories are moved
+// into the request and back, also when the renderer throws: no copies of their per-step
+// covariances.
+GrayImage render(const Plugins& plugins, std::vector<StrokeResult>& strokes, Trajectory StrokeResult::*which,
+                 int width, int height) {
   auto renderer =
       plugins.registry->create_as<Renderer>(plugins.renderer.id, plugins.renderer.params, "/renderer/params");
-  GrayImage img = renderer->render(RenderRequest{strokes, width, height});
+  RenderRequest request{{}, width, height};
+  request.strokes.reserve(strokes.size());
+  for (StrokeResult& s : strokes) request.strokes.push_back(std::move(s.*which));
+  struct MoveBack {
+    std::vector<StrokeResult>& strokes;
+    Trajectory StrokeResult::*which;
+    RenderRequest& request;
+    ~MoveBack() {
+      for (std::size_t i = 0; i < strokes.size(); ++i) strokes[i].*which = std::move(request.strokes[i]);
+    }
+  } move_back{strokes, which, request};
+  GrayImage img = renderer->render(request);
   if (img.width != width || img.height != height ||
       img.pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
     throw AlgorithmError(renderer->label() + " returned a " + std::to_string(img.width) + "x" +
@@ -123,13 +138,8 @@ CharacterResult learn_character(const Options& o, const Plugins& plugins, const 
                     " ink samples (" + std::to_string(n) + " extracted); nothing to learn");
 
   clock.restart();  // learn_stroke timed the strokes' stages
-  std::vector<Trajectory> learnt, generalised;
-  for (const auto& s : r.strokes) {
-    learnt.push_back(s.learnt);
-    generalised.push_back(s.generalised);
-  }
-  r.simulated = render(plugins, learnt, w, h);
-  r.generalised = render(plugins, generalised, w, h);
+  r.simulated = render(plugins, r.strokes, &StrokeResult::learnt, w, h);
+  r.generalised = render(plugins, r.strokes, &StrokeResult::generalised, w, h);
   clock.lap("rendering");
   for (auto* times : {&r.seconds.wall, &r.seconds.cpu}) {
     double learning = 0.0;
