@@ -40,11 +40,13 @@ class Engine {
     double best = kNegInf, prev = 0.0;
     int decreases = 0;
     std::vector<Work> best_comps = comps_;
+    bool posteriors_of_best = false;  // post_ is the E-step of best_comps (no M-step since)
     for (int it = 0; it < o_.max_iter; ++it) {
       const auto t0 = Clock::now();
       const double L = estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
       res.trace.push_back(L);
-      if (it == 0 || L > best) {
+      posteriors_of_best = it == 0 || L > best;
+      if (posteriors_of_best) {
         best = L;
         best_comps = comps_;
       }
@@ -73,13 +75,14 @@ class Engine {
         mstep_.run(X_, comps_, cache_, {&post_, &mass_, false, &active_});
       }
       handle_empty(mass_, &logp_, res);
+      posteriors_of_best = false;
       res.iteration_seconds.push_back(seconds_since(t0));
     }
     res.iterations = static_cast<int>(res.trace.size());
     if (o_.m_step_guard) res.guard_kept = mstep_.guard_kept();
     comps_ = best_comps;
     res.log_likelihood = best;
-    finish(res);
+    finish(res, posteriors_of_best);
     return res;
   }
 
@@ -137,14 +140,16 @@ class Engine {
     }
   }
 
-  void finish(Result& res) {
+  // `evaluated`: post_ already holds the E-step of comps_ (the usual end: the last E-step was the
+  // best), so the axes need no second evaluation.
+  void finish(Result& res, bool evaluated) {
     std::vector<Component> out;
     out.reserve(comps_.size());
     for (const Work& k : comps_) out.push_back(to_component(k));
     res.mixture = Mixture(2, std::move(out));
-    // Axis coordinates at the returned parameters: one more pruned evaluation (cache entries
-    // stamped with their curve versions are still exact).
-    estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
+    // Axis coordinates at the returned parameters, else one more pruned evaluation (cache entries
+    // stamped with their curve versions are still exact, so it repeats the E-step's bits).
+    if (!evaluated) estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
     res.axes = axes_from(post_);
   }
 
