@@ -105,34 +105,87 @@ Polyline resample(const Polyline& p, double spacing) {
   return out;
 }
 
-// DTW and Frechet run over the cost matrix row by row, keeping only the previous row: the
-// distances of a point of a to all of b (vectorised), then the recurrence (no n x m matrices).
+// DTW and Frechet run over the cost matrix by anti-diagonals: the cells (i, k - i) of one
+// diagonal depend only on the two diagonals before it, so each diagonal is one vectorised pass
+// (its distances, then the recurrence), with three diagonals kept (no n x m matrices). Slot i + 1
+// of a diagonal's buffer holds row i; slots never written for that diagonal hold the sentinel
+// (cost +inf, steps 0), which the recurrence never takes, so a missing predecessor at the edge
+// of the matrix needs no branch. Every cell is computed with the operations of the row-by-row
+// recurrence in the same order, so the results are the same to the bit.
 
 namespace detail {
 
-// d[j] = |p - b_j| for the m points of b (column k at b + k * stride), the squares summed in
-// column order as (a.row(i) - b.row(j)).norm() does. Cloned by CPU (sqrt is exact in every clone).
+// d[i] = |a_i - b_(k - i)| for i in [lo, hi], with br the rows of b reversed (row k - i of b is
+// row shift + i of br, shift = m - 1 - k) and the columns at a + c * a_stride, br + c * br_stride;
+// the squares summed in column order as (a.row(i) - b.row(j)).norm() does. Cloned by CPU (sqrt
+// is exact in every clone).
 INKLEARN_SIMD_CLONES
-void point_distances(const double* b, Eigen::Index m, Eigen::Index stride, Eigen::Index dims, const double* p,
-                     Eigen::Index p_stride, double* __restrict d) {
-  const double p0 = p[0];
-  for (Eigen::Index j = 0; j < m; ++j) d[j] = (b[j] - p0) * (b[j] - p0);
-  for (Eigen::Index k = 1; k < dims; ++k) {
-    const double* __restrict bk = b + k * stride;
-    const double pk = p[k * p_stride];
-    for (Eigen::Index j = 0; j < m; ++j) d[j] += (bk[j] - pk) * (bk[j] - pk);
+void diagonal_distances(const double* a, Eigen::Index a_stride, const double* br, Eigen::Index br_stride,
+                        Eigen::Index dims, Eigen::Index shift, Eigen::Index lo, Eigen::Index hi,
+                        double* __restrict d) {
+  for (Eigen::Index i = lo; i <= hi; ++i) {
+    const double v = br[shift + i] - a[i];
+    d[i] = v * v;
   }
-  for (Eigen::Index j = 0; j < m; ++j) d[j] = std::sqrt(d[j]);
+  for (Eigen::Index c = 1; c < dims; ++c) {
+    const double* __restrict ac = a + c * a_stride;
+    const double* __restrict bc = br + c * br_stride;
+    for (Eigen::Index i = lo; i <= hi; ++i) {
+      const double v = bc[shift + i] - ac[i];
+      d[i] += v * v;
+    }
+  }
+  for (Eigen::Index i = lo; i <= hi; ++i) d[i] = std::sqrt(d[i]);
+}
+
+// One diagonal of DTW: the predecessor of least cost among the diagonal (c2, s2), up and left
+// ones (c1, s1) in that order, ties to the fewer steps, plus the cell's distance.
+INKLEARN_SIMD_CLONES
+void dtw_diagonal(Eigen::Index lo, Eigen::Index hi, const double* __restrict d, const double* __restrict c2,
+                  const double* __restrict s2, const double* __restrict c1, const double* __restrict s1,
+                  double* __restrict c0, double* __restrict s0) {
+  for (Eigen::Index i = lo; i <= hi; ++i) {
+    double best = c2[i], steps = s2[i];
+    const double cu = c1[i], su = s1[i];
+    const bool up = cu < best || (cu == best && su < steps);
+    best = up ? cu : best;
+    steps = up ? su : steps;
+    const double cl = c1[i + 1], sl = s1[i + 1];
+    const bool left = cl < best || (cl == best && sl < steps);
+    best = left ? cl : best;
+    steps = left ? sl : steps;
+    c0[i + 1] = best + d[i];
+    s0[i + 1] = steps + 1.0;
+  }
+}
+
+// One diagonal of the discrete Frechet distance: max(min of the three predecessors, distance).
+INKLEARN_SIMD_CLONES
+void frechet_diagonal(Eigen::Index lo, Eigen::Index hi, const double* __restrict d, const double* __restrict c2,
+                      const double* __restrict c1, double* __restrict c0) {
+  for (Eigen::Index i = lo; i <= hi; ++i) {
+    const double prev = std::min(std::min(c1[i], c2[i]), c1[i + 1]);
+    c0[i + 1] = prev < d[i] ? d[i] : prev;
+  }
 }
 
 }  // namespace detail
 
 namespace {
 
-// d[j] = |a_i - b_j| over the points of b.
-void distances(const Polyline& a, Eigen::Index i, const Polyline& b, Eigen::ArrayXd& d) {
-  d.resize(b.rows());
-  detail::point_distances(b.data(), b.rows(), b.outerStride(), b.cols(), a.data() + i, a.outerStride(), d.data());
+// Runs `step(k, lo, hi, d, slot)` over the anti-diagonals k = 0 .. n + m - 2 of a against b, with
+// d the diagonal's distances (indexed by row) and slot = k % 3 the buffer it writes.
+template <class Step>
+void over_diagonals(const Polyline& a, const Polyline& b, Step&& step) {
+  const Eigen::Index n = a.rows(), m = b.rows();
+  const Polyline br = b.colwise().reverse();
+  std::vector<double> d(static_cast<std::size_t>(n));
+  for (Eigen::Index k = 0; k <= n + m - 2; ++k) {
+    const Eigen::Index lo = std::max<Eigen::Index>(0, k - m + 1), hi = std::min(n - 1, k);
+    detail::diagonal_distances(a.data(), a.outerStride(), br.data(), br.outerStride(), a.cols(), m - 1 - k, lo, hi,
+                               d.data());
+    step(k, lo, hi, d.data(), static_cast<std::size_t>(k % 3));
+  }
 }
 
 }  // namespace
@@ -140,57 +193,39 @@ void distances(const Polyline& a, Eigen::Index i, const Polyline& b, Eigen::Arra
 double dtw_mean(const Polyline& a, const Polyline& b) {
   check_pair(a, b, "dtw");
   const Eigen::Index n = a.rows(), m = b.rows();
-  Eigen::ArrayXd d(m), cost(m), prev_cost(m);
-  Eigen::ArrayXi steps(m), prev_steps(m);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    distances(a, i, b, d);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      if (i == 0 && j == 0) {
-        cost[j] = d[j];
-        steps[j] = 1;
-        continue;
-      }
-      // Predecessor with the least cost; ties prefer the diagonal (shorter path).
-      double best = std::numeric_limits<double>::infinity();
-      int best_steps = 0;
-      const auto consider = [&](double c, int s) {
-        const bool take = c < best || (c == best && s < best_steps);
-        best = take ? c : best;
-        best_steps = take ? s : best_steps;
-      };
-      if (i > 0 && j > 0) consider(prev_cost[j - 1], prev_steps[j - 1]);
-      if (i > 0) consider(prev_cost[j], prev_steps[j]);
-      if (j > 0) consider(cost[j - 1], steps[j - 1]);
-      cost[j] = best + d[j];
-      steps[j] = best_steps + 1;
-    }
-    cost.swap(prev_cost);
-    steps.swap(prev_steps);
+  const auto slots = static_cast<std::size_t>(n + 1);
+  std::vector<double> cost[3], steps[3];
+  for (int t = 0; t < 3; ++t) {
+    cost[t].assign(slots, std::numeric_limits<double>::infinity());
+    steps[t].assign(slots, 0.0);
   }
-  return prev_cost[m - 1] / prev_steps[m - 1];
+  over_diagonals(a, b, [&](Eigen::Index k, Eigen::Index lo, Eigen::Index hi, const double* d, std::size_t t) {
+    if (k == 0) {
+      cost[0][1] = d[0];
+      steps[0][1] = 1.0;
+      return;
+    }
+    const std::size_t t1 = (t + 2) % 3, t2 = (t + 1) % 3;  // diagonals k - 1 and k - 2
+    detail::dtw_diagonal(lo, hi, d, cost[t2].data(), steps[t2].data(), cost[t1].data(), steps[t1].data(),
+                         cost[t].data(), steps[t].data());
+  });
+  const auto last = static_cast<std::size_t>((n + m - 2) % 3);
+  return cost[last][static_cast<std::size_t>(n)] / steps[last][static_cast<std::size_t>(n)];
 }
 
 double discrete_frechet(const Polyline& a, const Polyline& b) {
   check_pair(a, b, "frechet");
   const Eigen::Index n = a.rows(), m = b.rows();
-  Eigen::ArrayXd d(m), ca(m), prev_ca(m);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    distances(a, i, b, d);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      double prev;
-      if (i == 0 && j == 0)
-        prev = 0.0;
-      else if (i == 0)
-        prev = ca[j - 1];
-      else if (j == 0)
-        prev = prev_ca[0];
-      else
-        prev = std::min({prev_ca[j], prev_ca[j - 1], ca[j - 1]});
-      ca[j] = std::max(prev, d[j]);
+  std::vector<double> ca[3];
+  for (auto& c : ca) c.assign(static_cast<std::size_t>(n + 1), std::numeric_limits<double>::infinity());
+  over_diagonals(a, b, [&](Eigen::Index k, Eigen::Index lo, Eigen::Index hi, const double* d, std::size_t t) {
+    if (k == 0) {
+      ca[0][1] = std::max(0.0, d[0]);
+      return;
     }
-    ca.swap(prev_ca);
-  }
-  return prev_ca[m - 1];
+    detail::frechet_diagonal(lo, hi, d, ca[(t + 1) % 3].data(), ca[(t + 2) % 3].data(), ca[t].data());
+  });
+  return ca[static_cast<std::size_t>((n + m - 2) % 3)][static_cast<std::size_t>(n)];
 }
 
 double hausdorff(const Polyline& a, const Polyline& b) {

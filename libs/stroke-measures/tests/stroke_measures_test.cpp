@@ -102,10 +102,11 @@ TEST_CASE("DTW and discrete Frechet of known polylines") {
   CHECK_THROWS_AS(dtw_mean(Polyline(0, 2), a), inklearn::DataError);
 }
 
-TEST_CASE("DTW equals the full cost matrix's recurrence to the bit") {
-  // The textbook recurrence over the whole n x m matrix, ties to the fewest steps (the diagonal
-  // first, then the row above, then the left cell), against the library's two rows at a time.
-  const auto full = [](const Polyline& a, const Polyline& b) {
+TEST_CASE("DTW and Frechet equal the full cost matrix's recurrences to the bit") {
+  // The textbook recurrences over the whole n x m matrix: DTW with ties to the fewest steps (the
+  // diagonal first, then the row above, then the left cell), Frechet as max(min of the three
+  // predecessors, distance); against the library's anti-diagonals.
+  const auto full = [](const Polyline& a, const Polyline& b, bool frechet) {
     const Eigen::Index n = a.rows(), m = b.rows();
     Eigen::MatrixXd cost(n, m);
     Eigen::MatrixXi steps(n, m);
@@ -124,11 +125,17 @@ TEST_CASE("DTW equals the full cost matrix's recurrence to the bit") {
         if (i > 0 && j > 0) consider(cost(i - 1, j - 1), steps(i - 1, j - 1));
         if (i > 0) consider(cost(i - 1, j), steps(i - 1, j));
         if (j > 0) consider(cost(i, j - 1), steps(i, j - 1));
-        cost(i, j) = best + d, steps(i, j) = s + 1;
+        cost(i, j) = frechet ? std::max(best, d) : best + d, steps(i, j) = s + 1;
       }
-    return cost(n - 1, m - 1) / steps(n - 1, m - 1);
+    return frechet ? cost(n - 1, m - 1) : cost(n - 1, m - 1) / steps(n - 1, m - 1);
   };
   std::srand(7);
+  const auto check = [&](const Polyline& a, const Polyline& b) {
+    CHECK(dtw_mean(a, b) == full(a, b, false));
+    CHECK(dtw_mean(b, a) == full(b, a, false));
+    CHECK(discrete_frechet(a, b) == full(a, b, true));
+    CHECK(discrete_frechet(b, a) == full(b, a, true));
+  };
   for (int n = 1; n <= 13; ++n)
     for (int m = 1; m <= 9; ++m) {
       CAPTURE(n, m);
@@ -136,8 +143,17 @@ TEST_CASE("DTW equals the full cost matrix's recurrence to the bit") {
       Polyline a(n, 2), b(m, 2);
       for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = std::rand() % 4;
       for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = std::rand() % 4;
-      CHECK(dtw_mean(a, b) == full(a, b));
-      CHECK(dtw_mean(b, a) == full(b, a));
+      check(a, b);
+    }
+  // Longer polylines with fractional coordinates (every clone's vector loop and its tail), in 2-D,
+  // 1-D and 3-D.
+  for (const int dims : {2, 1, 3})
+    for (const auto& [n, m] : {std::pair{37, 61}, std::pair{100, 3}, std::pair{1, 50}, std::pair{64, 64}}) {
+      CAPTURE(dims, n, m);
+      Polyline a(n, dims), b(m, dims);
+      for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = (std::rand() % 1000) / 7.0;
+      for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = (std::rand() % 1000) / 7.0;
+      check(a, b);
     }
 }
 

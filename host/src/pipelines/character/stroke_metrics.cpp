@@ -197,7 +197,10 @@ nlohmann::json stroke_entry(const StrokeResult& s, int match, const Reference& r
     e["reference_stroke"] = match + 1;
     e["order_right"] = in_order;
     e["direction_right"] = forward;
-    e["reference_dtw_px"] = sm::dtw_mean(l_fine, sm::resample(m, kDistanceSpacing));
+    // The reference is often the stroke's own median (a demonstration rendered from the prior).
+    const bool own = m.rows() == s.stroke.median.rows() && m.cols() == s.stroke.median.cols() &&
+                     (m.array() == s.stroke.median.array()).all();
+    e["reference_dtw_px"] = own ? d : sm::dtw_mean(l_fine, sm::resample(m, kDistanceSpacing));
   }
   if (!truth.empty()) {
     const bool has = static_cast<std::size_t>(s.index) < truth.size();
