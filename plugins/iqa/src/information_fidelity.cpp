@@ -46,6 +46,36 @@ struct SubbandStats {
   Vector9 lambda;
 };
 
+/// A sum of base-2 logarithms with one logarithm per run of factors: the values are multiplied
+/// while the product stays within 2^-500 .. 2^500 (so it can neither overflow nor underflow), and
+/// the product's logarithm is added when it leaves that range and at the end. A value outside it
+/// (or not finite) has its own logarithm. The same sum to rounding (about one unit in the last
+/// place of each product's logarithm) at a fraction of the logarithms: VIF and IFC sum one per
+/// GSM coefficient.
+class Log2Sum {
+ public:
+  void add(double x) {
+    if (!(x < kHigh && x > kLow)) {
+      sum_ += std::log2(x);
+      return;
+    }
+    if (!(product_ < kHigh && product_ > kLow)) flush();
+    product_ *= x;
+  }
+  double total() {
+    flush();
+    return sum_;
+  }
+
+ private:
+  static constexpr double kHigh = 0x1p500, kLow = 0x1p-500;
+  void flush() {
+    sum_ += std::log2(product_);
+    product_ = 1.0;
+  }
+  double product_ = 1.0, sum_ = 0.0;
+};
+
 /// The statistics of a pair, and VIF's denominator (the reference's information, which depends
 /// on the reference alone).
 struct Analysis {
@@ -261,15 +291,15 @@ const Reference& reference_analysis(const cv::Mat& ref_u8) {
     r.ss.push_back(ss(cv::Rect(off, off, ss.cols - 2 * off, ss.rows - 2 * off)));
     r.lambda.push_back(lambda);
   }
-  // VIF's denominator, summed in the order of vif()'s loops.
-  double den = 0.0;
+  // VIF's denominator.
+  Log2Sum den;
   for (std::size_t i = 0; i < kSubbands.size(); ++i)
     for (int j = 0; j < kDim; ++j) {
       const double lambda = r.lambda[i](j);
       for (int row = 0; row < r.ss[i].rows; ++row)
-        for (int c = 0; c < r.ss[i].cols; ++c) den += std::log2(1.0 + r.ss[i].at<double>(row, c) * lambda / kSigmaN2);
+        for (int c = 0; c < r.ss[i].cols; ++c) den.add(1.0 + r.ss[i].at<double>(row, c) * lambda / kSigmaN2);
     }
-  r.information = den;
+  r.information = den.total();
   ref_u8.copyTo(r.image);
   return r;
 }
@@ -350,31 +380,31 @@ int information_fidelity_min_side() {
 
 double vif(const cv::Mat& ref, const cv::Mat& dist) {
   const Analysis& analysis = shared_analysis(ref, dist, Fidelity::kVif);
-  double num = 0.0;
+  Log2Sum num;
   for (const SubbandStats& s : analysis.subbands)
     for (int j = 0; j < kDim; ++j) {
       const double lambda = s.lambda(j);
       for (int r = 0; r < s.g.rows; ++r)
         for (int c = 0; c < s.g.cols; ++c) {
           const double g = s.g.at<double>(r, c), ss = s.ss.at<double>(r, c);
-          num += std::log2(1.0 + g * g * ss * lambda / (s.vv.at<double>(r, c) + kSigmaN2));
+          num.add(1.0 + g * g * ss * lambda / (s.vv.at<double>(r, c) + kSigmaN2));
         }
     }
-  return num / analysis.reference_information;
+  return num.total() / analysis.reference_information;
 }
 
 double ifc(const cv::Mat& ref, const cv::Mat& dist) {
-  double sum = 0.0;
+  Log2Sum sum;
   for (const SubbandStats& s : shared_analysis(ref, dist, Fidelity::kIfc).subbands)
     for (int j = 0; j < kDim; ++j) {
       const double lambda = s.lambda(j);
       for (int r = 0; r < s.g.rows; ++r)
         for (int c = 0; c < s.g.cols; ++c) {
           const double g = s.g.at<double>(r, c);
-          sum += std::log2(1.0 + g * g * s.ss.at<double>(r, c) * lambda / (s.vv.at<double>(r, c) + kIfcFloor));
+          sum.add(1.0 + g * g * s.ss.at<double>(r, c) * lambda / (s.vv.at<double>(r, c) + kIfcFloor));
         }
     }
-  return sum / (static_cast<double>(ref.rows) * ref.cols);
+  return sum.total() / (static_cast<double>(ref.rows) * ref.cols);
 }
 
 }  // namespace inklearn::iqa
