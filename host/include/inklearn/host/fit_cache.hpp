@@ -6,9 +6,9 @@
 /// fits instead of repeating them. A fit is reused only when everything it depends on is the
 /// same: the plugin, its resolved parameters, the seed and the samples, bit for bit. Fits are
 /// deterministic for a seed (tests/conformance checks it for every mixture plugin), so a reused
-/// fit is the fit the run would have computed. What a stroke's fit leads to before the variants
-/// part (its time encoding, joint model and regression: GMM and GMM+DA differ only after them) is
-/// kept the same way, keyed by everything it depends on.
+/// fit is the fit the run would have computed. The steps that follow a stroke's fit before the
+/// variants differ (its time encoding, joint model and regression: GMM and GMM+DA differ only
+/// after them) are kept the same way, keyed by everything they depend on.
 #include <cstddef>
 #include <cstdint>
 #include <functional>

@@ -99,7 +99,7 @@ void learn_primitive(StrokeResult& r, const Options& o, const Plugins& plugins, 
 // settings of the three steps (doubles in hexadecimal, exact).
 std::string regression_key(const StrokeResult& r, const Options& o, const Plugins& plugins, const RunContext& ctx) {
   const TimeEncodingOptions& t = o.time_encoding;
-  char numbers[160];
+  char numbers[256];  // at most 4 x 24 (%a) + 5 x 11 (%d) + 8 spaces: never truncated
   std::snprintf(numbers, sizeof numbers, "%d %d %a %a %d %a %d %d %a", static_cast<int>(t.ordering),
                 static_cast<int>(t.offsets), t.duration, t.min_time_var, o.steps ? *o.steps : -1, o.step,
                 static_cast<int>(o.model), o.em_iterations, o.joint_reg);
