@@ -17,15 +17,39 @@ namespace {
 // measured on; when fewer than kMinBorderSamples are that close, the nearest ones are used.
 constexpr double kBorderBand = 2.0;
 constexpr std::size_t kMinBorderSamples = 6;
+// A component's samples have the same foot on the median when their median arc lengths span no
+// more than this fraction of the median's length (rounding: the same vertex reached through
+// either of its segments, or a sum over the samples).
+constexpr double kSameFoot = 1e-9;
 
-// Arc length along the polyline of the foot point of each sample (nearest point of the polyline).
-Eigen::VectorXd median_arc_length(const Eigen::Ref<const Eigen::MatrixXd>& samples,
-                                  const Eigen::Ref<const Eigen::MatrixXd>& median, double* total) {
+// Arc length along the polyline at each of its vertices.
+std::vector<double> cumulative_length(const Eigen::Ref<const Eigen::MatrixXd>& median) {
   const Eigen::Index m = median.rows();
   std::vector<double> cumulative(static_cast<std::size_t>(m), 0.0);
   for (Eigen::Index j = 1; j < m; ++j)
     cumulative[static_cast<std::size_t>(j)] =
         cumulative[static_cast<std::size_t>(j - 1)] + (median.row(j) - median.row(j - 1)).norm();
+  return cumulative;
+}
+
+// The point of the polyline at arc length s (clamped to its ends).
+Eigen::Vector2d point_at_arc(const Eigen::Ref<const Eigen::MatrixXd>& median, const std::vector<double>& cumulative,
+                             double s) {
+  const Eigen::Index m = median.rows();
+  if (!(s > 0.0)) return median.row(0).transpose();
+  if (s >= cumulative.back()) return median.row(m - 1).transpose();
+  const auto j = static_cast<Eigen::Index>(std::upper_bound(cumulative.begin(), cumulative.end(), s) -
+                                           cumulative.begin()) - 1;
+  const double len = cumulative[static_cast<std::size_t>(j + 1)] - cumulative[static_cast<std::size_t>(j)];
+  const double u = len > 0.0 ? (s - cumulative[static_cast<std::size_t>(j)]) / len : 0.0;
+  return (median.row(j) + u * (median.row(j + 1) - median.row(j))).transpose();
+}
+
+// Arc length along the polyline of the foot point of each sample (nearest point of the polyline).
+Eigen::VectorXd median_arc_length(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& median, double* total) {
+  const Eigen::Index m = median.rows();
+  const std::vector<double> cumulative = cumulative_length(median);
   *total = cumulative.back();
   Eigen::VectorXd s(samples.rows());
   for (Eigen::Index n = 0; n < samples.rows(); ++n) {
@@ -52,6 +76,25 @@ Eigen::VectorXd l1_on_component(const Component& k, const Eigen::MatrixXd& point
   Component alone = k;
   alone.weight = 1.0;
   return Mixture(2, {alone}).axis_coordinates(points).l1;
+}
+
+// The orientation of component k's L1 from the median alone, for a component whose samples all
+// have the same foot on it, in [s_lo, s_hi] up to rounding: ink beyond a vertex of the median (the
+// pen's overshoot at a corner, or a cap beyond an end). There the covariance of L1 with the arc
+// length is rounding noise and its sign a coin toss. The pen leaves such ink towards the median
+// after it, so L1 is oriented to increase towards the median's point `reach` after the foot (+1
+// when L1 there is above the samples' mean L1, `mean_l`). Ink beyond the median's end has nothing
+// after it; the pen comes into it from the median before, so L1 increases away from the point
+// `reach` before the foot. +1 when L1 there equals the mean, or when the median has no length.
+double foot_sign(const Component& k, const Eigen::Ref<const Eigen::MatrixXd>& median, double s_lo, double s_hi,
+                 double mean_l, double reach) {
+  const std::vector<double> cumulative = cumulative_length(median);
+  if (!(cumulative.back() > 0.0)) return 1.0;  // a zero-length median (a dot) has no course to follow
+  const bool at_end = !(s_hi < cumulative.back());
+  Eigen::MatrixXd point(1, 2);
+  point.row(0) = point_at_arc(median, cumulative, at_end ? s_lo - reach : s_hi + reach).transpose();
+  const double l1 = l1_on_component(k, point)[0];
+  return (at_end ? l1 < mean_l : l1 > mean_l) || l1 == mean_l ? 1.0 : -1.0;
 }
 
 double median_of(std::vector<double> v) {
@@ -184,12 +227,24 @@ class Encoder {
         continue;
       }
       double mean_s = 0.0, mean_l = 0.0;
-      for (Eigen::Index n : idx) mean_s += s[n], mean_l += axes_.l1[n];
+      double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo, l_lo = s_lo, l_hi = -s_lo;
+      for (Eigen::Index n : idx) {
+        mean_s += s[n], mean_l += axes_.l1[n];
+        s_lo = std::min(s_lo, s[n]), s_hi = std::max(s_hi, s[n]);
+        l_lo = std::min(l_lo, axes_.l1[n]), l_hi = std::max(l_hi, axes_.l1[n]);
+      }
       mean_s /= static_cast<double>(idx.size());
       mean_l /= static_cast<double>(idx.size());
+      key[k] = mean_s;
+      if (s_hi - s_lo <= kSameFoot * std::max(1.0, out_.diagnostics.median_length)) {
+        // Every sample has the same foot: orient by the median next to it, half the component's
+        // L1 extent (at least kBorderBand) from the foot.
+        sign_[k] = foot_sign(mixture_.components()[k], median_, s_lo, s_hi, mean_l,
+                             std::max(0.5 * (l_hi - l_lo), kBorderBand));
+        continue;
+      }
       double cov = 0.0;
       for (Eigen::Index n : idx) cov += (s[n] - mean_s) * (axes_.l1[n] - mean_l);
-      key[k] = mean_s;
       sign_[k] = cov < 0.0 ? -1.0 : 1.0;
     }
     return key;

@@ -203,6 +203,55 @@ TimeEncoding encode(const Drawn& d, const Eigen::MatrixXd& median, const Mixture
   return inklearn::encode_time(d.pixels, median, m, m.axis_coordinates(d.pixels), o);
 }
 
+// Time encoding of labelled points (each in its own LINEAR component, fitted to its points)
+// against a median, all rotated by `angle` and shifted off the integer grid.
+TimeEncoding encode_rotated(const std::vector<Eigen::Vector2d>& base, const std::vector<int>& label,
+                            const std::vector<Eigen::Vector2d>& median_base, double angle) {
+  Eigen::Matrix2d r;
+  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+  const Eigen::Vector2d shift(100.3, 97.1);
+  const auto n = static_cast<Eigen::Index>(base.size());
+  Eigen::MatrixXd samples(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) samples.row(i) = (r * base[static_cast<std::size_t>(i)] + shift).transpose();
+  Eigen::MatrixXd median(static_cast<Eigen::Index>(median_base.size()), 2);
+  for (std::size_t i = 0; i < median_base.size(); ++i)
+    median.row(static_cast<Eigen::Index>(i)) = (r * median_base[i] + shift).transpose();
+  const int k_count = *std::max_element(label.begin(), label.end()) + 1;
+  std::vector<Component> comps;
+  for (int k = 0; k < k_count; ++k) {
+    std::vector<Eigen::Index> idx;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (label[static_cast<std::size_t>(i)] == k) idx.push_back(i);
+    Eigen::MatrixXd x(static_cast<Eigen::Index>(idx.size()), 2);
+    for (std::size_t i = 0; i < idx.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = samples.row(idx[i]);
+    const Eigen::Vector2d mean = x.colwise().mean().transpose();
+    const Eigen::MatrixXd c = x.rowwise() - mean.transpose();
+    comps.push_back(Mixture::linear_component(1.0 / k_count, mean, c.transpose() * c / static_cast<double>(idx.size())));
+  }
+  const Mixture m(2, comps);
+  AxisCoordinates axes = m.axis_coordinates(samples);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int k = label[static_cast<std::size_t>(i)];
+    Component alone = m[k];
+    alone.weight = 1.0;
+    axes.component[i] = k;
+    axes.l1[i] = Mixture(2, {alone}).axis_coordinates(samples.row(i)).l1[0];
+  }
+  return inklearn::encode_time(samples, median, m, axes);
+}
+
+// Correlation of the time of component k's samples with coordinate `axis` of their unrotated points.
+double time_correlation(const TimeEncoding& te, const std::vector<Eigen::Vector2d>& base, const std::vector<int>& label,
+                        int k, int axis) {
+  double st = 0, sx = 0, stt = 0, sxx = 0, stx = 0, count = 0;
+  for (std::size_t i = 0; i < base.size(); ++i)
+    if (label[i] == k) {
+      const double t = te.time[static_cast<Eigen::Index>(i)], x = base[i][axis];
+      st += t, sx += x, stt += t * t, sxx += x * x, stx += t * x, count += 1;
+    }
+  return (stx - st * sx / count) / std::sqrt((stt - st * st / count) * (sxx - sx * sx / count));
+}
+
 }  // namespace
 
 TEST_CASE("time is monotone along the curve and proportional to arc length within 2 %") {
@@ -306,6 +355,55 @@ TEST_CASE("median ordering handles a hook; principal-direction ordering does not
   CHECK(good.monotone);
   CHECK(std::abs(good.slope - 1.0) < 0.02);
   CHECK_FALSE(bad.monotone);
+}
+
+TEST_CASE("a component beyond a corner of the median runs on with the stroke, whatever the rounding") {
+  // An L-shaped stroke: right along the median's first segment, then down along its second, with
+  // a shoulder of ink above the corner (u > 40, v < 0), where the pen overshoots before it turns
+  // down. Every sample of the shoulder has the corner itself as its foot on the median, so their
+  // median arc lengths are all equal and say nothing about the direction of the component that
+  // holds them. The pen leaves the shoulder going down: its clock must run down (towards the
+  // median after the corner; its axis is vertical). Rotating the whole stroke by different angles
+  // changes only the rounding of those equal arc lengths (the code before this rule ran 7 of
+  // these 17 up).
+  std::vector<Eigen::Vector2d> base;
+  std::vector<int> label;
+  for (int u = 0; u <= 39; ++u)
+    for (int v = -5; v <= 5; ++v) base.emplace_back(u, v), label.push_back(0);
+  for (int u = 35; u <= 45; ++u)
+    for (int v = 6; v <= 40; ++v) base.emplace_back(u, v), label.push_back(1);
+  for (int u = 41; u <= 46; ++u)
+    for (int v = -12; v <= -1; ++v) base.emplace_back(u, v), label.push_back(2);
+  const std::vector<Eigen::Vector2d> median = {{0.0, 0.0}, {40.0, 0.0}, {40.0, 40.0}};
+  int runs_down = 0, angles = 0;
+  for (double angle = 0.1; angle < 2.0 * kPi; angle += 0.37, ++angles) {
+    const TimeEncoding te = encode_rotated(base, label, median, angle);
+    REQUIRE(te.timeline.order == std::vector<int>{0, 2, 1});
+    const double corr = time_correlation(te, base, label, 2, 1);
+    INFO("angle " << angle << ": correlation of the shoulder's time with v " << corr);
+    CHECK(corr > 0.99);
+    runs_down += corr > 0.99;
+  }
+  CHECK(runs_down == angles);
+}
+
+TEST_CASE("caps beyond the ends of the median run from the start and to the end") {
+  // A straight stroke with a cap of ink before the median's first point and one after its last:
+  // every sample of a cap has that end point as its foot. The pen comes out of the first cap
+  // towards the median and goes into the last one away from it, so both caps' clocks run with u.
+  std::vector<Eigen::Vector2d> base;
+  std::vector<int> label;
+  for (int u = -10; u <= 50; ++u)
+    for (int v = -2; v <= 2; ++v) base.emplace_back(u, v), label.push_back(u < 0 ? 0 : u > 40 ? 2 : 1);
+  const std::vector<Eigen::Vector2d> median = {{0.0, 0.0}, {40.0, 0.0}};
+  for (double angle = 0.1; angle < 2.0 * kPi; angle += 0.53) {
+    const TimeEncoding te = encode_rotated(base, label, median, angle);
+    REQUIRE(te.timeline.order == std::vector<int>{0, 1, 2});
+    INFO("angle " << angle);
+    CHECK(time_correlation(te, base, label, 0, 0) > 0.99);
+    CHECK(time_correlation(te, base, label, 1, 0) > 0.99);
+    CHECK(time_correlation(te, base, label, 2, 0) > 0.99);
+  }
 }
 
 TEST_CASE("components without samples are left out of the order") {
