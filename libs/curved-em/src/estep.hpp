@@ -40,48 +40,47 @@ class EStep {
     const auto slot = [N](int i, Eigen::Index n) {
       return static_cast<std::size_t>(i) * static_cast<std::size_t>(N) + static_cast<std::size_t>(n);
     };
-    double total = 0.0;
+    // Per sample: the log terms (into lwc_, laid out as term_) and the best of them.
+    lwc_.resize(KN);
+    best_.resize(static_cast<std::size_t>(N));
     for (Eigen::Index n = 0; n < N; ++n) {
       double best = kNegInf;
       int first = -1;  // the CURVED component of the highest bound (the lowest index among equals)
       for (int i = 0; i < K; ++i) {
         const double t = term_[slot(i, n)];
         if (comps[static_cast<std::size_t>(i)].type == AxisType::kLinear) {
-          lw(i, n) = t;
+          lwc_[slot(i, n)] = t;
           best = std::max(best, t);
         } else if (first < 0 || t > term_[slot(first, n)]) {
           first = i;
         }
       }
       if (first >= 0) {
-        lw(first, n) = term_[slot(first, n)] < best - prune_ ? kNegInf : exact(first, n, comps, cache, slot(first, n));
-        best = std::max(best, lw(first, n));
+        const std::size_t at = slot(first, n);
+        lwc_[at] = term_[at] < best - prune_ ? kNegInf : exact(first, n, comps, cache, at);
+        best = std::max(best, lwc_[at]);
         for (int i = 0; i < K; ++i) {
           if (i == first || comps[static_cast<std::size_t>(i)].type == AxisType::kLinear) continue;
-          const std::size_t at = slot(i, n);
-          if (term_[at] < best - prune_) {
-            lw(i, n) = kNegInf;
-            continue;
-          }
-          lw(i, n) = exact(i, n, comps, cache, at);
-          best = std::max(best, lw(i, n));
+          const std::size_t a = slot(i, n);
+          lwc_[a] = term_[a] < best - prune_ ? kNegInf : exact(i, n, comps, cache, a);
+          best = std::max(best, lwc_[a]);
         }
       }
-      double s = 0.0;
+      best_[static_cast<std::size_t>(n)] = best;
+    }
+    // e^(lw - best) of every term not pruned, and their sums per sample, over all samples at once.
+    exp_.resize(KN);
+    sum_.resize(static_cast<std::size_t>(N));
+    estep_exponentials(lwc_.data(), K, N, best_.data(), prune_, exp_.data(), sum_.data());
+    double total = 0.0;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double best = best_[static_cast<std::size_t>(n)], s = sum_[static_cast<std::size_t>(n)];
+      const double inv = 1.0 / s;  // s = 1: the best term alone, already exactly 1
       for (int i = 0; i < K; ++i) {
-        if (lw(i, n) < best - prune_) {
-          post(i, n) = 0.0;
-          continue;
-        }
-        // exp(0) = 1 exactly: the best term needs no call, and neither does log(s) when it is alone.
-        const double e = lw(i, n) == best ? 1.0 : std::exp(lw(i, n) - best);
-        post(i, n) = e;
-        s += e;
-        active[static_cast<std::size_t>(i)].push_back(n);
-      }
-      if (s != 1.0) {  // s = 1: the best term alone, already exactly 1
-        const double inv = 1.0 / s;
-        for (int i = 0; i < K; ++i) post(i, n) *= inv;
+        const std::size_t at = slot(i, n);
+        lw(i, n) = lwc_[at];
+        post(i, n) = s == 1.0 ? exp_[at] : exp_[at] * inv;
+        if (!(lwc_[at] < best - prune_)) active[static_cast<std::size_t>(i)].push_back(n);
       }
       logp[n] = s == 1.0 ? best : best + std::log(s);
       total += logp[n];
@@ -99,6 +98,8 @@ class EStep {
   double prune_;
   double log_roots_;
   std::vector<double> term_, y1_, y2_;  // per component (K rows of N): estep_terms' output
+  std::vector<double> lwc_, exp_;       // per component (K rows of N): the log terms, their exponentials
+  std::vector<double> best_, sum_;      // per sample: the best log term, the sum of the exponentials
 };
 
 }  // namespace inklearn::curved::detail

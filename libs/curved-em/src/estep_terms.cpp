@@ -1,8 +1,10 @@
-// The E-step's per-component pass over the samples (see estep_terms in detail.hpp).
+// The E-step's passes over the samples, component by component (estep_terms and
+// estep_exponentials in detail.hpp).
 #include <algorithm>
 
 #include "detail.hpp"
 #include "inklearn/simd/clones.hpp"
+#include "inklearn/simd/exp.hpp"
 
 namespace inklearn::curved::detail {
 
@@ -40,6 +42,23 @@ void estep_terms(const double* x0, const double* x1, Eigen::Index N, const Work&
       h = u > 0.0 ? hu : h;
     }
     term[n] = top - 0.5 * std::max(a, h);
+  }
+}
+
+INKLEARN_SIMD_CLONES
+void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* best, double prune,
+                        double* __restrict e, double* __restrict sum) {
+  for (int i = 0; i < K; ++i) {
+    const double* __restrict l = lw + static_cast<std::ptrdiff_t>(i) * N;
+    double* __restrict ei = e + static_cast<std::ptrdiff_t>(i) * N;
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double v = simd::exp_nonpositive(l[n] - best[n]);
+      ei[n] = l[n] < best[n] - prune ? 0.0 : v;
+    }
+    if (i == 0)
+      for (Eigen::Index n = 0; n < N; ++n) sum[n] = ei[n];
+    else
+      for (Eigen::Index n = 0; n < N; ++n) sum[n] += ei[n];
   }
 }
 
