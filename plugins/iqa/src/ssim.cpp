@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "inklearn/core/errors.hpp"
+#include "image_ops.hpp"
 #include "inklearn/simd/clones.hpp"
 
 namespace inklearn::iqa {
@@ -92,11 +93,23 @@ double ssim(const cv::Mat& ref_in, const cv::Mat& dist_in) {
                     std::to_string(kSsimMinSide) + " pixels (after downsampling), got " + std::to_string(x.cols) + "x" +
                     std::to_string(x.rows));
   static const std::array<double, kTaps> w = gaussian_window();
-  thread_local cv::Mat ux, uy, uxx, uyy, uxy, product;
-  detail::filter_valid(x, w, ux);
+  // The reference's local mean and second moment are kept per thread for the next pair with the
+  // same reference (a study's variants of one character compare with one demonstration); they
+  // come from the reference alone, so a kept pair has the same bits as a new one.
+  struct ReferenceSide {
+    cv::Mat image, ux, uxx;
+  };
+  thread_local ReferenceSide reference;
+  thread_local cv::Mat uy, uyy, uxy, product;
+  if (!same_pixels(reference.image, x)) {
+    detail::filter_valid(x, w, reference.ux);
+    cv::multiply(x, x, product);
+    detail::filter_valid(product, w, reference.uxx);
+    x.copyTo(reference.image);
+  }
+  const cv::Mat& ux = reference.ux;
+  const cv::Mat& uxx = reference.uxx;
   detail::filter_valid(y, w, uy);
-  cv::multiply(x, x, product);
-  detail::filter_valid(product, w, uxx);
   cv::multiply(y, y, product);
   detail::filter_valid(product, w, uyy);
   cv::multiply(x, y, product);

@@ -175,10 +175,10 @@ TEST_CASE("VIF, IFC and VOI are evaluated with the reference first") {
   CHECK(metric("voi")->evaluate(ref, noise).value == Approx(metric("voi")->evaluate(noise, ref).value).epsilon(1e-12));
 }
 
-TEST_CASE("VIF, IFC, FSIM and VSI do not depend on what was evaluated before (the reference analysis kept per thread)") {
+TEST_CASE("VIF, IFC, FSIM, VSI and SSIM do not depend on what was evaluated before (the reference analysis kept per thread)") {
   GrayImage ref = from_mat(read_gray("ref_water.png"));
   const GrayImage blur = from_mat(read_gray("dist_blur.png")), noise = from_mat(read_gray("dist_noise.png"));
-  for (const std::string id : {"vif", "ifc", "fsim", "vsi"}) {
+  for (const std::string id : {"vif", "ifc", "fsim", "vsi", "ssim"}) {
     CAPTURE(id);
     const auto m = metric(id);
     const double first = m->evaluate(ref, blur).value;
