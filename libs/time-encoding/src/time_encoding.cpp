@@ -139,10 +139,12 @@ Eigen::MatrixXd border_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples,
   std::vector<std::pair<double, Eigen::Index>> by_distance;
   for (const auto* group : {&prev, &next})
     for (Eigen::Index n : *group) by_distance.emplace_back(std::abs(s[n] - s_border), n);
-  std::sort(by_distance.begin(), by_distance.end());
-  std::size_t count = 0;
-  while (count < by_distance.size() && by_distance[count].first <= kBorderBand) ++count;
-  count = std::min(by_distance.size(), std::max(count, kMinBorderSamples));
+  const auto near = static_cast<std::size_t>(std::count_if(
+      by_distance.begin(), by_distance.end(), [](const auto& d) { return d.first <= kBorderBand; }));
+  const std::size_t count = std::min(by_distance.size(), std::max(near, kMinBorderSamples));
+  // The `count` nearest, in no particular order (their clocks' differences only go to a median).
+  if (count < by_distance.size())
+    std::nth_element(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(count), by_distance.end());
   Eigen::MatrixXd out(static_cast<Eigen::Index>(count), 2);
   for (std::size_t i = 0; i < count; ++i) out.row(static_cast<Eigen::Index>(i)) = samples.row(by_distance[i].second);
   return out;
