@@ -174,10 +174,11 @@ void estep_terms(const double* x0, const double* x1, Eigen::Index N, const Work&
 
 /// The E-step's exponentials over N samples of K components: for the log terms lw (K rows of N)
 /// and each sample's best term best[n], e = e^(lw - best) (simd::exp_nonpositive: exactly 1 for
-/// the best term) where lw >= best - prune, else 0, and sum[n] = the sum of e over the components
-/// in index order. Cloned by CPU with the same bits on every CPU (-ffp-contract=off).
+/// the best term) where lw >= best - prune, else 0, sum[n] = the sum of e over the components
+/// in index order (in [1, K]) and log_sum[n] its logarithm (simd::log_positive: exactly 0 for a
+/// sum of 1). Cloned by CPU with the same bits on every CPU (-ffp-contract=off).
 void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* best, double prune, double* e,
-                        double* sum);
+                        double* sum, double* log_sum);
 
 /// Initial M-step weights (K x N) of the chosen init.
 Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng);

@@ -71,7 +71,8 @@ class EStep {
     // e^(lw - best) of every term not pruned, and their sums per sample, over all samples at once.
     exp_.resize(KN);
     sum_.resize(static_cast<std::size_t>(N));
-    estep_exponentials(lwc_.data(), K, N, best_.data(), prune_, exp_.data(), sum_.data());
+    log_sum_.resize(static_cast<std::size_t>(N));
+    estep_exponentials(lwc_.data(), K, N, best_.data(), prune_, exp_.data(), sum_.data(), log_sum_.data());
     double total = 0.0;
     for (Eigen::Index n = 0; n < N; ++n) {
       const double best = best_[static_cast<std::size_t>(n)], s = sum_[static_cast<std::size_t>(n)];
@@ -82,7 +83,7 @@ class EStep {
         post(i, n) = s == 1.0 ? exp_[at] : exp_[at] * inv;
         if (!(lwc_[at] < best - prune_)) active[static_cast<std::size_t>(i)].push_back(n);
       }
-      logp[n] = s == 1.0 ? best : best + std::log(s);
+      logp[n] = best + log_sum_[static_cast<std::size_t>(n)];  // log 1 = 0: the best term alone is exact
       total += logp[n];
     }
     return total;
@@ -97,9 +98,9 @@ class EStep {
   curve::ProjectionRule rule_;
   double prune_;
   double log_roots_;
-  std::vector<double> term_, y1_, y2_;  // per component (K rows of N): estep_terms' output
-  std::vector<double> lwc_, exp_;       // per component (K rows of N): the log terms, their exponentials
-  std::vector<double> best_, sum_;      // per sample: the best log term, the sum of the exponentials
+  std::vector<double> term_, y1_, y2_;        // per component (K rows of N): estep_terms' output
+  std::vector<double> lwc_, exp_;             // per component (K rows of N): the log terms, their exponentials
+  std::vector<double> best_, sum_, log_sum_;  // per sample: the best log term, the sum of the exponentials, its log
 };
 
 }  // namespace inklearn::curved::detail

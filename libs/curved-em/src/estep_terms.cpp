@@ -5,6 +5,7 @@
 #include "detail.hpp"
 #include "inklearn/simd/clones.hpp"
 #include "inklearn/simd/exp.hpp"
+#include "inklearn/simd/log.hpp"
 
 namespace inklearn::curved::detail {
 
@@ -46,8 +47,8 @@ void estep_terms(const double* x0, const double* x1, Eigen::Index N, const Work&
 }
 
 INKLEARN_SIMD_CLONES
-void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* best, double prune,
-                        double* __restrict e, double* __restrict sum) {
+void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* best, double prune, double* __restrict e,
+                        double* __restrict sum, double* __restrict log_sum) {
   for (int i = 0; i < K; ++i) {
     const double* __restrict l = lw + static_cast<std::ptrdiff_t>(i) * N;
     double* __restrict ei = e + static_cast<std::ptrdiff_t>(i) * N;
@@ -60,6 +61,7 @@ void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* b
     else
       for (Eigen::Index n = 0; n < N; ++n) sum[n] += ei[n];
   }
+  for (Eigen::Index n = 0; n < N; ++n) log_sum[n] = simd::log_positive(sum[n]);
 }
 
 }  // namespace inklearn::curved::detail
