@@ -46,8 +46,7 @@ TEST_CASE("exp_nonpositive is within 1 ulp of std::exp on [-708, 0]", "[simd][ex
       const double x = -0.5 * n * 0.69314718055994530942 + d;
       if (x >= -708.0 && x <= 0.0) check(x);
     }
-  for (double x : {-1e-300, -4.9e-324, -1e-17, -1e-9, -0.5, -1.0, -700.0, -707.999})
-    check(x);
+  for (double x : {-1e-300, -4.9e-324, -1e-17, -1e-9, -0.5, -1.0, -700.0, -707.999}) check(x);
   INFO("worst " << worst << " ulp at x = " << worst_at << "; exact in " << exact << " of " << total);
   CHECK(bad == 0);
   CHECK(worst <= 1);
@@ -55,7 +54,7 @@ TEST_CASE("exp_nonpositive is within 1 ulp of std::exp on [-708, 0]", "[simd][ex
 }
 
 TEST_CASE("exp_nonpositive's special values", "[simd][exp]") {
-  CHECK(exp_nonpositive(0.0) == 1.0);   // the best term of a log-sum-exp weighs exactly 1
+  CHECK(exp_nonpositive(0.0) == 1.0);  // the best term of a log-sum-exp weighs exactly 1
   CHECK(exp_nonpositive(-0.0) == 1.0);
   CHECK(exp_nonpositive(-708.5) == 0.0);  // below the normal range: 0, not a subnormal or garbage
   CHECK(exp_nonpositive(-1e6) == 0.0);

@@ -38,8 +38,8 @@ Eigen::Vector2d point_at_arc(const Eigen::Ref<const Eigen::MatrixXd>& median, co
   const Eigen::Index m = median.rows();
   if (!(s > 0.0)) return median.row(0).transpose();
   if (s >= cumulative.back()) return median.row(m - 1).transpose();
-  const auto j = static_cast<Eigen::Index>(std::upper_bound(cumulative.begin(), cumulative.end(), s) -
-                                           cumulative.begin()) - 1;
+  const auto j =
+      static_cast<Eigen::Index>(std::upper_bound(cumulative.begin(), cumulative.end(), s) - cumulative.begin()) - 1;
   const double len = cumulative[static_cast<std::size_t>(j + 1)] - cumulative[static_cast<std::size_t>(j)];
   const double u = len > 0.0 ? (s - cumulative[static_cast<std::size_t>(j)]) / len : 0.0;
   return (median.row(j) + u * (median.row(j + 1) - median.row(j))).transpose();
@@ -139,8 +139,8 @@ Eigen::MatrixXd border_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples,
   std::vector<std::pair<double, Eigen::Index>> by_distance;
   for (const auto* group : {&prev, &next})
     for (Eigen::Index n : *group) by_distance.emplace_back(std::abs(s[n] - s_border), n);
-  const auto near = static_cast<std::size_t>(std::count_if(
-      by_distance.begin(), by_distance.end(), [](const auto& d) { return d.first <= kBorderBand; }));
+  const auto near = static_cast<std::size_t>(
+      std::count_if(by_distance.begin(), by_distance.end(), [](const auto& d) { return d.first <= kBorderBand; }));
   const std::size_t count = std::min(by_distance.size(), std::max(near, kMinBorderSamples));
   // The `count` nearest, in no particular order (their clocks' differences only go to a median).
   if (count < by_distance.size())

@@ -226,7 +226,8 @@ TimeEncoding encode_rotated(const std::vector<Eigen::Vector2d>& base, const std:
     for (std::size_t i = 0; i < idx.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = samples.row(idx[i]);
     const Eigen::Vector2d mean = x.colwise().mean().transpose();
     const Eigen::MatrixXd c = x.rowwise() - mean.transpose();
-    comps.push_back(Mixture::linear_component(1.0 / k_count, mean, c.transpose() * c / static_cast<double>(idx.size())));
+    comps.push_back(
+        Mixture::linear_component(1.0 / k_count, mean, c.transpose() * c / static_cast<double>(idx.size())));
   }
   const Mixture m(2, comps);
   AxisCoordinates axes = m.axis_coordinates(samples);

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "inklearn/core/errors.hpp"
 #include "image_ops.hpp"
+#include "inklearn/core/errors.hpp"
 #include "inklearn/simd/clones.hpp"
 
 namespace inklearn::iqa {
