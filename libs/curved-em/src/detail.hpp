@@ -21,6 +21,7 @@
 
 #include "inklearn/core/rng.hpp"
 #include "inklearn/curved_em/curved_em.hpp"
+#include "inklearn/simd/log.hpp"
 
 namespace inklearn::curved::detail {
 
@@ -71,13 +72,39 @@ struct ParabolaSums {
   }
 };
 
-/// Signed arc length as curve::arc_length, with one log instead of log1p (relative difference
-/// below 1e-12).
+/// Signed arc length from the vertex of y2 = c y1^2 + b (c != 0) to abscissa z, as
+/// curve::arc_length (relative difference below 1e-12): z + (2/3) c^2 z^3 for |2 c z| < 2e-4, else
+/// (z r + asinh(a) / (2 |c|)) / 2 with a = 2 |c| z, r = sqrt(1 + a^2), asinh(|a|) = log(|a| + r) by
+/// simd::log_positive, so that it vectorises in arc_lengths.
+[[gnu::always_inline]] inline double arc_length_kernel(double c, double z) {
+  const double a = 2.0 * std::abs(c) * z;
+  const double series = z + (2.0 / 3.0) * c * c * z * z * z;
+  const double r = std::sqrt(1.0 + a * a);
+  const double closed = 0.5 * z * r + std::copysign(simd::log_positive(std::abs(a) + r), a) / (4.0 * std::abs(c));
+  return std::abs(a) < 2e-4 ? series : closed;
+}
+
+/// arc_length_kernel of one value (the scalar projections).
 double fast_arc_length(double c, double z);
+
+/// arc_length_kernel(c, z[j]) into l1[j] for j < n, c != 0. Cloned by CPU with the same bits on
+/// every CPU (-ffp-contract=off) and as fast_arc_length.
+void arc_lengths(double c, const double* z, std::size_t n, double* l1);
 
 /// project_roots with a warm start: when the cubic is monotone (one root, whatever the rule) the
 /// root is found by Newton from `hint` (the foot on the previous curve), else curve::project.
 RootSet project_roots_from(double c, double b, double y1, double y2, curve::ProjectionRule rule, double hint);
+
+/// Work buffers of project_batch, reused across calls.
+struct BatchScratch {
+  std::vector<double> z, l1;
+  std::vector<std::size_t> at;
+};
+
+/// project_roots_from of `count` points (y1[j], y2[j]) with warm starts hint[j] into out[j], the
+/// same values, with the arc lengths of the single roots taken in one pass (arc_lengths).
+void project_batch(double c, double b, const double* y1, const double* y2, const double* hint, std::size_t count,
+                   curve::ProjectionRule rule, RootSet* out, BatchScratch& scratch);
 
 /// Accumulates one sample's contribution to the second moments (method.md §2.4.6).
 void add_second_moments(const RootSet& g, double w, double prev_s1, double prev_s2, RootWeights rw, double& a1,

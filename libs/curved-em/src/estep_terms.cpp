@@ -1,5 +1,5 @@
-// The E-step's passes over the samples, component by component (estep_terms and
-// estep_exponentials in detail.hpp).
+// The vectorised passes of the engine (detail.hpp): the E-step's over the samples, component by
+// component (estep_terms, estep_exponentials), and the arc lengths of a batch of projections.
 #include <algorithm>
 
 #include "detail.hpp"
@@ -62,6 +62,11 @@ void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* b
       for (Eigen::Index n = 0; n < N; ++n) sum[n] += ei[n];
   }
   for (Eigen::Index n = 0; n < N; ++n) log_sum[n] = simd::log_positive(sum[n]);
+}
+
+INKLEARN_SIMD_CLONES
+void arc_lengths(double c, const double* z, std::size_t n, double* __restrict l1) {
+  for (std::size_t j = 0; j < n; ++j) l1[j] = arc_length_kernel(c, z[j]);
 }
 
 }  // namespace inklearn::curved::detail

@@ -75,13 +75,7 @@ RootSet project_roots(double c, double b, double y1, double y2, curve::Projectio
 
 namespace detail {
 
-// asinh(a) = log(a + sqrt(1 + a^2)) for a >= 2e-4.
-double fast_arc_length(double c, double z) {
-  const double a = 2.0 * std::abs(c) * z;
-  if (std::abs(a) < 2e-4) return z + (2.0 / 3.0) * c * c * z * z * z;
-  const double r = std::sqrt(1.0 + a * a);
-  return 0.5 * z * r + std::copysign(std::log(std::abs(a) + r), a) / (4.0 * std::abs(c));
-}
+double fast_arc_length(double c, double z) { return arc_length_kernel(c, z); }
 
 namespace {
 
@@ -126,6 +120,32 @@ RootSet project_roots_from(double c, double b, double y1, double y2, curve::Proj
   r.l1[0] = fast_arc_length(c, z);
   r.l2[0] = std::sqrt(dz * dz + dy * dy);
   return r;
+}
+
+void project_batch(double c, double b, const double* y1, const double* y2, const double* hint, std::size_t count,
+                   curve::ProjectionRule rule, RootSet* out, BatchScratch& scratch) {
+  scratch.z.clear();
+  scratch.at.clear();
+  const bool monotone_possible = c != 0.0;
+  for (std::size_t j = 0; j < count; ++j) {
+    const double k = 2.0 * c * (b - y2[j]) + 1.0;
+    if (!monotone_possible || k <= 0.0) {
+      out[j] = project_roots(c, b, y1[j], y2[j], rule);
+      continue;
+    }
+    const double z = monotone_root(2.0 * c * c, k, y1[j], hint[j]);
+    const double dz = z - y1[j], dy = c * z * z + b - y2[j];
+    RootSet& r = out[j];
+    r = RootSet{};
+    r.count = 1;
+    r.z[0] = z;
+    r.l2[0] = std::sqrt(dz * dz + dy * dy);
+    scratch.z.push_back(z);
+    scratch.at.push_back(j);
+  }
+  scratch.l1.resize(scratch.z.size());
+  arc_lengths(c, scratch.z.data(), scratch.z.size(), scratch.l1.data());
+  for (std::size_t m = 0; m < scratch.at.size(); ++m) out[scratch.at[m]].l1[0] = scratch.l1[m];
 }
 
 // Accumulates one sample's contribution to the second moments (method.md §2.4.6).

@@ -101,12 +101,35 @@ class MStep {
     return out;
   }
 
+  // The projections in scratch_ (project_weighted), by for_weighted's index.
+  auto from_scratch() const {
+    return [this](Eigen::Index, std::size_t m) -> const RootSet& { return scratch_[m]; };
+  }
+
   // The projections of component i's samples onto the curve of `axis`, from the cache.
   auto cached(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, const Work& axis, ProjectionCache& cache) const {
     return [&X, i, a = &axis, &cache, this](Eigen::Index n, std::size_t) -> const RootSet& {
       const Eigen::Vector2d y = local(X, n, *a);
       return cache.get(i, n, *a, y[0], y[1], o_.projection);
     };
+  }
+
+  // The projections of component i's weighted samples onto the curve of `axis` (warm-started from
+  // the cache's feet), in for_weighted order, into scratch_: one project_batch.
+  void project_weighted(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, const Work& axis,
+                        const ProjectionCache& cache, const MStepInput& in) {
+    batch_y1_.clear();
+    batch_y2_.clear();
+    batch_hint_.clear();
+    for_weighted(in, i, X.rows(), [&](Eigen::Index n, std::size_t) {
+      const Eigen::Vector2d y = local(X, n, axis);
+      batch_y1_.push_back(y[0]);
+      batch_y2_.push_back(y[1]);
+      batch_hint_.push_back(cache.hint(i, n));
+    });
+    scratch_.resize(batch_y1_.size());
+    project_batch(axis.c, axis.b, batch_y1_.data(), batch_y2_.data(), batch_hint_.data(), batch_y1_.size(),
+                  o_.projection, scratch_.data(), batch_);
   }
 
   void update(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, Work& k, ProjectionCache& cache,
@@ -131,7 +154,9 @@ class MStep {
     k.b = cb.b;
     k.version = fresh_version();
     if (!o_.m_step_guard || in.first || before.type != AxisType::kCurved) {
-      const AxisFit proposal = axis_fit(in, i, X.rows(), prev1, prev2, false, cached(X, i, k, cache));
+      project_weighted(X, i, k, cache, in);
+      const AxisFit proposal = axis_fit(in, i, X.rows(), prev1, prev2, false, from_scratch());
+      for_weighted(in, i, X.rows(), [&](Eigen::Index n, std::size_t m) { cache.put(i, n, k.version, scratch_[m]); });
       k.s1 = proposal.s1;
       k.s2 = proposal.s2;
       return;
@@ -196,19 +221,14 @@ class MStep {
   // m_step_guard (generalised EM): a CURVED component that stays CURVED keeps its previous curve,
   // with sigma1, sigma2 re-estimated on the current weights, when that scores a higher weighted
   // log-density than the proposal. The previous curve's projections are the cache entries of the
-  // E-step; the proposal's go to a scratch buffer (warm-started from them) and into the cache only
-  // if the proposal is kept.
+  // E-step; the proposal's go to scratch_ (warm-started from them) and into the cache only if the
+  // proposal is kept.
   void guarded_variances(const Eigen::Ref<const Eigen::MatrixXd>& X, int i, Work& k, const Work& before,
                          ProjectionCache& cache, const MStepInput& in, double prev1, double prev2) {
     const Eigen::Index N = X.rows();
     const AxisFit kept = axis_fit(in, i, N, prev1, prev2, true, cached(X, i, before, cache));
-    scratch_.clear();
-    for_weighted(in, i, N, [&](Eigen::Index n, std::size_t) {
-      const Eigen::Vector2d y = local(X, n, k);
-      scratch_.push_back(project_roots_from(k.c, k.b, y[0], y[1], o_.projection, cache.hint(i, n)));
-    });
-    const AxisFit proposal = axis_fit(in, i, N, prev1, prev2, true,
-                                      [&](Eigen::Index, std::size_t m) -> const RootSet& { return scratch_[m]; });
+    project_weighted(X, i, k, cache, in);
+    const AxisFit proposal = axis_fit(in, i, N, prev1, prev2, true, from_scratch());
     if (kept.score > proposal.score) {
       const int disagree = k.disagree;
       k = before;  // with its curve version: its cache entries are still exact
@@ -230,7 +250,9 @@ class MStep {
 
   const Options& o_;
   Eigen::VectorXi hard_;
-  std::vector<RootSet> scratch_;  // m_step_guard: the proposal's projections until it is kept
+  std::vector<RootSet> scratch_;  // the new curve's projections (project_weighted) until they go to the cache
+  std::vector<double> batch_y1_, batch_y2_, batch_hint_;
+  BatchScratch batch_;
   std::uint32_t versions_ = 0;
   int guard_kept_ = 0;
 };
