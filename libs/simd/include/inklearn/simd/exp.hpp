@@ -12,7 +12,7 @@ namespace inklearn::simd {
 /// e^x for x <= 0: x = n ln 2 + r with |r| <= ln 2 / 2 (Cody-Waite split of ln 2), e^r by its
 /// Taylor polynomial of degree 13 (truncation below 1e-17 relative), 2^n built in the exponent
 /// bits. Within 1 unit in the last place of std::exp, and equal to it for about 90 % of arguments
-/// (tests/exp_tests.cpp); exp(0) is exactly 1;
+/// (tests/math_tests.cpp); exp(0) is exactly 1;
 /// x below -708 (where 2^n would leave the normal range) gives 0, and NaN stays NaN.
 [[gnu::always_inline]] inline double exp_nonpositive(double x) {
   constexpr double kLog2e = 1.4426950408889634074;

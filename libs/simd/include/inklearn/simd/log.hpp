@@ -12,7 +12,7 @@ namespace inklearn::simd {
 /// log(x) for a positive normal x: x = 2^k m with m in [sqrt(1/2), sqrt(2)) (read from the bits),
 /// log m = 2 atanh(f) with f = (m - 1) / (m + 1), |f| <= 0.1716, by its series to f^23
 /// (truncation below 1e-17 relative), plus k ln 2 in two parts (Cody-Waite). Within 2 units in the
-/// last place of std::log, and equal to it for about 96 % of arguments (tests/log_tests.cpp);
+/// last place of std::log, and equal to it for about 96 % of arguments (tests/math_tests.cpp);
 /// log(1) is exactly 0. Zero, negative, subnormal,
 /// infinite and NaN arguments give unspecified values: the caller keeps them out.
 [[gnu::always_inline]] inline double log_positive(double x) {
