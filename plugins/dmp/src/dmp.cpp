@@ -37,6 +37,8 @@
 #include "inklearn/core/kinds/movement_primitive.hpp"
 #include "inklearn/core/params.hpp"
 #include "inklearn/core/plugin.hpp"
+#include "inklearn/simd/clones.hpp"
+#include "inklearn/simd/exp.hpp"
 
 namespace {
 
@@ -49,9 +51,30 @@ constexpr double kMinLogActivation = -500;  // floor of log psi_i (see Dmp::acti
 // log of a relative size below half an ulp of a double (e^-40 = 4.2e-18 < 2^-54): activations
 // that much below a sum's smallest possible value do not change it (see Dmp::activation).
 constexpr double kLogNegligible = -40;
-// psi_i where the exponent is at the floor. Eigen's vectorised exp and std::exp agree on it (a
-// test checks), so it does not matter which of the two a whole-vector evaluation would use.
+// psi_i where the exponent is at the floor. The activations' exp (simd::exp_nonpositive) and
+// std::exp agree on it (a test checks), so a floored activation counted with this value is the
+// same as one evaluated.
 const double kMinActivation = std::exp(kMinLogActivation);
+
+}  // namespace
+
+// External linkage keeps the SIMD clones dispatched (inklearn/simd/clones.hpp).
+namespace inklearn::dmp_plugin {
+
+/// psi[k] = exp(max(-h (x[k] - c)^2, kMinLogActivation)) for k < n, in one vectorised pass
+/// (simd::exp_nonpositive: within 1 ulp of std::exp).
+INKLEARN_SIMD_CLONES
+void activations(const double* x, Eigen::Index n, double c, double h, double* __restrict psi) {
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double d = x[k] - c;
+    const double e = -h * (d * d);
+    psi[k] = simd::exp_nonpositive(e < kMinLogActivation ? kMinLogActivation : e);
+  }
+}
+
+}  // namespace inklearn::dmp_plugin
+
+namespace {
 
 constexpr ParamSpec kParams[] = {
     {"n_basis", ParamType::kInteger, "80", 2, 10000, nullptr, false,
@@ -385,8 +408,7 @@ class Dmp final : public inklearn::MovementPrimitive {
     // x decreasing: first the phases above c + r, then the span, then those below c - r.
     const Eigen::Index lo = std::partition_point(first, last, [&](double v) { return v >= c + r; }) - first;
     const Eigen::Index hi = std::partition_point(first + lo, last, [&](double v) { return v > c - r; }) - first;
-    psi.segment(lo, hi - lo) =
-        (-h * (x.segment(lo, hi - lo) - c).square()).max(kMinLogActivation).exp().matrix();
+    inklearn::dmp_plugin::activations(x.data() + lo, hi - lo, c, h, psi.data() + lo);
     return {lo, hi};
   }
 

@@ -14,6 +14,7 @@
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/kinds/movement_primitive.hpp"
 #include "inklearn/core/loader.hpp"
+#include "inklearn/simd/exp.hpp"
 #include "inklearn/test/plugins.hpp"
 
 using inklearn::RolloutSpec;
@@ -297,12 +298,11 @@ TEST_CASE("parameters report the gains, the demo's start, goal and duration") {
   CHECK(json_vector(p["g"]).isApprox(demo.position.bottomRows<1>().transpose()));
 }
 
-TEST_CASE("Eigen's vectorised exp and std::exp agree at the activation floor e^-500") {
-  // The plugin fills activations at the floor with std::exp(-500) instead of evaluating them;
-  // that is only the same as evaluating them if both exponentials give this value (5 elements:
-  // two-lane packets and a scalar tail).
-  const Eigen::ArrayXd floor = Eigen::ArrayXd::Constant(5, -500.0).exp();
-  for (Eigen::Index i = 0; i < floor.size(); ++i) CHECK(floor[i] == std::exp(-500.0));
+TEST_CASE("the activations' exp and std::exp agree at the activation floor e^-500") {
+  // The plugin fills activations at the floor with std::exp(-500) instead of evaluating them
+  // (with simd::exp_nonpositive); that is only the same as evaluating them if both exponentials
+  // give this value.
+  CHECK(inklearn::simd::exp_nonpositive(-500.0) == std::exp(-500.0));
 }
 
 TEST_CASE("weights and rollout equal the method's formulas evaluated with every activation") {
