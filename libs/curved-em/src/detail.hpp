@@ -84,11 +84,8 @@ struct ParabolaSums {
   return std::abs(a) < 2e-4 ? series : closed;
 }
 
-/// arc_length_kernel of one value (the scalar projections).
-double fast_arc_length(double c, double z);
-
 /// arc_length_kernel(c, z[j]) into l1[j] for j < n, c != 0. Cloned by CPU with the same bits on
-/// every CPU (-ffp-contract=off) and as fast_arc_length.
+/// every CPU (-ffp-contract=off) and as the kernel called on one value (project_roots_from).
 void arc_lengths(double c, const double* z, std::size_t n, double* l1);
 
 /// project_roots with a warm start: when the cubic is monotone (one root, whatever the rule) the

@@ -76,11 +76,11 @@ class EStep {
     double total = 0.0;
     for (Eigen::Index n = 0; n < N; ++n) {
       const double best = best_[static_cast<std::size_t>(n)], s = sum_[static_cast<std::size_t>(n)];
-      const double inv = 1.0 / s;  // s = 1: the best term alone, already exactly 1
+      const double inv = 1.0 / s;  // s = 1 (the best term alone): inv = 1, a product that changes nothing
       for (int i = 0; i < K; ++i) {
         const std::size_t at = slot(i, n);
         lw(i, n) = lwc_[at];
-        post(i, n) = s == 1.0 ? exp_[at] : exp_[at] * inv;
+        post(i, n) = exp_[at] * inv;
         if (!(lwc_[at] < best - prune_)) active[static_cast<std::size_t>(i)].push_back(n);
       }
       logp[n] = best + log_sum_[static_cast<std::size_t>(n)];  // log 1 = 0: the best term alone is exact

@@ -75,8 +75,6 @@ RootSet project_roots(double c, double b, double y1, double y2, curve::Projectio
 
 namespace detail {
 
-double fast_arc_length(double c, double z) { return arc_length_kernel(c, z); }
-
 namespace {
 
 // The single root of the increasing cubic 2c^2 z^3 + k z - y1 (k > 0), by Newton from `start`
@@ -105,20 +103,29 @@ double monotone_root(double c2x2, double k, double y1, double start) {
   return z;
 }
 
+// The projection onto y2 = c y1^2 + b when its cubic is monotone (c != 0, k > 0: one root,
+// whatever the rule), by Newton from `hint`: the root and its distance into r, every field but
+// the arc length l1[0]. False (r untouched) otherwise.
+bool single_root(double c, double b, double y1, double y2, double hint, RootSet& r) {
+  const double k = 2.0 * c * (b - y2) + 1.0;
+  if (c == 0.0 || k <= 0.0) return false;
+  const double z = monotone_root(2.0 * c * c, k, y1, hint);
+  const double dz = z - y1, dy = c * z * z + b - y2;
+  r = RootSet{};
+  r.count = 1;
+  r.z[0] = z;
+  r.l2[0] = std::sqrt(dz * dz + dy * dy);
+  return true;
+}
+
 }  // namespace
 
 // project_roots with a warm start: when the cubic is monotone (one root, whatever the rule) the
 // root is found by Newton from `hint` (the foot on the previous curve), else curve::project.
 RootSet project_roots_from(double c, double b, double y1, double y2, curve::ProjectionRule rule, double hint) {
-  const double k = 2.0 * c * (b - y2) + 1.0;
-  if (c == 0.0 || k <= 0.0) return project_roots(c, b, y1, y2, rule);
   RootSet r;
-  r.count = 1;
-  const double z = monotone_root(2.0 * c * c, k, y1, hint);
-  const double dz = z - y1, dy = c * z * z + b - y2;
-  r.z[0] = z;
-  r.l1[0] = fast_arc_length(c, z);
-  r.l2[0] = std::sqrt(dz * dz + dy * dy);
+  if (!single_root(c, b, y1, y2, hint, r)) return project_roots(c, b, y1, y2, rule);
+  r.l1[0] = arc_length_kernel(c, r.z[0]);
   return r;
 }
 
@@ -126,21 +133,12 @@ void project_batch(double c, double b, const double* y1, const double* y2, const
                    curve::ProjectionRule rule, RootSet* out, BatchScratch& scratch) {
   scratch.z.clear();
   scratch.at.clear();
-  const bool monotone_possible = c != 0.0;
   for (std::size_t j = 0; j < count; ++j) {
-    const double k = 2.0 * c * (b - y2[j]) + 1.0;
-    if (!monotone_possible || k <= 0.0) {
+    if (!single_root(c, b, y1[j], y2[j], hint[j], out[j])) {
       out[j] = project_roots(c, b, y1[j], y2[j], rule);
       continue;
     }
-    const double z = monotone_root(2.0 * c * c, k, y1[j], hint[j]);
-    const double dz = z - y1[j], dy = c * z * z + b - y2[j];
-    RootSet& r = out[j];
-    r = RootSet{};
-    r.count = 1;
-    r.z[0] = z;
-    r.l2[0] = std::sqrt(dz * dz + dy * dy);
-    scratch.z.push_back(z);
+    scratch.z.push_back(out[j].z[0]);
     scratch.at.push_back(j);
   }
   scratch.l1.resize(scratch.z.size());
