@@ -45,12 +45,12 @@ Eigen::Vector2d point_at_arc(const Eigen::Ref<const Eigen::MatrixXd>& median, co
   return (median.row(j) + u * (median.row(j + 1) - median.row(j))).transpose();
 }
 
-// Arc length along the polyline of the foot point of each sample (nearest point of the polyline).
+// Arc length along the polyline (with its cumulative_length) of the foot point of each sample
+// (nearest point of the polyline).
 Eigen::VectorXd median_arc_length(const Eigen::Ref<const Eigen::MatrixXd>& samples,
-                                  const Eigen::Ref<const Eigen::MatrixXd>& median, double* total) {
+                                  const Eigen::Ref<const Eigen::MatrixXd>& median,
+                                  const std::vector<double>& cumulative) {
   const Eigen::Index m = median.rows();
-  const std::vector<double> cumulative = cumulative_length(median);
-  *total = cumulative.back();
   Eigen::VectorXd s(samples.rows());
   for (Eigen::Index n = 0; n < samples.rows(); ++n) {
     const Eigen::Vector2d x = samples.row(n).transpose();
@@ -86,9 +86,8 @@ Eigen::VectorXd l1_on_component(const Component& k, const Eigen::MatrixXd& point
 // when L1 there is above the samples' mean L1, `mean_l`). Ink beyond the median's end has nothing
 // after it; the pen comes into it from the median before, so L1 increases away from the point
 // `reach` before the foot. +1 when L1 there equals the mean, or when the median has no length.
-double foot_sign(const Component& k, const Eigen::Ref<const Eigen::MatrixXd>& median, double s_lo, double s_hi,
-                 double mean_l, double reach) {
-  const std::vector<double> cumulative = cumulative_length(median);
+double foot_sign(const Component& k, const Eigen::Ref<const Eigen::MatrixXd>& median,
+                 const std::vector<double>& cumulative, double s_lo, double s_hi, double mean_l, double reach) {
   if (!(cumulative.back() > 0.0)) return 1.0;  // a zero-length median (a dot) has no course to follow
   const bool at_end = !(s_hi < cumulative.back());
   Eigen::MatrixXd point(1, 2);
@@ -198,7 +197,9 @@ class Encoder {
         K_(static_cast<std::size_t>(mixture.size())) {}
 
   TimeEncoding encode() {
-    out_.median_arc = median_arc_length(samples_, median_, &out_.diagnostics.median_length);
+    cumulative_ = cumulative_length(median_);
+    out_.diagnostics.median_length = cumulative_.back();
+    out_.median_arc = median_arc_length(samples_, median_, cumulative_);
     // The samples of each component.
     members_.resize(K_);
     for (Eigen::Index n = 0; n < samples_.rows(); ++n)
@@ -241,7 +242,7 @@ class Encoder {
       if (s_hi - s_lo <= kSameFoot * std::max(1.0, out_.diagnostics.median_length)) {
         // Every sample has the same foot: orient by the median next to it, half the component's
         // L1 extent (at least kBorderBand) from the foot.
-        sign_[k] = foot_sign(mixture_.components()[k], median_, s_lo, s_hi, mean_l,
+        sign_[k] = foot_sign(mixture_.components()[k], median_, cumulative_, s_lo, s_hi, mean_l,
                              std::max(0.5 * (l_hi - l_lo), kBorderBand));
         continue;
       }
@@ -360,6 +361,7 @@ class Encoder {
   const std::size_t K_;
   TimeEncoding out_;
   std::vector<std::vector<Eigen::Index>> members_;
+  std::vector<double> cumulative_;  // the median's arc length at each of its vertices
   std::vector<double> sign_, lmin_, lmax_, start_;
   double shift_ = 0.0, scale_ = 1.0;
 };
