@@ -92,10 +92,26 @@ void arc_lengths(double c, const double* z, std::size_t n, double* l1);
 /// root is found by Newton from `hint` (the foot on the previous curve), else curve::project.
 RootSet project_roots_from(double c, double b, double y1, double y2, curve::ProjectionRule rule, double hint);
 
+/// Iteration cap of monotone_root and monotone_roots.
+constexpr int kNewtonSteps = 60;
+
+/// Work buffers of monotone_roots, reused across calls.
+struct NewtonScratch {
+  std::vector<double> z, lo, hi, k, y1, done;
+  std::vector<std::size_t> lane;
+};
+
+/// monotone_root (geometry.cpp) of n increasing cubics 2c^2 z^3 + k[j] z - y1[j] (c2x2 = 2c^2,
+/// k[j] > 0) from start[j] into root[j]: the same steps and bits as one cubic at a time, each
+/// step taken for all the cubics still iterating in one vectorised pass.
+void monotone_roots(double c2x2, const double* k, const double* y1, const double* start, std::size_t n, double* root,
+                    NewtonScratch& s);
+
 /// Work buffers of project_batch, reused across calls.
 struct BatchScratch {
-  std::vector<double> z, l1;
+  std::vector<double> k, y1, hint, z, l1;
   std::vector<std::size_t> at;
+  NewtonScratch newton;
 };
 
 /// project_roots_from of `count` points (y1[j], y2[j]) with warm starts hint[j] into out[j], the

@@ -27,7 +27,6 @@ class EStep {
     lw.resize(K, N);
     post.resize(K, N);
     active.resize(static_cast<std::size_t>(K));
-    for (auto& a : active) a.clear();
     logp.resize(N);
     term_.resize(KN);
     y1_.resize(KN);
@@ -73,17 +72,29 @@ class EStep {
     sum_.resize(static_cast<std::size_t>(N));
     log_sum_.resize(static_cast<std::size_t>(N));
     estep_exponentials(lwc_.data(), K, N, best_.data(), prune_, exp_.data(), sum_.data(), log_sum_.data());
+    // Per component, in sample order: the log terms and posteriors into lw and post, and the
+    // samples whose term is not pruned (written for every sample, kept when active: no branch).
+    inv_sum_.resize(static_cast<std::size_t>(N));
+    for (Eigen::Index n = 0; n < N; ++n)
+      inv_sum_[static_cast<std::size_t>(n)] = 1.0 / sum_[static_cast<std::size_t>(n)];
+    index_.resize(static_cast<std::size_t>(N));
+    for (int i = 0; i < K; ++i) {
+      const double* l = &lwc_[slot(i, 0)];
+      const double* e = &exp_[slot(i, 0)];
+      std::size_t m = 0;
+      for (Eigen::Index n = 0; n < N; ++n) {
+        const auto u = static_cast<std::size_t>(n);
+        lw(i, n) = l[u];
+        post(i, n) = e[u] * inv_sum_[u];  // a sum of 1 (the best term alone): a product that changes nothing
+        index_[m] = n;
+        m += l[u] < best_[u] - prune_ ? 0 : 1;
+      }
+      active[static_cast<std::size_t>(i)].assign(index_.begin(), index_.begin() + static_cast<std::ptrdiff_t>(m));
+    }
     double total = 0.0;
     for (Eigen::Index n = 0; n < N; ++n) {
-      const double best = best_[static_cast<std::size_t>(n)], s = sum_[static_cast<std::size_t>(n)];
-      const double inv = 1.0 / s;  // s = 1 (the best term alone): inv = 1, a product that changes nothing
-      for (int i = 0; i < K; ++i) {
-        const std::size_t at = slot(i, n);
-        lw(i, n) = lwc_[at];
-        post(i, n) = exp_[at] * inv;
-        if (!(lwc_[at] < best - prune_)) active[static_cast<std::size_t>(i)].push_back(n);
-      }
-      logp[n] = best + log_sum_[static_cast<std::size_t>(n)];  // log 1 = 0: the best term alone is exact
+      const auto u = static_cast<std::size_t>(n);
+      logp[n] = best_[u] + log_sum_[u];  // log 1 = 0: the best term alone is exact
       total += logp[n];
     }
     return total;
@@ -98,9 +109,11 @@ class EStep {
   curve::ProjectionRule rule_;
   double prune_;
   double log_roots_;
-  std::vector<double> term_, y1_, y2_;        // per component (K rows of N): estep_terms' output
-  std::vector<double> lwc_, exp_;             // per component (K rows of N): the log terms, their exponentials
-  std::vector<double> best_, sum_, log_sum_;  // per sample: the best log term, the sum of the exponentials, its log
+  std::vector<double> term_, y1_, y2_;  // per component (K rows of N): estep_terms' output
+  std::vector<double> lwc_, exp_;       // per component (K rows of N): the log terms, their exponentials
+  // Per sample: the best log term, the sum of the exponentials, its log and its inverse.
+  std::vector<double> best_, sum_, log_sum_, inv_sum_;
+  std::vector<Eigen::Index> index_;  // the active samples of one component
 };
 
 }  // namespace inklearn::curved::detail

@@ -1,5 +1,6 @@
 // The vectorised passes of the engine (detail.hpp): the E-step's over the samples, component by
-// component (estep_terms, estep_exponentials), and the arc lengths of a batch of projections.
+// component (estep_terms, estep_exponentials), and the roots and arc lengths of a batch of
+// projections.
 #include <algorithm>
 
 #include "detail.hpp"
@@ -62,6 +63,76 @@ void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* b
       for (Eigen::Index n = 0; n < N; ++n) sum[n] += ei[n];
   }
   for (Eigen::Index n = 0; n < N; ++n) log_sum[n] = simd::log_positive(sum[n]);
+}
+
+namespace {
+
+/// Newton's start of monotone_root (geometry.cpp) for n cubics: the bracket [lo, hi] =
+/// [min(0, e), max(0, e)] with e = y1 / k, and z = start if it lies strictly inside, else e.
+INKLEARN_SIMD_CLONES
+void newton_start(const double* __restrict k, const double* __restrict y1, const double* __restrict start,
+                  std::size_t n, double* __restrict z, double* __restrict lo, double* __restrict hi) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const double e = y1[j] / k[j];
+    const double l = e < 0.0 ? e : 0.0, h = 0.0 < e ? e : 0.0;  // std::min(0.0, e), std::max(0.0, e)
+    lo[j] = l;
+    hi[j] = h;
+    z[j] = (start[j] > l) & (start[j] < h) ? start[j] : e;
+  }
+}
+
+/// One step of monotone_root's loop for n cubics at once, branch-free: the bracket narrowed by the
+/// sign of f(z), the Newton step or the bracket's midpoint, into (z, lo, hi); done[j] = 1 where
+/// monotone_root returns (f(z) = 0: z; a small step inside the bracket: the step's end).
+INKLEARN_SIMD_CLONES
+void newton_step(double c2x2, std::size_t n, const double* __restrict k, const double* __restrict y1,
+                 double* __restrict z, double* __restrict lo, double* __restrict hi, double* __restrict done) {
+  // Selects only (nested where `&&` would be), so that the loop vectorises.
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = z[j];
+    const double f = (c2x2 * x * x + k[j]) * x - y1[j];
+    const double h = f > 0.0 ? x : hi[j];
+    const double l = f > 0.0 ? lo[j] : x;
+    const double step = f / (3.0 * c2x2 * x * x + k[j]);
+    const double next = x - step;
+    const double mid = 0.5 * (l + h);
+    const double moved = next >= l ? (next <= h ? next : mid) : mid;  // the step, or bisection outside [l, h]
+    const double small = std::abs(step) <= 1e-8 * (1.0 + std::abs(x)) ? 1.0 : 0.0;
+    const double converged = next >= l ? (next <= h ? small : 0.0) : 0.0;
+    z[j] = f == 0.0 ? x : moved;
+    lo[j] = l;
+    hi[j] = h;
+    done[j] = f == 0.0 ? 1.0 : converged;
+  }
+}
+
+}  // namespace
+
+void monotone_roots(double c2x2, const double* k, const double* y1, const double* start, std::size_t n, double* root,
+                    NewtonScratch& s) {
+  for (auto* v : {&s.z, &s.lo, &s.hi, &s.k, &s.y1, &s.done}) v->resize(n);
+  s.lane.resize(n);
+  newton_start(k, y1, start, n, s.z.data(), s.lo.data(), s.hi.data());
+  std::copy(k, k + n, s.k.begin());
+  std::copy(y1, y1 + n, s.y1.begin());
+  for (std::size_t j = 0; j < n; ++j) s.lane[j] = j;
+  // The cubics still iterating are kept at the front (in their order) after every step.
+  std::size_t m = n;
+  for (int it = 0; it < kNewtonSteps && m > 0; ++it) {
+    newton_step(c2x2, m, s.k.data(), s.y1.data(), s.z.data(), s.lo.data(), s.hi.data(), s.done.data());
+    std::size_t kept = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      if (s.done[j] != 0.0) {
+        root[s.lane[j]] = s.z[j];
+        continue;
+      }
+      s.z[kept] = s.z[j], s.lo[kept] = s.lo[j], s.hi[kept] = s.hi[j];
+      s.k[kept] = s.k[j], s.y1[kept] = s.y1[j], s.lane[kept] = s.lane[j];
+      ++kept;
+    }
+    m = kept;
+  }
+  for (std::size_t j = 0; j < m; ++j) root[s.lane[j]] = s.z[j];
 }
 
 INKLEARN_SIMD_CLONES

@@ -83,7 +83,7 @@ double monotone_root(double c2x2, double k, double y1, double start) {
   const double e = y1 / k;
   double lo = std::min(0.0, e), hi = std::max(0.0, e);
   double z = start > lo && start < hi ? start : e;
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < kNewtonSteps; ++i) {
     const double f = (c2x2 * z * z + k) * z - y1;
     if (f == 0.0) return z;
     if (f > 0.0)
@@ -131,19 +131,39 @@ RootSet project_roots_from(double c, double b, double y1, double y2, curve::Proj
 
 void project_batch(double c, double b, const double* y1, const double* y2, const double* hint, std::size_t count,
                    curve::ProjectionRule rule, RootSet* out, BatchScratch& scratch) {
-  scratch.z.clear();
+  // The points whose cubic is monotone (single_root's test) go to one batch of Newton roots.
+  scratch.k.clear();
+  scratch.y1.clear();
+  scratch.hint.clear();
   scratch.at.clear();
   for (std::size_t j = 0; j < count; ++j) {
-    if (!single_root(c, b, y1[j], y2[j], hint[j], out[j])) {
+    const double k = 2.0 * c * (b - y2[j]) + 1.0;
+    if (c == 0.0 || k <= 0.0) {
       out[j] = project_roots(c, b, y1[j], y2[j], rule);
       continue;
     }
-    scratch.z.push_back(out[j].z[0]);
+    scratch.k.push_back(k);
+    scratch.y1.push_back(y1[j]);
+    scratch.hint.push_back(hint[j]);
     scratch.at.push_back(j);
   }
-  scratch.l1.resize(scratch.z.size());
-  arc_lengths(c, scratch.z.data(), scratch.z.size(), scratch.l1.data());
-  for (std::size_t m = 0; m < scratch.at.size(); ++m) out[scratch.at[m]].l1[0] = scratch.l1[m];
+  const std::size_t m = scratch.at.size();
+  scratch.z.resize(m);
+  scratch.l1.resize(m);
+  monotone_roots(2.0 * c * c, scratch.k.data(), scratch.y1.data(), scratch.hint.data(), m, scratch.z.data(),
+                 scratch.newton);
+  arc_lengths(c, scratch.z.data(), m, scratch.l1.data());
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::size_t j = scratch.at[q];
+    const double z = scratch.z[q];
+    const double dz = z - y1[j], dy = c * z * z + b - y2[j];  // single_root's distance
+    RootSet& r = out[j];
+    r = RootSet{};
+    r.count = 1;
+    r.z[0] = z;
+    r.l1[0] = scratch.l1[q];
+    r.l2[0] = std::sqrt(dz * dz + dy * dy);
+  }
 }
 
 // Accumulates one sample's contribution to the second moments (method.md §2.4.6).

@@ -2,13 +2,17 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <Eigen/LU>
 
+#include "../src/detail.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/rng.hpp"
 #include "inklearn/curved_em/curved_em.hpp"
@@ -328,4 +332,44 @@ TEST_CASE("m_step_guard in the fuzzy phase: fgmm on the arc + S curve ends no lo
     CHECK(on.fuzzy_iterations >= 1);
     CHECK(*on.guard_kept > 0);
   }
+}
+
+TEST_CASE("project_batch gives the bits of project_roots_from, point by point") {
+  // Curves of both signs and c = 0, points near and far (monotone cubics, and k <= 0 where
+  // curve::project takes over), warm starts near the foot, far off and missing (NaN).
+  inklearn::Rng rng(11);
+  std::size_t compared = 0, batched = 0;
+  for (const double c : {0.0, 1e-5, -0.003, 0.02, -0.4, 2.5})
+    for (const double b : {0.0, -3.0, 7.5}) {
+      std::vector<double> y1, y2, hint;
+      for (int j = 0; j < 300; ++j) {
+        const double u = (rng.uniform() - 0.5) * 120.0;
+        y1.push_back(u);
+        y2.push_back(c * u * u + b + (rng.uniform() - 0.5) * (j % 3 == 0 ? 400.0 : 8.0));
+        hint.push_back(j % 5 == 0   ? std::numeric_limits<double>::quiet_NaN()
+                       : j % 5 == 1 ? u + 1e3
+                                    : u + (rng.uniform() - 0.5) * 2.0);
+      }
+      for (const auto rule : {inklearn::curve::ProjectionRule::kNearest, inklearn::curve::ProjectionRule::kAllRoots}) {
+        std::vector<inklearn::curved::RootSet> out(y1.size());
+        inklearn::curved::detail::BatchScratch scratch;
+        inklearn::curved::detail::project_batch(c, b, y1.data(), y2.data(), hint.data(), y1.size(), rule, out.data(),
+                                                scratch);
+        batched += scratch.at.size();
+        for (std::size_t j = 0; j < y1.size(); ++j) {
+          const auto one = inklearn::curved::detail::project_roots_from(c, b, y1[j], y2[j], rule, hint[j]);
+          REQUIRE(out[j].count == one.count);
+          for (int r = 0; r < one.count; ++r) {
+            const auto v = static_cast<std::size_t>(r);
+            REQUIRE(std::bit_cast<std::uint64_t>(out[j].z[v]) == std::bit_cast<std::uint64_t>(one.z[v]));
+            REQUIRE(std::bit_cast<std::uint64_t>(out[j].l1[v]) == std::bit_cast<std::uint64_t>(one.l1[v]));
+            REQUIRE(std::bit_cast<std::uint64_t>(out[j].l2[v]) == std::bit_cast<std::uint64_t>(one.l2[v]));
+          }
+          ++compared;
+        }
+      }
+    }
+  CHECK(compared == 6 * 3 * 2 * 300);
+  CHECK(batched > compared / 3);              // the batch path is exercised
+  CHECK(batched < compared - compared / 10);  // and curve::project's (c = 0, k <= 0) too
 }
