@@ -172,6 +172,9 @@ class ProjectionCache {
     const std::size_t at = index(i, n);
     return stamp_[at] != 0 ? roots_[at].z[0] : std::numeric_limits<double>::quiet_NaN();
   }
+  /// The entries and stamps of component i's samples (N of each).
+  const RootSet* roots(int i) const { return roots_.data() + index(i, 0); }
+  const std::uint32_t* stamps(int i) const { return stamp_.data() + index(i, 0); }
   void put(int i, Eigen::Index n, std::uint32_t version, const RootSet& roots) {
     const std::size_t at = index(i, n);
     roots_[at] = roots;
@@ -219,6 +222,11 @@ void estep_terms(const double* x0, const double* x1, Eigen::Index N, const Work&
 /// sum of 1). Cloned by CPU with the same bits on every CPU (-ffp-contract=off).
 void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* best, double prune, double* e,
                         double* sum, double* log_sum);
+
+/// The E-step's exact log terms of component k (CURVED) over N samples whose cache entries are
+/// of k's curve (stamp = k.version) with a single root: log_norm + log_kernel, the bits of
+/// EStep::exact; NaN for the others. Cloned by CPU with the same bits on every CPU.
+void cached_log_terms(const RootSet* roots, const std::uint32_t* stamps, Eigen::Index N, const Work& k, double* out);
 
 /// Initial M-step weights (K x N) of the chosen init.
 Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o, Rng& rng);

@@ -39,6 +39,12 @@ class EStep {
     const auto slot = [N](int i, Eigen::Index n) {
       return static_cast<std::size_t>(i) * static_cast<std::size_t>(N) + static_cast<std::size_t>(n);
     };
+    // The exact terms of the pairs whose projection is cached, per component at once.
+    cached_.resize(KN);
+    for (int i = 0; i < K; ++i) {
+      const Work& k = comps[static_cast<std::size_t>(i)];
+      if (k.type == AxisType::kCurved) cached_log_terms(cache.roots(i), cache.stamps(i), N, k, &cached_[slot(i, 0)]);
+    }
     // Per sample: the log terms (into lwc_, laid out as term_) and the best of them.
     lwc_.resize(KN);
     best_.resize(static_cast<std::size_t>(N));
@@ -102,6 +108,7 @@ class EStep {
 
  private:
   double exact(int i, Eigen::Index n, const std::vector<Work>& comps, ProjectionCache& cache, std::size_t at) {
+    if (!std::isnan(cached_[at])) return cached_[at];
     const Work& k = comps[static_cast<std::size_t>(i)];
     return k.log_norm + log_kernel(cache.get(i, n, k, y1_[at], y2_[at], rule_), k.inv_s1, k.inv_s2);
   }
@@ -110,6 +117,7 @@ class EStep {
   double prune_;
   double log_roots_;
   std::vector<double> term_, y1_, y2_;  // per component (K rows of N): estep_terms' output
+  std::vector<double> cached_;          // per component (K rows of N): cached_log_terms
   std::vector<double> lwc_, exp_;       // per component (K rows of N): the log terms, their exponentials
   // Per sample: the best log term, the sum of the exponentials, its log and its inverse.
   std::vector<double> best_, sum_, log_sum_, inv_sum_;

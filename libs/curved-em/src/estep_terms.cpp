@@ -2,6 +2,7 @@
 // component (estep_terms, estep_exponentials), and the roots and arc lengths of a batch of
 // projections.
 #include <algorithm>
+#include <limits>
 
 #include "detail.hpp"
 #include "inklearn/simd/clones.hpp"
@@ -63,6 +64,19 @@ void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* b
       for (Eigen::Index n = 0; n < N; ++n) sum[n] += ei[n];
   }
   for (Eigen::Index n = 0; n < N; ++n) log_sum[n] = simd::log_positive(sum[n]);
+}
+
+INKLEARN_SIMD_CLONES
+void cached_log_terms(const RootSet* roots, const std::uint32_t* stamps, Eigen::Index N, const Work& k,
+                      double* __restrict out) {
+  const std::uint32_t version = k.version;
+  const double log_norm = k.log_norm, inv_s1 = k.inv_s1, inv_s2 = k.inv_s2;
+  for (Eigen::Index n = 0; n < N; ++n) {
+    const RootSet& g = roots[n];
+    const double t = -0.5 * (g.l1[0] * g.l1[0] * inv_s1 + g.l2[0] * g.l2[0] * inv_s2);
+    const double v = log_norm + (t < kLogFloor ? kLogFloor : t);  // log_norm + log_kernel(g, ...)
+    out[n] = (stamps[n] == version) & (g.count == 1) ? v : std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 namespace {
