@@ -142,7 +142,7 @@ struct Work {
   double log_norm = 0.0;  // log alpha + log of the density's normaliser
   double inv_s1 = 1.0, inv_s2 = 1.0;
   double bound_s = 2.0, bound_shift = 0.0;  // CURVED: s1 + s2 and s2 / (2 s1 c) (the E-step's bound)
-  double p00 = 1.0, p01 = 0.0, p11 = 1.0;  // LINEAR precision
+  double p00 = 1.0, p01 = 0.0, p11 = 1.0;   // LINEAR precision
 };
 
 /// Derives log_norm, the inverse variances and the LINEAR precision from the parameters.
@@ -205,8 +205,8 @@ constexpr Eigen::Index kFcmBlock = 64;
 /// component by component would compute them. `scratch` holds K kFcmBlock values. Cloned by CPU
 /// (inklearn/simd/clones.hpp) with the same bits on every CPU (-ffp-contract=off in init.cpp's
 /// flags).
-void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy,
-              double* w, double* sx, double* sy, double* mass, double* scratch);
+void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy, double* w,
+              double* sx, double* sy, double* mass, double* scratch);
 
 /// The E-step's pass of component k over N samples at (x0[n], x1[n]): a LINEAR component's log
 /// term log_norm + max(-maha / 2, kLogFloor) into term; a CURVED one's local coordinates into
@@ -222,6 +222,19 @@ void estep_terms(const double* x0, const double* x1, Eigen::Index N, const Work&
 /// sum of 1). Cloned by CPU with the same bits on every CPU (-ffp-contract=off).
 void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* best, double prune, double* e,
                         double* sum, double* log_sum);
+
+/// The E-step's pass of component i (in index order from 0) over the N log terms `term` of its
+/// samples: a LINEAR component's terms are copied to lw and taken into the running maximum best[n]
+/// (-inf at i = 0); a CURVED one's become first[n], first_term[n] where they exceed first_term[n]
+/// or first[n] < 0 (-1 at i = 0): the CURVED component of the highest bound, the lowest index
+/// among equals. Cloned by CPU with the same bits on every CPU.
+void estep_order(const double* term, int i, bool curved, Eigen::Index N, double* lw, double* best, double* first,
+                 double* first_term);
+
+/// The E-step's outputs of one component over N samples: lw[n K] = l[n] and post[n K] = e[n]
+/// inv_sum[n] (a row of the K x N column-major matrices lw and post).
+void estep_outputs(const double* l, const double* e, const double* inv_sum, int K, Eigen::Index N, double* lw,
+                   double* post);
 
 /// The E-step's exact log terms of component k (CURVED) over N samples whose cache entries are
 /// of k's curve (stamp = k.version) with a single root: log_norm + log_kernel, the bits of

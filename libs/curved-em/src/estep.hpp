@@ -45,55 +45,54 @@ class EStep {
       const Work& k = comps[static_cast<std::size_t>(i)];
       if (k.type == AxisType::kCurved) cached_log_terms(cache.roots(i), cache.stamps(i), N, k, &cached_[slot(i, 0)]);
     }
-    // Per sample: the log terms (into lwc_, laid out as term_) and the best of them.
+    // Per sample: the log terms (into lwc_, laid out as term_) and the best of them. The LINEAR
+    // terms and the CURVED component of the highest bound (the lowest index among equals) first,
+    // per component over all samples (estep_order); then the CURVED terms sample by sample.
     lwc_.resize(KN);
     best_.resize(static_cast<std::size_t>(N));
-    for (Eigen::Index n = 0; n < N; ++n) {
-      double best = kNegInf;
-      int first = -1;  // the CURVED component of the highest bound (the lowest index among equals)
-      for (int i = 0; i < K; ++i) {
-        const double t = term_[slot(i, n)];
-        if (comps[static_cast<std::size_t>(i)].type == AxisType::kLinear) {
-          lwc_[slot(i, n)] = t;
-          best = std::max(best, t);
-        } else if (first < 0 || t > term_[slot(first, n)]) {
-          first = i;
-        }
-      }
-      if (first >= 0) {
+    first_.resize(static_cast<std::size_t>(N));
+    first_term_.resize(static_cast<std::size_t>(N));
+    curved_.clear();
+    for (int i = 0; i < K; ++i) {
+      const bool curved = comps[static_cast<std::size_t>(i)].type == AxisType::kCurved;
+      if (curved) curved_.push_back(i);
+      estep_order(&term_[slot(i, 0)], i, curved, N, &lwc_[slot(i, 0)], best_.data(), first_.data(), first_term_.data());
+    }
+    if (!curved_.empty())
+      for (Eigen::Index n = 0; n < N; ++n) {
+        const auto u = static_cast<std::size_t>(n);
+        double best = best_[u];
+        const int first = static_cast<int>(first_[u]);
         const std::size_t at = slot(first, n);
         lwc_[at] = term_[at] < best - prune_ ? kNegInf : exact(first, n, comps, cache, at);
         best = std::max(best, lwc_[at]);
-        for (int i = 0; i < K; ++i) {
-          if (i == first || comps[static_cast<std::size_t>(i)].type == AxisType::kLinear) continue;
+        for (const int i : curved_) {
+          if (i == first) continue;
           const std::size_t a = slot(i, n);
           lwc_[a] = term_[a] < best - prune_ ? kNegInf : exact(i, n, comps, cache, a);
           best = std::max(best, lwc_[a]);
         }
+        best_[u] = best;
       }
-      best_[static_cast<std::size_t>(n)] = best;
-    }
     // e^(lw - best) of every term not pruned, and their sums per sample, over all samples at once.
     exp_.resize(KN);
     sum_.resize(static_cast<std::size_t>(N));
     log_sum_.resize(static_cast<std::size_t>(N));
     estep_exponentials(lwc_.data(), K, N, best_.data(), prune_, exp_.data(), sum_.data(), log_sum_.data());
-    // Per component, in sample order: the log terms and posteriors into lw and post, and the
-    // samples whose term is not pruned (written for every sample, kept when active: no branch).
+    // Per component: the log terms and posteriors into lw and post (estep_outputs), and the
+    // samples whose term is not pruned, in sample order (each written, kept when active: no branch).
     inv_sum_.resize(static_cast<std::size_t>(N));
     for (Eigen::Index n = 0; n < N; ++n)
       inv_sum_[static_cast<std::size_t>(n)] = 1.0 / sum_[static_cast<std::size_t>(n)];
     index_.resize(static_cast<std::size_t>(N));
     for (int i = 0; i < K; ++i) {
+      estep_outputs(&lwc_[slot(i, 0)], &exp_[slot(i, 0)], inv_sum_.data(), K, N, lw.data() + i, post.data() + i);
       const double* l = &lwc_[slot(i, 0)];
-      const double* e = &exp_[slot(i, 0)];
+      Eigen::Index* index = index_.data();
       std::size_t m = 0;
       for (Eigen::Index n = 0; n < N; ++n) {
-        const auto u = static_cast<std::size_t>(n);
-        lw(i, n) = l[u];
-        post(i, n) = e[u] * inv_sum_[u];  // a sum of 1 (the best term alone): a product that changes nothing
-        index_[m] = n;
-        m += l[u] < best_[u] - prune_ ? 0 : 1;
+        index[m] = n;
+        m += l[n] < best_[static_cast<std::size_t>(n)] - prune_ ? 0 : 1;
       }
       active[static_cast<std::size_t>(i)].assign(index_.begin(), index_.begin() + static_cast<std::ptrdiff_t>(m));
     }
@@ -121,7 +120,9 @@ class EStep {
   std::vector<double> lwc_, exp_;       // per component (K rows of N): the log terms, their exponentials
   // Per sample: the best log term, the sum of the exponentials, its log and its inverse.
   std::vector<double> best_, sum_, log_sum_, inv_sum_;
-  std::vector<Eigen::Index> index_;  // the active samples of one component
+  std::vector<double> first_, first_term_;  // per sample: estep_order's CURVED component and its bound
+  std::vector<int> curved_;                 // the CURVED components, in index order
+  std::vector<Eigen::Index> index_;         // the active samples of one component
 };
 
 }  // namespace inklearn::curved::detail

@@ -67,6 +67,35 @@ void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* b
 }
 
 INKLEARN_SIMD_CLONES
+void estep_order(const double* __restrict term, int i, bool curved, Eigen::Index N, double* __restrict lw,
+                 double* __restrict best, double* __restrict first, double* __restrict first_term) {
+  if (i == 0)
+    for (Eigen::Index n = 0; n < N; ++n) best[n] = kNegInf, first[n] = -1.0, first_term[n] = kNegInf;
+  const auto index = static_cast<double>(i);
+  if (!curved) {
+    for (Eigen::Index n = 0; n < N; ++n) {
+      lw[n] = term[n];
+      best[n] = best[n] < term[n] ? term[n] : best[n];  // std::max(best, term)
+    }
+    return;
+  }
+  for (Eigen::Index n = 0; n < N; ++n) {
+    const bool take = first[n] < 0.0 ? true : term[n] > first_term[n];
+    first[n] = take ? index : first[n];
+    first_term[n] = take ? term[n] : first_term[n];
+  }
+}
+
+INKLEARN_SIMD_CLONES
+void estep_outputs(const double* __restrict l, const double* __restrict e, const double* __restrict inv_sum, int K,
+                   Eigen::Index N, double* __restrict lw, double* __restrict post) {
+  for (Eigen::Index n = 0; n < N; ++n) {
+    lw[n * K] = l[n];
+    post[n * K] = e[n] * inv_sum[n];  // a sum of 1 (the best term alone): a product that changes nothing
+  }
+}
+
+INKLEARN_SIMD_CLONES
 void cached_log_terms(const RootSet* roots, const std::uint32_t* stamps, Eigen::Index N, const Work& k,
                       double* __restrict out) {
   const std::uint32_t version = k.version;
