@@ -231,8 +231,8 @@ void estep_exponentials(const double* lw, int K, Eigen::Index N, const double* b
 void estep_order(const double* term, int i, bool curved, Eigen::Index N, double* lw, double* best, double* first,
                  double* first_term);
 
-/// The E-step's outputs of one component over N samples: lw[n K] = l[n] and post[n K] = e[n]
-/// inv_sum[n] (a row of the K x N column-major matrices lw and post).
+/// The E-step's outputs of one component over N samples: lw[n K] = l[n] (unless lw is null) and
+/// post[n K] = e[n] inv_sum[n] (a row of the K x N column-major matrices lw and post).
 void estep_outputs(const double* l, const double* e, const double* inv_sum, int K, Eigen::Index N, double* lw,
                    double* post);
 

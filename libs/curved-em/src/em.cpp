@@ -43,7 +43,8 @@ class Engine {
     bool posteriors_of_best = false;  // post_ is the E-step of best_comps (no M-step since)
     for (int it = 0; it < o_.max_iter; ++it) {
       const auto t0 = Clock::now();
-      const double L = estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
+      // The log terms lw_ are the fuzzy phase's input only.
+      const double L = estep_.run(X_, comps_, cache_, fuzzy ? &lw_ : nullptr, post_, logp_, active_);
       res.trace.push_back(L);
       posteriors_of_best = it == 0 || L > best;
       if (posteriors_of_best) {
@@ -149,7 +150,7 @@ class Engine {
     res.mixture = Mixture(2, std::move(out));
     // Axis coordinates at the returned parameters, else one more pruned evaluation (cache entries
     // stamped with their curve versions are still exact, so it repeats the E-step's bits).
-    if (!evaluated) estep_.run(X_, comps_, cache_, lw_, post_, logp_, active_);
+    if (!evaluated) estep_.run(X_, comps_, cache_, nullptr, post_, logp_, active_);
     res.axes = axes_from(post_);
   }
 
@@ -286,10 +287,10 @@ double log_likelihood(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>&
   for (Work& k : comps) k.version = 1;
   ProjectionCache cache;
   cache.reset(m.size(), X.rows());
-  Eigen::MatrixXd lw, post;
+  Eigen::MatrixXd post;
   Eigen::VectorXd logp;
   ActiveSets active;
-  return EStep(rule, std::numeric_limits<double>::infinity()).run(X, comps, cache, lw, post, logp, active);
+  return EStep(rule, std::numeric_limits<double>::infinity()).run(X, comps, cache, nullptr, post, logp, active);
 }
 
 AxisCoordinates axis_coordinates(const Mixture& m, const Eigen::Ref<const Eigen::MatrixXd>& X,

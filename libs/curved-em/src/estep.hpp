@@ -8,7 +8,8 @@
 
 namespace inklearn::curved::detail {
 
-/// Evaluates log(alpha_i p_i(x_n)) for all pairs with pruning; fills lw (K x N, -inf = pruned),
+/// Evaluates log(alpha_i p_i(x_n)) for all pairs with pruning; fills lw (K x N, -inf = pruned; when
+/// given: the fuzzy phase's input),
 /// the posteriors (K x N; 0 below e^-prune of the sample's best term), their active sets and
 /// log p(x_n); returns the log-likelihood. First, per component over all samples (estep_terms,
 /// vectorised): a LINEAR component's log term, a CURVED one's local coordinates and an upper
@@ -20,11 +21,11 @@ class EStep {
   EStep(curve::ProjectionRule rule, double prune) : rule_(rule), prune_(prune), log_roots_(std::log(max_roots(rule))) {}
 
   double run(const Eigen::Ref<const Eigen::MatrixXd>& X, const std::vector<Work>& comps, ProjectionCache& cache,
-             Eigen::MatrixXd& lw, Eigen::MatrixXd& post, Eigen::VectorXd& logp, ActiveSets& active) {
+             Eigen::MatrixXd* lw, Eigen::MatrixXd& post, Eigen::VectorXd& logp, ActiveSets& active) {
     const int K = static_cast<int>(comps.size());
     const Eigen::Index N = X.rows();
     const auto KN = static_cast<std::size_t>(K) * static_cast<std::size_t>(N);
-    lw.resize(K, N);
+    if (lw != nullptr) lw->resize(K, N);
     post.resize(K, N);
     active.resize(static_cast<std::size_t>(K));
     logp.resize(N);
@@ -86,7 +87,8 @@ class EStep {
       inv_sum_[static_cast<std::size_t>(n)] = 1.0 / sum_[static_cast<std::size_t>(n)];
     index_.resize(static_cast<std::size_t>(N));
     for (int i = 0; i < K; ++i) {
-      estep_outputs(&lwc_[slot(i, 0)], &exp_[slot(i, 0)], inv_sum_.data(), K, N, lw.data() + i, post.data() + i);
+      estep_outputs(&lwc_[slot(i, 0)], &exp_[slot(i, 0)], inv_sum_.data(), K, N,
+                    lw != nullptr ? lw->data() + i : nullptr, post.data() + i);
       const double* l = &lwc_[slot(i, 0)];
       Eigen::Index* index = index_.data();
       std::size_t m = 0;

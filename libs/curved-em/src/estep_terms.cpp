@@ -89,10 +89,10 @@ void estep_order(const double* __restrict term, int i, bool curved, Eigen::Index
 INKLEARN_SIMD_CLONES
 void estep_outputs(const double* __restrict l, const double* __restrict e, const double* __restrict inv_sum, int K,
                    Eigen::Index N, double* __restrict lw, double* __restrict post) {
-  for (Eigen::Index n = 0; n < N; ++n) {
-    lw[n * K] = l[n];
+  for (Eigen::Index n = 0; n < N; ++n)
     post[n * K] = e[n] * inv_sum[n];  // a sum of 1 (the best term alone): a product that changes nothing
-  }
+  if (lw != nullptr)
+    for (Eigen::Index n = 0; n < N; ++n) lw[n * K] = l[n];
 }
 
 INKLEARN_SIMD_CLONES
