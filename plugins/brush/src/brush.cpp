@@ -9,8 +9,9 @@
 //
 // Coordinates: pixel (col, row) has its centre at (u, v) = (col, row); subsample (i, j) of it sits
 // at (col - 1/2 + (i + 1/2) / a, row - 1/2 + (j + 1/2) / a). Each ellipse is filled row by row over
-// its bounding box: the covered subsamples of a row are an interval given by a quadratic, so the
-// cost is one memset per covered row and there is no per-pixel test and no allocation per ellipse.
+// its bounding box: the covered subsamples of a row are an interval given by a quadratic (the
+// intervals of all its rows in one vectorised pass, row_spans), so the cost is one memset per
+// covered row and there is no per-pixel test and no allocation per ellipse.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -27,6 +28,7 @@
 #include "inklearn/core/kinds/renderer.hpp"
 #include "inklearn/core/params.hpp"
 #include "inklearn/core/plugin.hpp"
+#include "inklearn/simd/clones.hpp"
 
 namespace {
 
@@ -64,6 +66,41 @@ constexpr double kMaxPiecesPerSegment = 1e6;
 // covariances invertible; such a brush covers practically no subsample.
 constexpr double kMinVariance = 1e-12;
 
+}  // namespace
+
+// External linkage keeps the SIMD clones dispatched (inklearn/simd/clones.hpp).
+namespace inklearn::brush_plugin {
+
+/// The covered subsample columns [lo[q], hi[q]] of the ellipse a dx^2 + 2 b dy dx + d dy^2 <= 1
+/// about (cx, cy) on the subsample rows at v[q], q < count (lo > hi: none), given slope = b / a,
+/// inv_a = 1 / a and k2 = b^2 - a d: the interval mid -+ half with mid = cx - slope dy and half =
+/// sqrt(a + k2 dy^2) / a, in columns of a grid `factor` times finer than the pixels, `cols` wide.
+/// One pass over the rows that vectorises (ceil_index and floor_index as ceil and floor of the
+/// clamped value: the same integers).
+INKLEARN_SIMD_CLONES
+void row_spans(const double* __restrict v, int count, double cx, double cy, double a, double k2, double slope,
+               double inv_a, double factor, int cols, int* __restrict lo, int* __restrict hi) {
+  const double last = static_cast<double>(cols);
+  for (int q = 0; q < count; ++q) {
+    const double dy = v[q] - cy;
+    const double disc = a + k2 * dy * dy;
+    const double half = std::sqrt(disc < 0.0 ? 0.0 : disc) * inv_a, mid = cx - slope * dy;
+    const double x_lo = mid - half, x_hi = mid + half;
+    const double l = (x_lo + 0.5) * factor - 0.5, h = (x_hi + 0.5) * factor - 0.5;
+    const double cl = std::ceil(l < -1.0 ? -1.0 : last < l ? last : l);   // ceil_index
+    const double fh = std::floor(h < -1.0 ? -1.0 : last < h ? last : h);  // floor_index
+    const int c_lo = std::max(0, static_cast<int>(cl)), c_hi = std::min(cols - 1, static_cast<int>(fh));
+    lo[q] = disc < 0.0 ? 1 : c_lo;
+    hi[q] = disc < 0.0 ? 0 : c_hi;
+  }
+}
+
+}  // namespace inklearn::brush_plugin
+
+namespace {
+
+using inklearn::brush_plugin::row_spans;
+
 /// The supersampled coverage grid and the ellipse fill.
 class Coverage {
  public:
@@ -87,15 +124,15 @@ class Coverage {
     // Row at offset dy: a dx^2 + 2 b dy dx + d dy^2 <= 1, i.e. dx in mid -+ half with
     // mid = -(b / a) dy and half = sqrt(a + (b^2 - a d) dy^2) / a.
     const double slope = b / a, inv_a = 1.0 / a, k2 = b * b - a * d;
-    for (int r = row_lo; r <= row_hi; ++r) {
-      const double dy = row_v_[static_cast<std::size_t>(r)] - centre[1];
-      const double disc = a + k2 * dy * dy;
-      if (disc < 0.0) continue;
-      const double half = std::sqrt(disc) * inv_a, mid = centre[0] - slope * dy;
-      const double x_lo = mid - half, x_hi = mid + half;
-      const int c_lo = std::max(0, ceil_index((x_lo + 0.5) * f - 0.5, cols_));
-      const int c_hi = std::min(cols_ - 1, floor_index((x_hi + 0.5) * f - 0.5, cols_));
+    if (row_lo > row_hi) return;
+    const auto count = static_cast<std::size_t>(row_hi - row_lo + 1);
+    if (span_lo_.size() < count) span_lo_.resize(count), span_hi_.resize(count);
+    row_spans(&row_v_[static_cast<std::size_t>(row_lo)], static_cast<int>(count), centre[0], centre[1], a, k2, slope,
+              inv_a, f, cols_, span_lo_.data(), span_hi_.data());
+    for (std::size_t q = 0; q < count; ++q) {
+      const int c_lo = span_lo_[q], c_hi = span_hi_[q];
       if (c_lo > c_hi) continue;
+      const int r = row_lo + static_cast<int>(q);
       row_lo_ = std::min(row_lo_, r), row_hi_ = std::max(row_hi_, r);
       col_lo_ = std::min(col_lo_, c_lo), col_hi_ = std::max(col_hi_, c_hi);
       std::memset(
@@ -148,7 +185,8 @@ class Coverage {
   int cols_;
   int rows_;
   std::vector<std::uint8_t> cells_;
-  std::vector<double> row_v_;  // v of each subsample row's centre, (r + 1/2) / factor - 1/2
+  std::vector<double> row_v_;           // v of each subsample row's centre, (r + 1/2) / factor - 1/2
+  std::vector<int> span_lo_, span_hi_;  // one ellipse's covered columns per row (row_spans)
   // Touched box in subsamples (empty while row_lo_ > row_hi_).
   int row_lo_ = std::numeric_limits<int>::max(), row_hi_ = -1;
   int col_lo_ = std::numeric_limits<int>::max(), col_hi_ = -1;
