@@ -12,7 +12,7 @@
 
 #include <Eigen/LU>
 
-#include "../src/detail.hpp"
+#include "detail.hpp"  // the engine internals (src/, on this test's include path)
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/rng.hpp"
 #include "inklearn/curved_em/curved_em.hpp"
