@@ -57,8 +57,13 @@ void fit_stroke_mixture(StrokeResult& r, const Options& options, const Plugins& 
   const int cap = std::max(1, std::min(rule.max, static_cast<int>(x.rows() / 5)));
   const int lo = std::min(rule.min, cap);
   const double length = polyline_length(r.stroke.median);
-  const double step = grid_step(x);
-  const double width = static_cast<double>(x.rows()) * step * step / std::max(length, 1.0);  // ink area / length
+  // The mean ink width (ink area / length) from the samples' grid step (a sort of their columns):
+  // the width and residual rules need it, the length rule does not.
+  double width = 0.0;
+  if (rule.mode != ComponentRule::Mode::kLength) {
+    const double step = grid_step(x);
+    width = static_cast<double>(x.rows()) * step * step / std::max(length, 1.0);
+  }
   const double per_component =
       rule.mode == ComponentRule::Mode::kLength ? rule.length_per_component : rule.widths_per_component * width;
   const int first_k = std::clamp(static_cast<int>(std::ceil(length / per_component - 1e-9)), lo, cap);
