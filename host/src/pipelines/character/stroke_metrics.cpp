@@ -5,6 +5,8 @@
 // share of ink samples on the right stroke and the distance to the true medians.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
@@ -88,7 +90,8 @@ Reference reference_of(const CharacterResult& r, const Options& o, const Prior& 
                        const std::vector<Eigen::MatrixXd>& true_medians) {
   if (!true_medians.empty()) return {true_medians, "true medians"};
   if (prior.medians.empty()) return {};
-  if ((o.image.empty() && o.font.empty()) || o.image_is_render) return {prior.medians, "prior"};  // rendered from the prior
+  if ((o.image.empty() && o.font.empty()) || o.image_is_render)
+    return {prior.medians, "prior"};  // rendered from the prior
   const Eigen::AlignedBox2d ink = ink_box(r.demonstration);
   if (ink.isEmpty() || prior.outline_box.isEmpty()) return {prior.medians, "prior"};
   const sm::BoxMap map = sm::BoxMap::fit(prior.outline_box, ink);
@@ -97,23 +100,74 @@ Reference reference_of(const CharacterResult& r, const Options& o, const Prior& 
   return ref;
 }
 
+// The distances below are pure functions of polylines, and the calling thread's previous run
+// often measured the same ones: a study runs GMM+DA right after GMM on one thread, and GMM+DA's
+// deviation analysis changes the widths only, so its positions are GMM's to the bit. Each memo
+// keeps the previous run's inputs and results and is used only for inputs with the same bits.
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+bool same_bits(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!same_bits(a[i], b[i])) return false;
+  return true;
+}
+
 // Learnt stroke i -> reference median (index) or -1, by the least DTW in either direction (each
 // polyline resampled once).
 std::vector<int> match_strokes(const CharacterResult& r, const std::vector<Eigen::MatrixXd>& refs) {
-  std::vector<Eigen::MatrixXd> forward, backward;
-  for (const auto& m : refs) {
-    forward.push_back(sm::resample(m, kMatchSpacing));
-    backward.push_back(sm::resample(sm::reversed(m), kMatchSpacing));
+  std::vector<Eigen::MatrixXd> learnt;
+  for (const auto& s : r.strokes) learnt.push_back(sm::resample(s.learnt.position, kMatchSpacing));
+  struct Memo {
+    std::vector<Eigen::MatrixXd> learnt, refs;
+    Eigen::MatrixXd cost;
+  };
+  thread_local Memo last;
+  if (!same_bits(last.learnt, learnt) || !same_bits(last.refs, refs)) {
+    std::vector<Eigen::MatrixXd> forward, backward;
+    for (const auto& m : refs) {
+      forward.push_back(sm::resample(m, kMatchSpacing));
+      backward.push_back(sm::resample(sm::reversed(m), kMatchSpacing));
+    }
+    Eigen::MatrixXd cost(static_cast<Eigen::Index>(learnt.size()), static_cast<Eigen::Index>(refs.size()));
+    for (std::size_t i = 0; i < learnt.size(); ++i)
+      for (std::size_t j = 0; j < refs.size(); ++j)
+        cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+            std::min(sm::dtw_mean(learnt[i], forward[j]), sm::dtw_mean(learnt[i], backward[j]));
+    last = {std::move(learnt), refs, std::move(cost)};
   }
-  Eigen::MatrixXd cost(static_cast<Eigen::Index>(r.strokes.size()), static_cast<Eigen::Index>(refs.size()));
-  for (std::size_t i = 0; i < r.strokes.size(); ++i) {
-    const Eigen::MatrixXd l = sm::resample(r.strokes[i].learnt.position, kMatchSpacing);
-    for (std::size_t j = 0; j < refs.size(); ++j)
-      cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          std::min(sm::dtw_mean(l, forward[j]), sm::dtw_mean(l, backward[j]));
-  }
-  return sm::assign(cost);
+  return sm::assign(last.cost);
 }
+
+// DTW and discrete Frechet distance of each learnt stroke to its median, both resampled, for the
+// calling thread's runs: the previous run's pairs are looked up first (see same_bits).
+class MedianDistances {
+ public:
+  static MedianDistances& of_thread() {
+    thread_local MedianDistances m;
+    return m;
+  }
+  void next_run() {
+    std::swap(previous_, current_);
+    current_.clear();
+  }
+  std::pair<double, double> get(const Eigen::MatrixXd& l, const Eigen::MatrixXd& median) {
+    const auto hit = std::find_if(previous_.begin(), previous_.end(),
+                                  [&](const Entry& e) { return same_bits(e.l, l) && same_bits(e.median, median); });
+    current_.push_back(
+        hit != previous_.end() ? *hit : Entry{l, median, sm::dtw_mean(l, median), sm::discrete_frechet(l, median)});
+    return {current_.back().dtw, current_.back().frechet};
+  }
+
+ private:
+  struct Entry {
+    Eigen::MatrixXd l, median;
+    double dtw, frechet;
+  };
+  std::vector<Entry> previous_, current_;
+};
 
 struct Smoothness {
   double learnt = 0.0, dmp = 0.0, median = 0.0;  // rad per 100 px
@@ -174,11 +228,11 @@ nlohmann::json stroke_entry(const StrokeResult& s, int match, const Reference& r
   const Smoothness sm_ = smoothness_of(s, t);
   const Eigen::MatrixXd l_fine = sm::resample(l, kDistanceSpacing),
                         median_fine = sm::resample(s.stroke.median, kDistanceSpacing);
-  const double d = sm::dtw_mean(l_fine, median_fine);
+  const auto [d, frechet] = MedianDistances::of_thread().get(l_fine, median_fine);
   t.dtws.push_back(d);
   nlohmann::json e = {{"stroke", s.index + 1},
                       {"median_dtw_px", d},
-                      {"median_frechet_px", sm::discrete_frechet(l_fine, median_fine)},
+                      {"median_frechet_px", frechet},
                       {"turning",
                        {{"learnt", sm_.learnt},
                         {"dmp", sm_.dmp},
@@ -252,6 +306,7 @@ nlohmann::json stroke_measures(const CharacterResult& r, const Options& o) {
   const std::vector<int> match =
       ref.medians.empty() ? std::vector<int>(r.strokes.size(), -1) : match_strokes(r, ref.medians);
   Tally t;
+  MedianDistances::of_thread().next_run();
   nlohmann::json per_stroke = nlohmann::json::array();
   for (std::size_t i = 0; i < r.strokes.size(); ++i)
     per_stroke.push_back(stroke_entry(r.strokes[i], match[i], ref, truth, t));
