@@ -95,21 +95,22 @@ RootSet project_roots_from(double c, double b, double y1, double y2, curve::Proj
 /// Iteration cap of monotone_root and monotone_roots.
 constexpr int kNewtonSteps = 60;
 
-/// Work buffers of monotone_roots, reused across calls.
+/// Work buffers of monotone_roots, reused across calls: the caller sets k, y1 and start (n
+/// cubics each); the others are its own.
 struct NewtonScratch {
-  std::vector<double> z, lo, hi, k, y1, done;
+  std::vector<double> k, y1, start, z, lo, hi, done;
   std::vector<std::size_t> lane;
 };
 
-/// monotone_root (geometry.cpp) of n increasing cubics 2c^2 z^3 + k[j] z - y1[j] (c2x2 = 2c^2,
-/// k[j] > 0) from start[j] into root[j]: the same steps and bits as one cubic at a time, each
-/// step taken for all the cubics still iterating in one vectorised pass.
-void monotone_roots(double c2x2, const double* k, const double* y1, const double* start, std::size_t n, double* root,
-                    NewtonScratch& s);
+/// monotone_root (geometry.cpp) of the n = s.k.size() increasing cubics 2c^2 z^3 + k[j] z - y1[j]
+/// (c2x2 = 2c^2, k[j] > 0) from s.start[j] into root[j]: the same steps and bits as one cubic at a
+/// time, each step taken for all the cubics still iterating in one vectorised pass. Reorders s.k
+/// and s.y1.
+void monotone_roots(double c2x2, NewtonScratch& s, double* root);
 
 /// Work buffers of project_batch, reused across calls.
 struct BatchScratch {
-  std::vector<double> k, y1, hint, z, l1;
+  std::vector<double> z, l1;
   std::vector<std::size_t> at;
   NewtonScratch newton;
 };

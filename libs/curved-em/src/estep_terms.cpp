@@ -151,13 +151,11 @@ void newton_step(double c2x2, std::size_t n, const double* __restrict k, const d
 
 }  // namespace
 
-void monotone_roots(double c2x2, const double* k, const double* y1, const double* start, std::size_t n, double* root,
-                    NewtonScratch& s) {
-  for (auto* v : {&s.z, &s.lo, &s.hi, &s.k, &s.y1, &s.done}) v->resize(n);
+void monotone_roots(double c2x2, NewtonScratch& s, double* root) {
+  const std::size_t n = s.k.size();
+  for (auto* v : {&s.z, &s.lo, &s.hi, &s.done}) v->resize(n);
   s.lane.resize(n);
-  newton_start(k, y1, start, n, s.z.data(), s.lo.data(), s.hi.data());
-  std::copy(k, k + n, s.k.begin());
-  std::copy(y1, y1 + n, s.y1.begin());
+  newton_start(s.k.data(), s.y1.data(), s.start.data(), n, s.z.data(), s.lo.data(), s.hi.data());
   for (std::size_t j = 0; j < n; ++j) s.lane[j] = j;
   // The cubics still iterating are kept at the front (in their order) after every step.
   std::size_t m = n;

@@ -103,19 +103,19 @@ double monotone_root(double c2x2, double k, double y1, double start) {
   return z;
 }
 
-// The projection onto y2 = c y1^2 + b when its cubic is monotone (c != 0, k > 0: one root,
-// whatever the rule), by Newton from `hint`: the root and its distance into r, every field but
-// the arc length l1[0]. False (r untouched) otherwise.
-bool single_root(double c, double b, double y1, double y2, double hint, RootSet& r) {
-  const double k = 2.0 * c * (b - y2) + 1.0;
-  if (c == 0.0 || k <= 0.0) return false;
-  const double z = monotone_root(2.0 * c * c, k, y1, hint);
+// The projection of (y1, y2) onto y2 = c y1^2 + b solves the cubic 2c^2 z^3 + k z - y1 = 0 with
+// k = 2c(b - y2) + 1; it is monotone (one root, whatever the rule) unless c = 0 or k <= 0.
+double cubic_slope(double c, double b, double y2) { return 2.0 * c * (b - y2) + 1.0; }
+bool monotone(double c, double k) { return !(c == 0.0 || k <= 0.0); }
+
+// The projection's single root z: its distance to (y1, y2), every field but the arc length l1[0].
+RootSet single_foot(double c, double b, double y1, double y2, double z) {
   const double dz = z - y1, dy = c * z * z + b - y2;
-  r = RootSet{};
+  RootSet r;
   r.count = 1;
   r.z[0] = z;
   r.l2[0] = std::sqrt(dz * dz + dy * dy);
-  return true;
+  return r;
 }
 
 }  // namespace
@@ -123,46 +123,41 @@ bool single_root(double c, double b, double y1, double y2, double hint, RootSet&
 // project_roots with a warm start: when the cubic is monotone (one root, whatever the rule) the
 // root is found by Newton from `hint` (the foot on the previous curve), else curve::project.
 RootSet project_roots_from(double c, double b, double y1, double y2, curve::ProjectionRule rule, double hint) {
-  RootSet r;
-  if (!single_root(c, b, y1, y2, hint, r)) return project_roots(c, b, y1, y2, rule);
+  const double k = cubic_slope(c, b, y2);
+  if (!monotone(c, k)) return project_roots(c, b, y1, y2, rule);
+  RootSet r = single_foot(c, b, y1, y2, monotone_root(2.0 * c * c, k, y1, hint));
   r.l1[0] = arc_length_kernel(c, r.z[0]);
   return r;
 }
 
 void project_batch(double c, double b, const double* y1, const double* y2, const double* hint, std::size_t count,
                    curve::ProjectionRule rule, RootSet* out, BatchScratch& scratch) {
-  // The points whose cubic is monotone (single_root's test) go to one batch of Newton roots.
-  scratch.k.clear();
-  scratch.y1.clear();
-  scratch.hint.clear();
+  // The points whose cubic is monotone go to one batch of Newton roots.
+  NewtonScratch& newton = scratch.newton;
+  newton.k.clear();
+  newton.y1.clear();
+  newton.start.clear();
   scratch.at.clear();
   for (std::size_t j = 0; j < count; ++j) {
-    const double k = 2.0 * c * (b - y2[j]) + 1.0;
-    if (c == 0.0 || k <= 0.0) {
+    const double k = cubic_slope(c, b, y2[j]);
+    if (!monotone(c, k)) {
       out[j] = project_roots(c, b, y1[j], y2[j], rule);
       continue;
     }
-    scratch.k.push_back(k);
-    scratch.y1.push_back(y1[j]);
-    scratch.hint.push_back(hint[j]);
+    newton.k.push_back(k);
+    newton.y1.push_back(y1[j]);
+    newton.start.push_back(hint[j]);
     scratch.at.push_back(j);
   }
   const std::size_t m = scratch.at.size();
   scratch.z.resize(m);
   scratch.l1.resize(m);
-  monotone_roots(2.0 * c * c, scratch.k.data(), scratch.y1.data(), scratch.hint.data(), m, scratch.z.data(),
-                 scratch.newton);
+  monotone_roots(2.0 * c * c, newton, scratch.z.data());
   arc_lengths(c, scratch.z.data(), m, scratch.l1.data());
   for (std::size_t q = 0; q < m; ++q) {
     const std::size_t j = scratch.at[q];
-    const double z = scratch.z[q];
-    const double dz = z - y1[j], dy = c * z * z + b - y2[j];  // single_root's distance
-    RootSet& r = out[j];
-    r = RootSet{};
-    r.count = 1;
-    r.z[0] = z;
-    r.l1[0] = scratch.l1[q];
-    r.l2[0] = std::sqrt(dz * dz + dy * dy);
+    out[j] = single_foot(c, b, y1[j], y2[j], scratch.z[q]);
+    out[j].l1[0] = scratch.l1[q];
   }
 }
 
