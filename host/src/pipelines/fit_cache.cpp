@@ -1,13 +1,6 @@
 #include "inklearn/host/fit_cache.hpp"
 
 namespace inklearn::host {
-namespace {
-
-bool same_values(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
-}
-
-}  // namespace
 
 FitResult FitCache::get(const std::string& plugin_id, const nlohmann::json& params, std::uint64_t seed,
                         const Eigen::MatrixXd& samples, const std::function<FitResult()>& fit) {

@@ -24,6 +24,12 @@
 
 namespace inklearn::host {
 
+/// Whether a and b have the same shape and equal values: the test by which work done on one
+/// matrix is reused for another (the fit caches here, the stroke measures' memos).
+inline bool same_values(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
 /// A stroke's time encoding, the joint model built from it and the regression on t.
 struct StrokeRegression {
   TimeEncoding time;

@@ -5,12 +5,12 @@
 // share of ink samples on the right stroke and the distance to the true medians.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <utility>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
 #include "inklearn/glyph/glyph.hpp"
+#include "inklearn/host/fit_cache.hpp"
 #include "inklearn/stroke_measures/stroke_measures.hpp"
 #include "pipelines/character/character.hpp"
 
@@ -102,17 +102,12 @@ Reference reference_of(const CharacterResult& r, const Options& o, const Prior& 
 
 // The distances below are pure functions of polylines, and the calling thread's previous run
 // often measured the same ones: a study runs GMM+DA right after GMM on one thread, and GMM+DA's
-// deviation analysis changes the widths only, so its positions are GMM's to the bit. Each memo
-// keeps the previous run's inputs and results and is used only for inputs with the same bits.
-bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-}
-bool same_bits(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (!same_bits(a[i], b[i])) return false;
-  return true;
+// deviation analysis changes the widths only, so its positions are GMM's. Each memo keeps the
+// previous run's inputs and results and is used only for inputs of equal values (same_values:
+// the distances depend on the coordinates' differences alone, so equal values give equal bits).
+bool all_same_values(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) { return same_values(x, y); });
 }
 
 // Learnt stroke i -> reference median (index) or -1, by the least DTW in either direction (each
@@ -125,7 +120,7 @@ std::vector<int> match_strokes(const CharacterResult& r, const std::vector<Eigen
     Eigen::MatrixXd cost;
   };
   thread_local Memo last;
-  if (!same_bits(last.learnt, learnt) || !same_bits(last.refs, refs)) {
+  if (!all_same_values(last.learnt, learnt) || !all_same_values(last.refs, refs)) {
     std::vector<Eigen::MatrixXd> forward, backward;
     for (const auto& m : refs) {
       forward.push_back(sm::resample(m, kMatchSpacing));
@@ -142,7 +137,7 @@ std::vector<int> match_strokes(const CharacterResult& r, const std::vector<Eigen
 }
 
 // DTW and discrete Frechet distance of each learnt stroke to its median, both resampled, for the
-// calling thread's runs: the previous run's pairs are looked up first (see same_bits).
+// calling thread's runs: the previous run's pairs are looked up first (see same_values).
 class MedianDistances {
  public:
   static MedianDistances& of_thread() {
@@ -155,7 +150,7 @@ class MedianDistances {
   }
   std::pair<double, double> get(const Eigen::MatrixXd& l, const Eigen::MatrixXd& median) {
     const auto hit = std::find_if(previous_.begin(), previous_.end(),
-                                  [&](const Entry& e) { return same_bits(e.l, l) && same_bits(e.median, median); });
+                                  [&](const Entry& e) { return same_values(e.l, l) && same_values(e.median, median); });
     current_.push_back(
         hit != previous_.end() ? *hit : Entry{l, median, sm::dtw_mean(l, median), sm::discrete_frechet(l, median)});
     return {current_.back().dtw, current_.back().frechet};
@@ -252,8 +247,7 @@ nlohmann::json stroke_entry(const StrokeResult& s, int match, const Reference& r
     e["order_right"] = in_order;
     e["direction_right"] = forward;
     // The reference is often the stroke's own median (a demonstration rendered from the prior).
-    const bool own = m.rows() == s.stroke.median.rows() && m.cols() == s.stroke.median.cols() &&
-                     (m.array() == s.stroke.median.array()).all();
+    const bool own = same_values(m, s.stroke.median);
     e["reference_dtw_px"] = own ? d : sm::dtw_mean(l_fine, sm::resample(m, kDistanceSpacing));
   }
   if (!truth.empty()) {
