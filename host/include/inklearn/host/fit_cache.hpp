@@ -4,7 +4,7 @@
 /// often differ only after the fit (GMM and GMM+DA differ in the deviation analysis alone); the
 /// study runner gives such runs of one item one FitCache, so the second run takes the first one's
 /// fits instead of repeating them. A fit is reused only when everything it depends on is the
-/// same: the plugin, its resolved parameters, the seed and the samples, bit for bit. Fits are
+/// same: the plugin, its resolved parameters, the seed and the samples (equal values, same_values). Fits are
 /// deterministic for a seed (tests/conformance checks it for every mixture plugin), so a reused
 /// fit is the fit the run would have computed. The steps that follow a stroke's fit before the
 /// variants differ (its time encoding, joint model and regression: GMM and GMM+DA differ only
