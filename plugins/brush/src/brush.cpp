@@ -47,16 +47,14 @@ constexpr ParamSpec kParams[] = {
 };
 
 // Integer ceiling and floor of x clamped to [-1, n] (grid indices; avoids int overflow far off
-// the canvas).
-int ceil_index(double x, int n) {
-  x = std::clamp(x, -1.0, static_cast<double>(n));
-  const int i = static_cast<int>(x);
-  return i + (static_cast<double>(i) < x ? 1 : 0);
+// the canvas). Selects and roundings only, so that they vectorise inside row_spans.
+[[gnu::always_inline]] inline int ceil_index(double x, int n) {
+  const double top = static_cast<double>(n);
+  return static_cast<int>(std::ceil(x < -1.0 ? -1.0 : top < x ? top : x));
 }
-int floor_index(double x, int n) {
-  x = std::clamp(x, -1.0, static_cast<double>(n));
-  const int i = static_cast<int>(x);
-  return i - (static_cast<double>(i) > x ? 1 : 0);
+[[gnu::always_inline]] inline int floor_index(double x, int n) {
+  const double top = static_cast<double>(n);
+  return static_cast<int>(std::floor(x < -1.0 ? -1.0 : top < x ? top : x));
 }
 
 // Longest trajectory segment the renderer densifies, in brush steps; a longer one is a data error.
@@ -75,21 +73,17 @@ namespace inklearn::brush_plugin {
 /// about (cx, cy) on the subsample rows at v[q], q < count (lo > hi: none), given slope = b / a,
 /// inv_a = 1 / a and k2 = b^2 - a d: the interval mid -+ half with mid = cx - slope dy and half =
 /// sqrt(a + k2 dy^2) / a, in columns of a grid `factor` times finer than the pixels, `cols` wide.
-/// One pass over the rows that vectorises (ceil_index and floor_index as ceil and floor of the
-/// clamped value: the same integers).
+/// One pass over the rows that vectorises.
 INKLEARN_SIMD_CLONES
 void row_spans(const double* __restrict v, int count, double cx, double cy, double a, double k2, double slope,
                double inv_a, double factor, int cols, int* __restrict lo, int* __restrict hi) {
-  const double last = static_cast<double>(cols);
   for (int q = 0; q < count; ++q) {
     const double dy = v[q] - cy;
     const double disc = a + k2 * dy * dy;
     const double half = std::sqrt(disc < 0.0 ? 0.0 : disc) * inv_a, mid = cx - slope * dy;
     const double x_lo = mid - half, x_hi = mid + half;
     const double l = (x_lo + 0.5) * factor - 0.5, h = (x_hi + 0.5) * factor - 0.5;
-    const double cl = std::ceil(l < -1.0 ? -1.0 : last < l ? last : l);   // ceil_index
-    const double fh = std::floor(h < -1.0 ? -1.0 : last < h ? last : h);  // floor_index
-    const int c_lo = std::max(0, static_cast<int>(cl)), c_hi = std::min(cols - 1, static_cast<int>(fh));
+    const int c_lo = std::max(0, ceil_index(l, cols)), c_hi = std::min(cols - 1, floor_index(h, cols));
     lo[q] = disc < 0.0 ? 1 : c_lo;
     hi[q] = disc < 0.0 ? 0 : c_hi;
   }
