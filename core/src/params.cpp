@@ -1,10 +1,14 @@
 #include "inklearn/core/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "compiled_schema.hpp"
 #include "inklearn/core/errors.hpp"
@@ -135,13 +139,40 @@ nlohmann::json params_schema(const ParamTable& table) {
 namespace {
 
 // What Params::resolve needs of a table, built once per distinct table: its schema parsed by
-// valijson and its defaults parsed from their JSON text.
-struct ResolvedTable {
-  CompiledSchema schema;
-  nlohmann::json defaults;
-  explicit ResolvedTable(const ParamTable& table) : schema(params_schema(table)), defaults(nlohmann::json::object()) {
-    for (const auto& s : table) defaults[s.name] = nlohmann::json::parse(s.default_json);
+// valijson, its defaults parsed from their JSON text, and the parameter objects that passed the
+// schema already. A study creates its plugins per stroke and per run with a handful of distinct
+// parameter objects, and valijson's visit of one is most of a plugin's creation. Validation is a
+// function of the schema and the value alone, so a value seen valid before is valid again; values
+// are compared by their serialisation, which tells 5 from 5.0 (the schema may accept only one).
+class ResolvedTable {
+ public:
+  explicit ResolvedTable(const ParamTable& table) : schema_(params_schema(table)), defaults_(nlohmann::json::object()) {
+    for (const auto& s : table) defaults_[s.name] = nlohmann::json::parse(s.default_json);
   }
+
+  const nlohmann::json& defaults() const { return defaults_; }
+
+  /// Throws ConfigError when `given` breaks the schema (see throw_if_invalid).
+  void check(const nlohmann::json& given, const std::string& where) const {
+    std::string text = given.dump();
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (std::find(valid_.begin(), valid_.end(), text) != valid_.end()) return;
+    }
+    throw_if_invalid(schema_.validate(given), "parameters", where);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (valid_.size() == kRemembered) valid_.erase(valid_.begin());
+    valid_.push_back(std::move(text));
+  }
+
+ private:
+  /// Valid parameter objects remembered per table (the oldest forgotten first).
+  static constexpr std::size_t kRemembered = 32;
+
+  CompiledSchema schema_;
+  nlohmann::json defaults_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::string> valid_;
 };
 
 // The table's whole content as a key. Not its address: a library unloaded and another loaded
@@ -192,9 +223,9 @@ Params Params::resolve(const ParamTable& table, const nlohmann::json& values, co
     }
   }
   const auto resolved = resolved_table(table);
-  throw_if_invalid(resolved->schema.validate(given), "parameters", where);
+  resolved->check(given, where);
   Params p;
-  p.values_ = resolved->defaults;
+  p.values_ = resolved->defaults();
   for (const auto& [key, value] : given.items()) p.values_[key] = value;
   return p;
 }

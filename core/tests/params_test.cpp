@@ -86,3 +86,31 @@ TEST_CASE("a table changed in place is validated by its new content, not by what
   CHECK_THROWS_WITH(inklearn::Params::resolve(table, {{"k", 200}}, "/p"),
                     Catch::Matchers::Contains("/p/k") && Catch::Matchers::Contains("100"));
 }
+
+TEST_CASE("a value validated before is accepted again, and what differs from it is validated anew") {
+  using Catch::Matchers::Contains;
+  ParamSpec specs[] = {
+      {"k", ParamType::kInteger, "3", 1, 10, nullptr, false, "count"},
+      {"w", ParamType::kNumber, "0.5", 0, 1, nullptr, false, "weight"},
+  };
+  const inklearn::ParamTable table{specs, 2};
+  for (int round = 0; round < 3; ++round) {
+    const auto p = inklearn::Params::resolve(table, {{"k", 5}, {"w", 0.25}});
+    CHECK(p.integer("k") == 5);
+    CHECK(p.number("w") == 0.25);
+    CHECK(inklearn::Params::resolve(table, {{"k", 5}}).number("w") == 0.5);
+    // Equal as numbers to the valid 5, but not an integer: still refused, every time.
+    CHECK_THROWS_WITH(inklearn::Params::resolve(table, {{"k", 5.5}, {"w", 0.25}}, "/p"), Contains("/p/k"));
+    CHECK_THROWS_WITH(inklearn::Params::resolve(table, {{"k", 11}, {"w", 0.25}}, "/p"), Contains("/p/k"));
+    CHECK_THROWS_WITH(inklearn::Params::resolve(table, {{"k", 5}, {"w", 2}}, "/q"), Contains("/q/w"));
+  }
+  // More distinct valid values than a table remembers, then the first ones again.
+  for (int round = 0; round < 2; ++round)
+    for (int k = 1; k <= 10; ++k)
+      for (const double w : {0.0, 0.125, 0.25, 0.5, 1.0}) {
+        const auto p = inklearn::Params::resolve(table, {{"k", k}, {"w", w}});
+        CHECK(p.integer("k") == k);
+        CHECK(p.number("w") == w);
+      }
+  CHECK_THROWS_AS(inklearn::Params::resolve(table, {{"k", 0}}), inklearn::ConfigError);
+}
