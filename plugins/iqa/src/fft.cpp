@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <deque>
 #include <utility>
 
@@ -118,6 +119,85 @@ template <bool Scaled, class T>
     }
   }
 }
+
+#if defined(__GNUC__) && !defined(__clang__)
+/// kTile x kTile values of a block, in 32-byte GCC vectors (AVX registers; SSE pairs in the
+/// generic clone): a tile is transposed by shuffles in registers instead of one strided read per
+/// value.
+template <class T>
+struct Tile;
+template <>
+struct Tile<float> {
+  static constexpr int kTile = 8;
+  using V = float __attribute__((vector_size(32)));
+  using I = int __attribute__((vector_size(32)));
+  /// v[i] = row i in, column i out (the 8 x 8 unpack / shuffle / lane-swap network).
+  [[gnu::always_inline]] static void transpose(V (&v)[kTile]) {
+    V t[kTile], u[kTile];
+    for (int i = 0; i < kTile; i += 2) {
+      t[i] = __builtin_shuffle(v[i], v[i + 1], I{0, 8, 1, 9, 4, 12, 5, 13});
+      t[i + 1] = __builtin_shuffle(v[i], v[i + 1], I{2, 10, 3, 11, 6, 14, 7, 15});
+    }
+    for (int i = 0; i < kTile; i += 4) {
+      u[i] = __builtin_shuffle(t[i], t[i + 2], I{0, 1, 8, 9, 4, 5, 12, 13});
+      u[i + 1] = __builtin_shuffle(t[i], t[i + 2], I{2, 3, 10, 11, 6, 7, 14, 15});
+      u[i + 2] = __builtin_shuffle(t[i + 1], t[i + 3], I{0, 1, 8, 9, 4, 5, 12, 13});
+      u[i + 3] = __builtin_shuffle(t[i + 1], t[i + 3], I{2, 3, 10, 11, 6, 7, 14, 15});
+    }
+    for (int i = 0; i < 4; ++i) {
+      v[i] = __builtin_shuffle(u[i], u[i + 4], I{0, 1, 2, 3, 8, 9, 10, 11});
+      v[i + 4] = __builtin_shuffle(u[i], u[i + 4], I{4, 5, 6, 7, 12, 13, 14, 15});
+    }
+  }
+};
+template <>
+struct Tile<double> {
+  static constexpr int kTile = 4;
+  using V = double __attribute__((vector_size(32)));
+  using I = long long __attribute__((vector_size(32)));
+  [[gnu::always_inline]] static void transpose(V (&v)[kTile]) {
+    const V t0 = __builtin_shuffle(v[0], v[1], I{0, 4, 2, 6}), t1 = __builtin_shuffle(v[0], v[1], I{1, 5, 3, 7});
+    const V t2 = __builtin_shuffle(v[2], v[3], I{0, 4, 2, 6}), t3 = __builtin_shuffle(v[2], v[3], I{1, 5, 3, 7});
+    v[0] = __builtin_shuffle(t0, t2, I{0, 1, 4, 5});
+    v[1] = __builtin_shuffle(t1, t3, I{0, 1, 4, 5});
+    v[2] = __builtin_shuffle(t0, t2, I{2, 3, 6, 7});
+    v[3] = __builtin_shuffle(t1, t3, I{2, 3, 6, 7});
+  }
+};
+#endif
+
+/// dst[k * dst_stride + r] = src[r * src_stride + k] * scale for r < rows, k < cols: whole tiles
+/// through registers (the same products, only moved differently), the edges value by value.
+template <class T>
+[[gnu::always_inline]] inline void transpose_block(const T* src, std::size_t src_stride, int rows, int cols, T scale,
+                                                   T* dst, std::size_t dst_stride) {
+  int tiled_rows = 0, tiled_cols = 0;
+#if defined(__GNUC__) && !defined(__clang__)
+  using Kernel = Tile<T>;
+  constexpr int kTile = Kernel::kTile;
+  using V = typename Kernel::V;
+  tiled_rows = rows - rows % kTile;
+  tiled_cols = cols - cols % kTile;
+  for (int r0 = 0; r0 < tiled_rows; r0 += kTile)
+    for (int k0 = 0; k0 < tiled_cols; k0 += kTile) {
+      V v[kTile];
+      for (int i = 0; i < kTile; ++i)
+        std::memcpy(&v[i], src + static_cast<std::size_t>(r0 + i) * src_stride + k0, sizeof(V));
+      Kernel::transpose(v);
+      for (int i = 0; i < kTile; ++i) {
+        const V scaled = v[i] * scale;
+        std::memcpy(dst + static_cast<std::size_t>(k0 + i) * dst_stride + r0, &scaled, sizeof(V));
+      }
+    }
+#endif
+  // The edges: columns right of the tiles (all rows), then rows below them (tiled columns).
+  for (int k = tiled_cols; k < cols; ++k)
+    for (int r = 0; r < rows; ++r)
+      dst[static_cast<std::size_t>(k) * dst_stride + r] = src[static_cast<std::size_t>(r) * src_stride + k] * scale;
+  for (int k = 0; k < tiled_cols; ++k)
+    for (int r = tiled_rows; r < rows; ++r)
+      dst[static_cast<std::size_t>(k) * dst_stride + r] = src[static_cast<std::size_t>(r) * src_stride + k] * scale;
+}
 }  // namespace detail
 
 namespace {
@@ -217,18 +297,9 @@ template <class T>
       x = {y.re, y.im, y.stride};
     }
     if (transpose) {
-      // Tiles of 8 rows keep the strided reads of the block within a few cache lines.
-      for (int r0 = 0; r0 < n; r0 += 8) {
-        const int r1 = std::min(r0 + 8, n);
-        for (int k = 0; k < w; ++k) {
-          T* dr = out_re + static_cast<std::size_t>(c0 + k) * n;
-          T* di = out_im + static_cast<std::size_t>(c0 + k) * n;
-          for (int r = r0; r < r1; ++r) {
-            dr[r] = x.re[static_cast<std::size_t>(r) * x.stride + k] * scale;
-            di[r] = x.im[static_cast<std::size_t>(r) * x.stride + k] * scale;
-          }
-        }
-      }
+      const std::size_t out_at = static_cast<std::size_t>(c0) * static_cast<std::size_t>(n);
+      detail::transpose_block(x.re, x.stride, n, w, scale, out_re + out_at, static_cast<std::size_t>(n));
+      detail::transpose_block(x.im, x.stride, n, w, scale, out_im + out_at, static_cast<std::size_t>(n));
     }
   }
 }
