@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 
 #include "detail.hpp"
 #include "estep.hpp"
@@ -201,12 +202,25 @@ class Engine {
   ActiveSets active_;
 };
 
+/// Largest coordinate magnitude accepted: squared distances and the parabola fit's sums of their
+/// powers (up to the fourth, in the parabola fit) stay far from overflow below it.
+constexpr double kMaxCoordinate = 1e60;
+
 void check_input(const Eigen::Ref<const Eigen::MatrixXd>& X, const Options& o) {
   if (X.cols() != 2)
     throw DataError("curved-axis mixture: samples must be N x 2 (u, v); got " + std::to_string(X.cols()) +
                     " columns (use the gmm plugin for other dimensions)");
   if (X.rows() == 0) throw DataError("curved-axis mixture: the sample set is empty");
   if (!X.allFinite()) throw DataError("curved-axis mixture: the sample set has a non-finite value (NaN or inf)");
+  Eigen::Index row = 0, col = 0;
+  const double largest = X.cwiseAbs().maxCoeff(&row, &col);
+  if (largest > kMaxCoordinate) {
+    std::ostringstream msg;
+    msg << "curved-axis mixture: sample " << row << " has a coordinate of magnitude " << largest
+        << "; coordinates must lie within +-" << kMaxCoordinate
+        << " (the engine squares distances and sums powers of them: rescale the data, e.g. to pixels)";
+    throw DataError(msg.str());
+  }
   if (o.components < 1) throw ConfigError("curved-axis mixture: components must be >= 1");
   if (o.components > X.rows())
     throw DataError("curved-axis mixture: " + std::to_string(o.components) + " components for " +

@@ -166,8 +166,7 @@ class Lloyd {
 template <int G>
 [[gnu::always_inline]] inline void add_fcm_sums(const double* __restrict u, const double* __restrict a,
                                                 const double* __restrict b, Eigen::Index len, int i0,
-                                                double* __restrict sx, double* __restrict sy,
-                                                double* __restrict mass) {
+                                                double* __restrict sx, double* __restrict sy, double* __restrict mass) {
   double ax[G], ay[G], am[G];
   for (int j = 0; j < G; ++j) ax[j] = sx[i0 + j], ay[j] = sy[i0 + j], am[j] = mass[i0 + j];
   for (Eigen::Index n = 0; n < len; ++n)
@@ -184,8 +183,8 @@ template <int G>
 }  // namespace
 
 INKLEARN_SIMD_CLONES
-void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy,
-              double* w, double* sx, double* sy, double* mass, double* scratch) {
+void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const double* cx, const double* cy, double* w,
+              double* sx, double* sy, double* mass, double* scratch) {
   double sum[kFcmBlock];
   for (Eigen::Index start = 0; start < N; start += kFcmBlock) {
     const Eigen::Index len = std::min(kFcmBlock, N - start);
@@ -216,10 +215,17 @@ void fcm_pass(const double* x0, const double* x1, Eigen::Index N, int K, const d
     int i0 = 0;
     for (; i0 + 4 <= K; i0 += 4) add_fcm_sums<4>(scratch, a, b, len, i0, sx, sy, mass);
     switch (K - i0) {
-      case 3: add_fcm_sums<3>(scratch, a, b, len, i0, sx, sy, mass); break;
-      case 2: add_fcm_sums<2>(scratch, a, b, len, i0, sx, sy, mass); break;
-      case 1: add_fcm_sums<1>(scratch, a, b, len, i0, sx, sy, mass); break;
-      default: break;
+      case 3:
+        add_fcm_sums<3>(scratch, a, b, len, i0, sx, sy, mass);
+        break;
+      case 2:
+        add_fcm_sums<2>(scratch, a, b, len, i0, sx, sy, mass);
+        break;
+      case 1:
+        add_fcm_sums<1>(scratch, a, b, len, i0, sx, sy, mass);
+        break;
+      default:
+        break;
     }
   }
 }
@@ -253,8 +259,7 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
       std::fill(sx.begin(), sx.end(), 0.0);
       std::fill(sy.begin(), sy.end(), 0.0);
       std::fill(mass.begin(), mass.end(), 0.0);
-      fcm_pass(x0, x1, N, K, cx.data(), cy.data(), nullptr, sx.data(), sy.data(), mass.data(),
-               scratch.data());
+      fcm_pass(x0, x1, N, K, cx.data(), cy.data(), nullptr, sx.data(), sy.data(), mass.data(), scratch.data());
       last_cx = cx;
       last_cy = cy;
       double moved = 0.0;
@@ -265,8 +270,7 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
       }
       if (moved < 1e-6) break;
     }
-    fcm_pass(x0, x1, N, K, last_cx.data(), last_cy.data(), w.data(), nullptr, nullptr, nullptr,
-             scratch.data());
+    fcm_pass(x0, x1, N, K, last_cx.data(), last_cy.data(), w.data(), nullptr, nullptr, nullptr, scratch.data());
     return w.array().square().matrix();
   }
   double best = std::numeric_limits<double>::infinity();
@@ -276,7 +280,7 @@ Eigen::MatrixXd initial_weights(const Eigen::Ref<const Eigen::MatrixXd>& X, cons
   for (int r = 0; r < o.kmeans_restarts; ++r) {
     std::vector<Eigen::Vector2d> centres = kmeanspp_seeds(X, K, rng, d2);
     const double sse = lloyd.run(X, centres, labels);
-    if (sse < best) {
+    if (r == 0 || sse < best) {  // the first restart's labels even when no SSE is finite
       best = sse;
       best_labels.swap(labels);
     }

@@ -220,6 +220,23 @@ TEST_CASE("fit rejects bad input with DataError / ConfigError") {
   bad(4, 1) = std::nan("");
   o.components = 1;
   CHECK_THROWS_AS(curved::fit(bad, o), inklearn::DataError);
+  // Coordinates whose squares overflow (here 1e300, 1e160) are refused up front, naming the
+  // sample and the bound; 1e60 itself still fits (every init: k-means restarts, chunks, FCM).
+  Eigen::MatrixXd line(40, 2);
+  for (Eigen::Index n = 0; n < line.rows(); ++n)
+    line.row(n) << static_cast<double>(n), 0.1 * static_cast<double>(n * n % 7);
+  for (const double scale : {1e300, 1e160}) {
+    const Eigen::MatrixXd huge = line * (scale / 39.0);
+    CHECK_THROWS_WITH(curved::fit(huge, o), Catch::Matchers::Contains("sample 39") &&
+                                                Catch::Matchers::Contains("coordinates must lie within"));
+  }
+  o.components = 2;
+  for (const curved::Init init : {curved::Init::kKMeansPlusPlus, curved::Init::kChunks, curved::Init::kFcm}) {
+    o.init = init;
+    const curved::Result r = curved::fit(line * (1e60 / 39.0), o);
+    CHECK(r.mixture.size() == 2);
+    CHECK(std::isfinite(r.log_likelihood));
+  }
 }
 
 TEST_CASE("parameter tables resolve with defaults and map to Options") {
