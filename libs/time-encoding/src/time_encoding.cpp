@@ -22,6 +22,9 @@ constexpr std::size_t kMinBorderSamples = 6;
 // either of its segments, or a sum over the samples).
 constexpr double kSameFoot = 1e-9;
 
+/// Bounds of a given duration (time_encoding.duration > 0).
+constexpr double kMinDuration = 1e-6, kMaxDuration = 1e6;
+
 // Arc length along the polyline at each of its vertices.
 std::vector<double> cumulative_length(const Eigen::Ref<const Eigen::MatrixXd>& median) {
   const Eigen::Index m = median.rows();
@@ -395,7 +398,12 @@ TimeEncodingOptions TimeEncodingOptions::from_json(const nlohmann::json& j) {
     } else if (key == "duration" || key == "min_time_var") {
       if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
         throw ConfigError(where + " must be a finite number >= 0, got " + value.dump());
-      (key == "duration" ? o.duration : o.min_time_var) = value.get<double>();
+      const double v = value.get<double>();
+      // A duration far from the arc lengths it rescales (px) leaves the time variances below
+      // rounding or the regression's query count beyond any use.
+      if (key == "duration" && v != 0.0 && !(v >= kMinDuration && v <= kMaxDuration))
+        throw ConfigError(where + " must be 0 (time in px of arc length) or within [1e-6, 1e6], got " + value.dump());
+      (key == "duration" ? o.duration : o.min_time_var) = v;
     } else {
       throw ConfigError("unknown " + where + " (known: ordering, time_offsets, duration, min_time_var)");
     }

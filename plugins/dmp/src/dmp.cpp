@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,7 +101,8 @@ constexpr ParamSpec kParams[] = {
      "Integration of the transformation system: semi-implicit Euler or classic fourth-order Runge-Kutta "
      "(the canonical system is solved in closed form)."},
     {"substeps", ParamType::kInteger, "1", 1, 1000, nullptr, false,
-     "Integration steps per output step (each step is dt / substeps); more is more accurate and slower."},
+     "Integration steps per output step (each step is dt / substeps); more is more accurate and slower. Raised "
+     "where a rollout needs it to stay stable: at least alpha_z dt / tau (a demonstration of few steps)."},
 };
 
 enum class Amplitude { kPerDimension, kUniform, kNone };
@@ -173,8 +175,7 @@ class Dmp final : public inklearn::MovementPrimitive {
     // Centres equally spaced in time, c_i = exp(-alpha_x (i-1)/(N-1)); h_i = s / (c_{i+1} - c_i)^2.
     centres_ = (-alpha_x_ * Eigen::ArrayXd::LinSpaced(n_basis_, 0.0, 1.0)).exp();
     widths_.resize(n_basis_);
-    widths_.head(n_basis_ - 1) =
-        width_scale_ / (centres_.tail(n_basis_ - 1) - centres_.head(n_basis_ - 1)).square();
+    widths_.head(n_basis_ - 1) = width_scale_ / (centres_.tail(n_basis_ - 1) - centres_.head(n_basis_ - 1)).square();
     widths_[n_basis_ - 1] = widths_[n_basis_ - 2];
   }
 
@@ -251,9 +252,13 @@ class Dmp final : public inklearn::MovementPrimitive {
       throw inklearn::ConfigError("dmp rollout: dt must be a finite number (<= 0 for the demonstration's step)");
     const double tau = tau_ * spec.time_scale;
     const double dt = spec.dt > 0 ? spec.dt : dt_;
-    if (!(integration_steps(tau, dt) < kMaxRolloutSteps))
-      throw inklearn::ConfigError("dmp rollout: dt = " + std::to_string(dt) + " over a duration of " +
-                                  std::to_string(tau) + " needs more than 1e7 integration steps; use a larger dt");
+    if (!(integration_steps(tau, dt) < kMaxRolloutSteps)) {
+      std::ostringstream msg;
+      msg << "dmp rollout: output step dt = " << dt << " over a duration of " << tau << " (time scale "
+          << spec.time_scale << ") needs more than 1e7 integration steps (" << substeps_for(tau, dt)
+          << " per output step: at least alpha_z dt / duration for a stable step); use a larger dt or time scale";
+      throw inklearn::ConfigError(msg.str());
+    }
     const Timing timing = timing_of(tau, dt);
     const Eigen::Index n = timing.n, m = timing.m;
     const double h = timing.h;
@@ -298,7 +303,7 @@ class Dmp final : public inklearn::MovementPrimitive {
           zv += h * zdot(yv, zv, f[s]);
           yv += h * zv * inv_tau;
         }
-        if ((s + 1) % substeps_ == 0) out.position((s + 1) / substeps_, j) = yv;
+        if ((s + 1) % timing.substeps == 0) out.position((s + 1) / timing.substeps, j) = yv;
       }
     }
     return out;
@@ -325,18 +330,30 @@ class Dmp final : public inklearn::MovementPrimitive {
   }
 
  private:
-  /// Integration steps of a rollout of duration tau at output step dt.
-  double integration_steps(double tau, double dt) const { return std::round(tau / dt) * substeps_; }
+  /// Integration steps per output step of a rollout of duration tau at output step dt: the
+  /// configured substeps, or more where a step of the transformation system would be unstable
+  /// (alpha_z h / tau above 1: the damping term alone overshoots; a demonstration of a few steps).
+  double substeps_for(double tau, double dt) const {
+    return std::max(static_cast<double>(substeps_), std::ceil(alpha_z_ * dt / tau));
+  }
+
+  /// Integration steps of a rollout of duration tau at output step dt (timing_of's m, in double).
+  double integration_steps(double tau, double dt) const {
+    return std::max(1.0, std::round(tau / dt)) * substeps_for(tau, dt);
+  }
 
   /// The grid of a rollout of duration tau at output step dt: n output points (at least 2), m
-  /// integration steps of length h.
+  /// integration steps of length h, `substeps` of them per output step (substeps_for; the callers
+  /// have checked integration_steps against kMaxRolloutSteps).
   struct Timing {
     Eigen::Index n, m;
     double h;
+    int substeps;
   };
   Timing timing_of(double tau, double dt) const {
     const Eigen::Index n = std::max<Eigen::Index>(2, static_cast<Eigen::Index>(std::round(tau / dt)) + 1);
-    return {n, (n - 1) * substeps_, dt / substeps_};
+    const int sub = static_cast<int>(substeps_for(tau, dt));
+    return {n, (n - 1) * sub, dt / sub, sub};
   }
 
   /// The forcing term without the amplitude, (Psi w / Psi 1) x, at every time the integrator of a
@@ -393,8 +410,8 @@ class Dmp final : public inklearn::MovementPrimitive {
   /// the two bases around it is within half the larger spacing). Activations below
   /// e^kLogNegligible times the smaller of the two leave every sum unchanged (up to its own
   /// rounding), so the span is the phases where the exponent is above cut = min(top,
-  /// -width_scale) + kLogNegligible (at least the floor), found by binary search; its margin of 1 past cut keeps the samples at its edges
-  /// below cut, so a phase misplaced by a rounding error changes nothing.
+  /// -width_scale) + kLogNegligible (at least the floor), found by binary search; its margin of 1 past cut keeps the
+  /// samples at its edges below cut, so a phase misplaced by a rounding error changes nothing.
   Span activation(const Eigen::ArrayXd& x, int i, Eigen::VectorXd& psi) const {
     const double c = centres_[i], h = widths_[i];
     const double* first = x.data();

@@ -268,6 +268,33 @@ TEST_CASE("many more basis functions than samples still give finite weights and 
   CHECK(r.steps() == 5);
 }
 
+TEST_CASE("a demonstration of a few steps rolls out stably: the integration steps are raised where needed") {
+  // 3 to 12 steps over a quarter arc: with 2 substeps, alpha_z h / tau reached 6.25 (the damping
+  // term alone overshoots and the rollout grew without bound); the rollout now takes at least
+  // alpha_z dt / tau steps per output step and stays within the demo's reach. (With 3 points the
+  // learnt forcing is crude and the end lags the goal; from 12 points on it reaches it.)
+  for (const int n : {3, 4, 6, 12}) {
+    const Trajectory demo = sample(n, 1.0, [](double t) { return Eigen::Vector2d(std::cos(t), std::sin(t)); });
+    for (const char* integrator : {"euler", "rk4"}) {
+      const auto dmp = make_dmp({{"integrator", integrator}, {"substeps", 2}});
+      dmp->learn(demo, {});
+      const Trajectory r = dmp->rollout({});
+      INFO(n << " steps, " << integrator);
+      REQUIRE(r.steps() == n);
+      CHECK(r.position.allFinite());
+      CHECK(r.position.cwiseAbs().maxCoeff() < 3.0);
+      if (n >= 12) CHECK((r.position.bottomRows<1>() - demo.position.bottomRows<1>()).norm() < 0.05);
+    }
+  }
+  // A rollout far faster than its output step needs more than the 1e7 steps allowed: a clear error.
+  const auto dmp = make_dmp();
+  dmp->learn(arc_demo(), {});
+  RolloutSpec fast;
+  fast.time_scale = 1e-9;
+  CHECK_THROWS_WITH(dmp->rollout(fast), Catch::Matchers::Contains("needs more than 1e7 integration steps") &&
+                                            Catch::Matchers::Contains("time scale 1e-09"));
+}
+
 TEST_CASE("rollout and parameters before learn, and a start of the wrong size, are clear errors") {
   using Catch::Matchers::Contains;
   const auto dmp = make_dmp();
