@@ -2,6 +2,7 @@
 // and its generalisation (docs/character-pipeline.md).
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/trajectory_metrics.hpp"
@@ -18,9 +19,25 @@ double path_length(const Eigen::MatrixXd& p) {
 
 std::string stroke_name(int index) { return "stroke " + std::to_string(index + 1); }
 
+/// Most query times a stroke's regression takes (as /character/regression/steps allows).
+constexpr double kMaxRegressionSteps = 1e6;
+
+/// The stroke's query count: `steps`, or one query every `step` over its duration.
+int regression_steps(double duration, const Options& o) {
+  if (o.steps) return *o.steps;
+  const double steps = std::max(3.0, std::ceil(duration / o.step - 1e-9) + 1.0);
+  if (!(steps <= kMaxRegressionSteps)) {
+    std::ostringstream msg;
+    msg << "/character/regression/step: a stroke of duration " << duration << " queried every " << o.step << " needs "
+        << steps << " query times; at most 1e6 (use a larger step, or set steps)";
+    throw ConfigError(msg.str());
+  }
+  return static_cast<int>(steps);
+}
+
 Trajectory regress(const StrokeRegression& r, const Options& o, const Plugins& plugins) {
   const double duration = r.time.diagnostics.duration;
-  const int steps = o.steps ? *o.steps : std::max(3, static_cast<int>(std::ceil(duration / o.step - 1e-9)) + 1);
+  const int steps = regression_steps(duration, o);
   auto regressor =
       plugins.registry->create_as<Regressor>(plugins.regressor.id, plugins.regressor.params, "/regressor/params");
   RegressionQuery q;
@@ -132,8 +149,8 @@ StrokeResult learn_stroke(int index, const Stroke& stroke, const Options& option
     g.regression = regress(g, options, plugins);
     return g;
   };
-  StrokeRegression g = plugins.fits ? plugins.fits->regression(regression_key(r, options, plugins, ctx),
-                                                               stroke.samples, stroke.median, compute)
+  StrokeRegression g = plugins.fits ? plugins.fits->regression(regression_key(r, options, plugins, ctx), stroke.samples,
+                                                               stroke.median, compute)
                                     : compute();
   r.time = std::move(g.time);
   r.joint = std::move(g.joint);
