@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <sstream>
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
-#include "inklearn/host/csv.hpp"
 #include "inklearn/glyph/glyph.hpp"
 #include "inklearn/glyph/package.hpp"
+#include "inklearn/host/csv.hpp"
 #include "inklearn/registration/synth.hpp"
 #include "pipelines/character/character.hpp"
 #include "pipelines/registry.hpp"
@@ -22,6 +23,33 @@ constexpr const char* kLearningStages[] = {"input",      "extraction", "fit", "t
 
 double wall_now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
+// The generalised character (the demonstration's ink scaled by k about the centre) must keep
+// some ink on the canvas: otherwise both generalised images are blank, their ink IoU is the
+// vacuous 1 and the generalisation measures nothing.
+void check_generalisation_on_canvas(const GrayImage& demo, const Eigen::Vector2d& centre, double k) {
+  int lo_x = demo.width, hi_x = -1, lo_y = demo.height, hi_y = -1;
+  for (int y = 0; y < demo.height; ++y)
+    for (int x = 0; x < demo.width; ++x)
+      if (demo.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(demo.width) +
+                      static_cast<std::size_t>(x)] < 128) {
+        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+        lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+      }
+  if (hi_x < 0) return;  // no ink: the extraction has already said so
+  // The ink's box after p' = C + k (p - C), pixel centres at integers; the canvas spans
+  // [-1/2, side - 1/2].
+  const auto mapped = [k](double p, double c) { return c + k * (p - c); };
+  const double x0 = mapped(lo_x - 0.5, centre.x()), x1 = mapped(hi_x + 0.5, centre.x());
+  const double y0 = mapped(lo_y - 0.5, centre.y()), y1 = mapped(hi_y + 0.5, centre.y());
+  if (x1 > -0.5 && x0 < demo.width - 0.5 && y1 > -0.5 && y0 < demo.height - 0.5) return;
+  std::ostringstream msg;
+  msg << "/character/generalise/centre: the character scaled by " << k << " about (" << centre.x() << ", " << centre.y()
+      << ") lies outside the " << demo.width << " x " << demo.height << " canvas (its ink would span x " << x0 << " .. "
+      << x1 << ", y " << y0 << " .. " << y1
+      << "), so the generalisation could not be drawn or measured; choose a centre nearer the character";
+  throw ConfigError(msg.str());
+}
+
 double cpu_now() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -31,8 +59,8 @@ double cpu_now() {
 // Renders trajectory `which` (learnt or generalised) of every stroke. The trajectories are moved
 // into the request and back, also when the renderer throws: no copies of their per-step
 // covariances.
-GrayImage render(const Plugins& plugins, std::vector<StrokeResult>& strokes, Trajectory StrokeResult::*which,
-                 int width, int height) {
+GrayImage render(const Plugins& plugins, std::vector<StrokeResult>& strokes, Trajectory StrokeResult::*which, int width,
+                 int height) {
   auto renderer =
       plugins.registry->create_as<Renderer>(plugins.renderer.id, plugins.renderer.params, "/renderer/params");
   RenderRequest request{{}, width, height};
@@ -120,6 +148,7 @@ CharacterResult learn_character(const Options& o, const Plugins& plugins, const 
 
   const int w = r.demonstration.width, h = r.demonstration.height;
   r.centre = o.centre ? *o.centre : Eigen::Vector2d(0.5 * w - 0.5, 0.5 * h - 0.5);  // sample frame
+  check_generalisation_on_canvas(r.demonstration, r.centre, o.scale);
   const int n = static_cast<int>(set.strokes.size());
   for (int i = 0; i < n; ++i) {
     const Stroke& s = set.strokes[static_cast<std::size_t>(i)];
