@@ -34,6 +34,7 @@ class CompiledSchema {
 
  private:
   std::unique_ptr<valijson::Schema> schema_;
+  nlohmann::json source_;  ///< the schema's JSON, for the allowed values of a failed enum
 };
 
 /// A process-wide map from a key to an immutable value made on its first use, shared by every

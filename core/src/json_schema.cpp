@@ -66,9 +66,79 @@ SchemaViolation readable(SchemaViolation v) {
   return v;
 }
 
+// The schema node that describes the document value at `pointer`, following properties, items
+// and local $refs (null where the path goes through anything else, e.g. a oneOf of objects).
+const nlohmann::json* schema_at(const nlohmann::json& root, const std::string& pointer) {
+  const auto resolve = [&root](const nlohmann::json* node) {
+    for (int hops = 0; node != nullptr && node->is_object() && node->contains("$ref") && hops < 16; ++hops) {
+      const std::string ref = (*node)["$ref"].is_string() ? (*node)["$ref"].get<std::string>() : "";
+      if (ref.rfind("#", 0) != 0) return static_cast<const nlohmann::json*>(nullptr);
+      try {
+        node = &root.at(nlohmann::json::json_pointer(ref.substr(1)));
+      } catch (const nlohmann::json::exception&) {
+        return static_cast<const nlohmann::json*>(nullptr);
+      }
+    }
+    return node;
+  };
+  const nlohmann::json* node = resolve(&root);
+  std::size_t at = 0;
+  while (node != nullptr && at < pointer.size()) {
+    const std::size_t next = pointer.find('/', at + 1);
+    std::string token = pointer.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
+    for (std::size_t i; (i = token.find("~1")) != std::string::npos;) token.replace(i, 2, "/");
+    for (std::size_t i; (i = token.find("~0")) != std::string::npos;) token.replace(i, 2, "~");
+    at = next == std::string::npos ? pointer.size() : next;
+    if (!node->is_object()) return nullptr;
+    if (node->contains("properties") && (*node)["properties"].contains(token))
+      node = resolve(&(*node)["properties"][token]);
+    else if (node->contains("items") && (*node)["items"].is_object())
+      node = resolve(&(*node)["items"]);
+    else if (node->contains("additionalProperties") && (*node)["additionalProperties"].is_object())
+      node = resolve(&(*node)["additionalProperties"]);
+    else
+      return nullptr;
+  }
+  return node;
+}
+
+// The values an enum at `node` allows: its "enum", or the "enum"s and "const"s of its oneOf /
+// anyOf alternatives.
+std::vector<nlohmann::json> allowed_values(const nlohmann::json& node) {
+  std::vector<nlohmann::json> out;
+  if (!node.is_object()) return out;
+  if (node.contains("enum") && node["enum"].is_array())
+    for (const auto& v : node["enum"]) out.push_back(v);
+  for (const char* key : {"oneOf", "anyOf"})
+    if (node.contains(key) && node[key].is_array())
+      for (const auto& alternative : node[key]) {
+        if (alternative.is_object() && alternative.contains("const")) out.push_back(alternative["const"]);
+        for (const auto& v : allowed_values(alternative)) out.push_back(v);
+      }
+  return out;
+}
+
+// "Failed to match against any enum values." with what was given and what is allowed.
+SchemaViolation with_allowed_values(SchemaViolation v, const nlohmann::json& schema, const nlohmann::json& document) {
+  if (v.message.rfind("Failed to match against any enum values", 0) != 0) return v;
+  const nlohmann::json* node = schema_at(schema, v.pointer);
+  if (node == nullptr) return v;
+  const std::vector<nlohmann::json> allowed = allowed_values(*node);
+  if (allowed.empty()) return v;
+  std::ostringstream msg;
+  msg << "must be one of ";
+  for (std::size_t i = 0; i < allowed.size(); ++i) msg << (i == 0 ? "" : ", ") << allowed[i].dump();
+  try {
+    msg << "; got " << document.at(nlohmann::json::json_pointer(v.pointer)).dump();
+  } catch (const nlohmann::json::exception&) {}
+  v.message = msg.str();
+  return v;
+}
+
 }  // namespace
 
-CompiledSchema::CompiledSchema(const nlohmann::json& schema) : schema_(std::make_unique<valijson::Schema>()) {
+CompiledSchema::CompiledSchema(const nlohmann::json& schema)
+    : schema_(std::make_unique<valijson::Schema>()), source_(schema) {
   valijson::SchemaParser parser;
   valijson::adapters::NlohmannJsonAdapter schema_adapter(schema);
   try {
@@ -90,9 +160,18 @@ std::vector<SchemaViolation> CompiledSchema::validate(const nlohmann::json& docu
     std::vector<SchemaViolation> enclosing;
     while (results.popError(error)) {
       SchemaViolation v{to_pointer(error.context), error.description};
-      (is_enclosing_failure(v.message) ? enclosing : out).push_back(readable(std::move(v)));
+      (is_enclosing_failure(v.message) ? enclosing : out)
+          .push_back(with_allowed_values(readable(std::move(v)), source_, document));
     }
     if (out.empty()) out = std::move(enclosing);  // never report "valid" for an invalid document
+    // valijson reports a value once per schema that checks it (e.g. a property and the oneOf
+    // around it): the same line twice says nothing more.
+    std::vector<SchemaViolation> unique;
+    for (SchemaViolation& v : out)
+      if (std::none_of(unique.begin(), unique.end(),
+                       [&](const SchemaViolation& u) { return u.pointer == v.pointer && u.message == v.message; }))
+        unique.push_back(std::move(v));
+    out = std::move(unique);
   }
   // Most specific (deepest pointer) first.
   std::stable_sort(out.begin(), out.end(), [](const SchemaViolation& a, const SchemaViolation& b) {

@@ -71,6 +71,34 @@ TEST_CASE("schema violations report nested JSON pointers") {
   CHECK(v.front().pointer == "/a/1");
 }
 
+TEST_CASE("a failed enum lists the allowed values and what was given; a violation is listed once") {
+  using Catch::Matchers::Contains;
+  const nlohmann::json schema = {{"type", "object"},
+                                 {"definitions", {{"mode", {{"enum", {"fast", "exact"}}}}}},
+                                 {"properties",
+                                  {{"mode", {{"$ref", "#/definitions/mode"}}},
+                                   {"steps", {{"oneOf", {{{"const", "auto"}}, {{"type", "integer"}, {"minimum", 3}}}}}},
+                                   {"list", {{"type", "array"}, {"items", {{"enum", {1, 2}}}}}}}}};
+  const auto mode = inklearn::validate_against_schema(schema, {{"mode", "slow"}});
+  REQUIRE(mode.size() == 1);
+  CHECK(mode.front().pointer == "/mode");
+  CHECK(mode.front().message == "must be one of \"fast\", \"exact\"; got \"slow\"");
+  const auto item = inklearn::validate_against_schema(schema, {{"list", {1, 5}}});
+  REQUIRE_FALSE(item.empty());
+  CHECK(item.front().pointer == "/list/1");
+  CHECK_THAT(item.front().message, Contains("must be one of 1, 2; got 5"));
+  // A plugin parameter's enum, through Params::resolve.
+  CHECK_THROWS_WITH(inklearn::Params::resolve(kTable, {{"init", "best"}}, "/m"),
+                    Contains("/m/init: must be one of \"kmeans++\", \"random\"; got \"best\""));
+  for (const auto& doc : {nlohmann::json{{"steps", 1}}, nlohmann::json{{"mode", 3}}, nlohmann::json{{"list", {7}}}}) {
+    const auto v = inklearn::validate_against_schema(schema, doc);
+    REQUIRE_FALSE(v.empty());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (std::size_t j = i + 1; j < v.size(); ++j)
+        CHECK_FALSE((v[i].pointer == v[j].pointer && v[i].message == v[j].message));
+  }
+}
+
 TEST_CASE("a table changed in place is validated by its new content, not by what was cached for its address") {
   ParamSpec specs[] = {
       {"k", ParamType::kInteger, "3", 1, 10, nullptr, false, "count"},
