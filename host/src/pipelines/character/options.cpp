@@ -26,7 +26,11 @@ std::pair<std::string, std::string> character_names(const std::string& spec) {
     throw ConfigError(
         "/data/character: '" + spec +
         "' is neither a hexadecimal code point (4 to 6 hex digits, e.g. \"6c34\") nor a single character");
-  return {hex, glyph::utf8_of(std::stol(hex, nullptr, 16))};
+  const long code = std::stol(hex, nullptr, 16);
+  if (code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+    throw ConfigError("/data/character: '" + spec + "' is not a character's code point (U+" + hex +
+                      " is a UTF-16 surrogate or beyond U+10FFFF)");
+  return {hex, glyph::utf8_of(code)};
 }
 
 void require_file(const std::string& pointer, const fs::path& path) {
