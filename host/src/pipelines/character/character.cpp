@@ -92,6 +92,10 @@ StrokeSet extract(const Options& o, const Plugins& plugins, const GrayImage& ima
                                               : o.label + " in " + o.font.filename().string();
   StrokeSet set = extractor->extract(StrokeInput{image, stroke_data, source}, ctx);
   if (set.strokes.empty()) throw DataError(source + ": " + extractor->label() + " found no strokes");
+  if (set.strokes.size() > glyph::kMaxStrokes)
+    throw DataError(source + ": " + extractor->label() + " found " + std::to_string(set.strokes.size()) +
+                    " strokes; a character has at most " + std::to_string(glyph::kMaxStrokes) +
+                    " (is the image a character? noise, texture or a page of text give thousands)");
   return set;
 }
 

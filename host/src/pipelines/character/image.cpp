@@ -2,8 +2,8 @@
 // rendering it from outlines, writing PNGs and scaling an image about a centre.
 #include <cstring>
 
-#include "io/codecs.hpp"
 #include <opencv2/imgproc.hpp>
+#include "io/codecs.hpp"
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/glyph/glyph.hpp"
@@ -80,6 +80,18 @@ InputImage read_image(const std::filesystem::path& file) {
     throw DataError(file.string() +
                     ": the image is all ink (no pixel lighter than mid-gray, so no paper to tell the "
                     "strokes from); is it inverted?");
+  // Paper shows at the edges of a picture of writing; a frame mostly of ink is a negative
+  // (white on black), whose "strokes" would be the paper around the character.
+  if (m.rows > 2 && m.cols > 2) {
+    const int frame = 2 * (m.rows + m.cols) - 4;
+    const int dark = cv::countNonZero(m.row(0) < 128) + cv::countNonZero(m.row(m.rows - 1) < 128) +
+                     cv::countNonZero(m.col(0).rowRange(1, m.rows - 1) < 128) +
+                     cv::countNonZero(m.col(m.cols - 1).rowRange(1, m.rows - 1) < 128);
+    if (2 * dark > frame)
+      throw DataError(file.string() + ": " + std::to_string((100 * dark + frame / 2) / frame) +
+                      " % of the pixels along the image's edge are ink (darker than mid-gray); inklearn reads "
+                      "dark ink on light paper: is the image inverted (white on black)?");
+  }
   in.image = from_mat(m);
   return in;
 }
