@@ -65,10 +65,10 @@ struct Options {
   bool image_is_render = false;       ///< the image is the hanzi folder's render of the stroke data
   std::filesystem::path stroke_data;  ///< empty: none (e.g. the skeleton extractor)
   GroundTruth ground_truth;
-  int render_size = 256;              ///< side of the image rendered from outlines (or the font)
-  std::filesystem::path font;         ///< non-empty: the image is the character in this font
-  std::uint64_t font_seed = 1;        ///< placement and size of the font rendering
-  std::string label;                  ///< the character or the image's file name, for titles
+  int render_size = 256;        ///< side of the image rendered from outlines (or the font)
+  std::filesystem::path font;   ///< non-empty: the image is the character in this font
+  std::uint64_t font_seed = 1;  ///< placement and size of the font rendering
+  std::string label;            ///< the character or the image's file name, for titles
 
   ComponentRule components;
   TimeEncodingOptions time_encoding;
@@ -113,7 +113,9 @@ struct InputImage {
 InputImage read_image(const std::filesystem::path& file);
 /// Reads a stroke label image (one channel, 8 or 16 bits) of width x height as ints.
 /// \throws DataError for a missing or unreadable file, another pixel type or another size.
-std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height);
+/// `strokes` > 0: the character's stroke count (labels above it, and a label image of paper only,
+/// are DataErrors).
+std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height, int strokes);
 /// Renders the outlines of a hanzi-writer-data document at size x size (core's glyph rasteriser).
 GrayImage render_outlines(const nlohmann::json& stroke_data, int size, const std::string& source);
 /// Writes an 8-bit gray PNG. \throws DataError when it cannot be written.

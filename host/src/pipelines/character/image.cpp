@@ -96,7 +96,7 @@ InputImage read_image(const std::filesystem::path& file) {
   return in;
 }
 
-std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height) {
+std::vector<int> read_label_image(const std::filesystem::path& file, int width, int height, int strokes) {
   check_image_header(file, "cannot read the label image");
   cv::Mat m;
   try {
@@ -111,8 +111,20 @@ std::vector<int> read_label_image(const std::filesystem::path& file, int width, 
   if (m.cols != width || m.rows != height)
     throw DataError(file.string() + ": the label image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
                     ", the demonstration " + std::to_string(width) + "x" + std::to_string(height));
+  if (cv::countNonZero(m) == 0)
+    throw DataError(file.string() +
+                    ": the label image labels no pixel (every value is 0 = paper); it should hold k + 1 on the ink "
+                    "of stroke k");
   cv::Mat labels;
   m.convertTo(labels, CV_32S);
+  double top = 0;
+  cv::Point where;
+  cv::minMaxLoc(labels, nullptr, &top, nullptr, &where);
+  if (strokes > 0 && top > strokes)
+    throw DataError(file.string() + ": pixel (" + std::to_string(where.x) + ", " + std::to_string(where.y) +
+                    ") is labelled " + std::to_string(static_cast<int>(top)) + ", but the character has " +
+                    std::to_string(strokes) + " strokes (labels 1 to " + std::to_string(strokes) +
+                    ", 0 for paper; a white image is not a label image)");
   std::vector<int> out(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
   for (int r = 0; r < height; ++r)
     std::memcpy(&out[static_cast<std::size_t>(r) * width], labels.ptr<int>(r), sizeof(int) * width);

@@ -308,7 +308,12 @@ nlohmann::json stroke_measures(const CharacterResult& r, const Options& o) {
   if (!o.ground_truth.labels.empty() || !truth.empty()) {
     nlohmann::json gt = {{"true_strokes", truth.empty() ? nlohmann::json(nullptr) : nlohmann::json(truth.size())},
                          {"true_median_dtw_px", number_or_null(median_of(t.true_dtws))}};
-    if (!o.ground_truth.labels.empty()) gt.update(ink_labels(r, read_label_image(o.ground_truth.labels, w, h)));
+    if (!o.ground_truth.labels.empty()) {
+      const int strokes = r.stroke_data.is_object() && r.stroke_data.contains("strokes")
+                              ? static_cast<int>(r.stroke_data["strokes"].size())
+                              : 0;
+      gt.update(ink_labels(r, read_label_image(o.ground_truth.labels, w, h, strokes)));
+    }
     out["ground_truth"] = gt;
   }
   return out;
