@@ -96,6 +96,11 @@ elseif(CASE STREQUAL "character_lxgw")  # 水 in LXGW WenKai: the prior register
   if(NOT n EQUAL 4 OR NOT extractor STREQUAL "prior-register")
     message(FATAL_ERROR "LXGW 水: ${n} strokes learnt by ${extractor}")
   endif()
+  # The demonstration is the font's 水, not the folder's PNG render of the outlines.
+  json_get(image ${WORK}/results/summary.json input image)
+  if(NOT image STREQUAL "")
+    message(FATAL_ERROR "LXGW 水: the demonstration was read from ${image}, not rendered in the font")
+  endif()
   expect_number(${WORK}/results/metrics.json GREATER_EQUAL 0.88 image ssim value)
   expect_number(${WORK}/results/summary.json GREATER_EQUAL 0.72 extraction confidence score)
   expect_number(${WORK}/results/metrics.json EQUAL 1 strokes order_right)

@@ -59,8 +59,9 @@ void resolve_data(const LoadedConfig& config, Options& o) {
       o.image = relative_to(config.dir, data["image"].get<std::string>());
       require_file("/data/image", o.image);
     }
+    // The folder's PNG render stands in for a missing image, unless a font is asked for.
     for (const std::string& stem : {hex, utf8})
-      if (o.image.empty() && fs::is_regular_file(dir / (stem + ".png"))) {
+      if (o.image.empty() && o.font.empty() && fs::is_regular_file(dir / (stem + ".png"))) {
         o.image = dir / (stem + ".png");
         o.image_is_render = true;
       }
