@@ -13,6 +13,9 @@
 namespace inklearn::host::character {
 namespace {
 
+/// Most pixels of an image the character pipeline learns from (see read_image).
+constexpr std::size_t kMaxLearntPixels = std::size_t{4096} * 4096;
+
 GrayImage from_mat(const cv::Mat& m) {
   GrayImage g;
   g.width = m.cols;
@@ -74,6 +77,12 @@ InputImage read_image(const std::filesystem::path& file) {
   } else if (m.channels() != 1) {
     throw DataError(file.string() + ": unsupported image with " + std::to_string(m.channels()) + " channels");
   }
+  // The learning's memory and time grow with the ink's pixels: 2048 x 2048 takes about 0.9 GB and
+  // 8 s, 8000 x 8000 would take about 14 GB and minutes.
+  if (m.total() > kMaxLearntPixels)
+    throw DataError(file.string() + ": the image is " + size_text + " px; the character pipeline learns at most " +
+                    std::to_string(kMaxLearntPixels) +
+                    " pixels (4096 x 4096, about 4 GB of memory): resize it (256 to 1024 px a side is plenty)");
   double darkest = 0, lightest = 0;
   cv::minMaxLoc(m, &darkest, &lightest);
   if (m.total() > 1 && lightest < 128)
