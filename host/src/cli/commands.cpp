@@ -8,6 +8,7 @@
 #include "inklearn/host/config.hpp"
 #include "inklearn/host/csv.hpp"
 #include "inklearn/host/pipeline.hpp"
+#include "inklearn/host/results_dir.hpp"
 #include "inklearn/host/schemas.hpp"
 
 namespace inklearn::host {
@@ -42,7 +43,31 @@ std::string range_text(const nlohmann::json& p) {
   return p["allow_auto"].get<bool>() ? "or \"auto\"" : "";
 }
 
+// The config's plugin_paths must be folders: a missing one would silently load nothing from it.
+void require_config_plugin_folders(const LoadedConfig& config) {
+  if (!config.resolved.contains("plugin_paths")) return;
+  const nlohmann::json& paths = config.resolved["plugin_paths"];
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const std::filesystem::path dir = (config.dir / paths[k].get<std::string>()).lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw ConfigError(config.file.string() + ": /plugin_paths/" + std::to_string(k) + ": " + dir.string() +
+                        (std::filesystem::exists(dir, ec) ? ": not a folder" : ": no such folder") +
+                        " (plugin_paths lists folders of inklearn_plugin_*.so files)");
+  }
+}
+
 }  // namespace
+
+void require_plugin_folders(const PathList& dirs, const std::string& option) {
+  for (const auto& dir : dirs) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw ConfigError(option + " " + dir.string() +
+                        (std::filesystem::exists(dir, ec) ? ": not a folder" : ": no such folder") +
+                        " (it names a folder of inklearn_plugin_*.so files)");
+  }
+}
 
 void list_plugins(const PathList& plugin_dirs, bool json, std::ostream& out) {
   const auto registry = make_registry(plugin_dirs);
@@ -125,6 +150,7 @@ void validate_file(const std::filesystem::path& file, const std::string& schema_
   }
   LoadedConfig config = load_config(file);
   const Pipeline& pipeline = find_pipeline(config.resolved.at("pipeline").get<std::string>());
+  require_config_plugin_folders(config);
   const auto registry = make_registry(host::plugin_dirs(config, plugin_dirs));
   const auto slots = resolve_slots(pipeline, config, *registry);
   out << file.string() << ": valid " << pipeline.name() << " config";
@@ -135,7 +161,9 @@ void validate_file(const std::filesystem::path& file, const std::string& schema_
 void run_config(const std::filesystem::path& config_file, const std::filesystem::path& out_dir, bool force,
                 const PathList& plugin_dirs, ProgressSink& progress, std::ostream& out) {
   LoadedConfig config = load_config(config_file);
+  refuse_output_over_inputs(out_dir, config_inputs(config));
   const Pipeline& pipeline = find_pipeline(config.resolved.at("pipeline").get<std::string>());
+  require_config_plugin_folders(config);
   const auto registry = make_registry(host::plugin_dirs(config, plugin_dirs));
   const auto slots = resolve_slots(pipeline, config, *registry);
   ResultsDir results(out_dir, force);

@@ -63,6 +63,7 @@ nlohmann::json fit_result_document(const FitResult& fit, const MixtureModel& plu
 }
 
 FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, ProgressSink& progress) {
+  refuse_output_over_inputs(options.out, {{options.data, "the --data file"}});
   ResultsDir out(options.out, options.force);  // refuses an existing --out before any work
   const Eigen::MatrixXd samples = read_points_csv(options.data);
   if (!registry.contains(options.plugin_id)) {
@@ -76,6 +77,10 @@ FitRun run_fit(const FitOptions& options, const PluginRegistry& registry, Progre
                       "'; loaded mixture-model plugins:" + (known.empty() ? " none (see `inklearn plugins`)" : known) +
                       (rejected.empty() ? "" : "; rejected files:" + rejected));
   }
+  const PluginDescriptor& d = *registry.get(options.plugin_id).descriptor;
+  if (d.kind != PluginKind::kMixtureModel)
+    throw ConfigError("--plugin: plugin '" + options.plugin_id + "' is a " + kind_name(d.kind) +
+                      " plugin; fit needs a " + kind_name(PluginKind::kMixtureModel) + " plugin");
   const auto plugin = registry.create_as<MixtureModel>(options.plugin_id, options.params, "--param");
   const ParamTable table{plugin->descriptor()->params, plugin->descriptor()->n_params};
   const nlohmann::json params = Params::resolve(table, options.params, "--param").json();

@@ -2,6 +2,7 @@
 #include "io/codecs.hpp"
 
 #include <dlfcn.h>
+#include <sys/resource.h>
 
 #include <mutex>
 
@@ -22,6 +23,19 @@ std::string beside_core() {
   return (std::filesystem::path(info.dli_fname).parent_path() / kLibraryName).string();
 }
 
+// Why dlopen failed, in the user's terms: a process whose address space is limited (a study's
+// per-run memory limit, ulimit -v) cannot map the library, and reinstalling would not help.
+std::string open_failure_advice(const std::string& dl_error) {
+  rlimit as{};
+  const bool limited = ::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY;
+  const bool mapping = dl_error.find("map") != std::string::npos || dl_error.find("memory") != std::string::npos;
+  if (limited && mapping)
+    return ": the process's address space is limited to " + std::to_string(as.rlim_cur >> 20) +
+           " MiB (RLIMIT_AS: a study's limits.run_memory_mb / --run-memory, or ulimit -v), too little to map "
+           "the library; raise the limit";
+  return ": reinstall or rebuild inklearn";
+}
+
 // Opens the library once per process: beside core, else by name along the search path.
 const Table& table() {
   static std::once_flag once;
@@ -33,9 +47,10 @@ const Table& table() {
     if (lib == nullptr) lib = ::dlopen(kLibraryName, RTLD_NOW | RTLD_LOCAL);
     if (lib == nullptr) {
       const char* e = ::dlerror();
-      error = std::string(kLibraryName) + ": cannot open the image codecs (" + (e ? e : "unknown error") +
+      const std::string why = e != nullptr ? e : "unknown error";
+      error = std::string(kLibraryName) + ": cannot open the image codecs (" + why +
               "); it belongs beside libinklearn_core.so" + (path.empty() ? "" : " (" + path + ")") +
-              ": reinstall or rebuild inklearn";
+              open_failure_advice(why);
       return;
     }
     using Accessor = const Table* (*)();

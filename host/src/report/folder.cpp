@@ -61,6 +61,10 @@ StudyFolder read_study_folder(const fs::path& dir) {
   f.dir = dir;
   std::error_code ec;
   const fs::path resolved = dir / "study.resolved.json";
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw DataError(dir.string() +
+                    ": is a file, not a study folder (`inklearn report` takes the folder that "
+                    "`inklearn bench STUDY.json --out DIR` wrote)");
   if (!fs::is_directory(dir, ec)) throw DataError(dir.string() + ": no such folder");
   if (!fs::is_regular_file(resolved, ec))
     throw DataError(dir.string() +

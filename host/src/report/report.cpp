@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "inklearn/core/errors.hpp"
+#include "io/interrupt.hpp"
 #include "report/data.hpp"
 #include "report/folder.hpp"
 #include "report/page.hpp"
@@ -35,14 +36,24 @@ ReportResult write_report(const ReportOptions& options) {
 
   if (!fs::is_directory(out.parent_path(), ec))
     throw DataError(out.string() + ": the folder " + out.parent_path().string() + " does not exist");
-  const fs::path tmp = out.string() + ".tmp";
+  const fs::path tmp = fs::absolute(out.string() + ".tmp");
+  const int slot = interrupt::remember_path(tmp);  // an interrupted program removes it
   {
     std::ofstream file(tmp, std::ios::binary);
     file.write(page.data(), static_cast<std::streamsize>(page.size()));
-    if (!file.flush()) throw DataError(tmp.string() + ": cannot write the report (disk full?)");
+    if (!file.flush()) {
+      fs::remove(tmp, ec);
+      interrupt::forget_path(slot);
+      throw DataError(tmp.string() + ": cannot write the report (disk full?)");
+    }
   }
   fs::rename(tmp, out, ec);
-  if (ec) throw DataError(out.string() + ": cannot write the report (" + ec.message() + ")");
+  interrupt::forget_path(slot);
+  if (ec) {
+    const std::string reason = ec.message();
+    fs::remove(tmp, ec);
+    throw DataError(out.string() + ": cannot write the report (" + reason + ")");
+  }
   ReportResult r;
   r.file = out;
   r.bytes = page.size();

@@ -1,5 +1,8 @@
 // `inklearn bench STUDY.json --out DIR` (see study.hpp): plan, run what is missing, summarise.
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <future>
@@ -9,8 +12,10 @@
 
 #include "inklearn/core/errors.hpp"
 #include "inklearn/core/json_schema.hpp"
+#include "inklearn/host/results_dir.hpp"
 #include "inklearn/host/study.hpp"
 #include "inklearn/host/version.hpp"
+#include "io/interrupt.hpp"
 #include "study/figures.hpp"
 #include "study/plan.hpp"
 #include "study/runner.hpp"
@@ -65,10 +70,31 @@ nlohmann::json resolved_study(const Plan& plan) {
           {"created_utc", utc_now()}};
 }
 
-void write_json(const fs::path& file, const nlohmann::json& doc) {
-  std::ofstream out(file);
-  out << doc.dump(2) << '\n';
-  if (!out.flush()) throw DataError(file.string() + ": cannot write the file (disk full?)");
+// Written beside the study folder and renamed into it, so that the folder holds either nothing or
+// the whole document: a killed study never leaves a torn one, and shards started together on one
+// folder (--resume each) see it empty or complete (a folder with a study.resolved.json is a study
+// folder: --resume, status and report read it).
+void write_resolved(const fs::path& dir, const nlohmann::json& doc) {
+  const fs::path file = dir / "study.resolved.json";
+  const fs::path tmp = dir.string() + ".study.resolved.json.tmp-" + std::to_string(::getpid());
+  const int slot = interrupt::remember_path(tmp);
+  std::error_code ec;
+  {
+    std::ofstream out(tmp);
+    out << doc.dump(2) << '\n';
+    if (!out.flush()) {
+      fs::remove(tmp, ec);
+      interrupt::forget_path(slot);
+      throw DataError(file.string() + ": cannot write the file (disk full?)");
+    }
+  }
+  fs::rename(tmp, file, ec);
+  interrupt::forget_path(slot);
+  if (ec) {
+    const std::string reason = ec.message();
+    fs::remove(tmp, ec);
+    throw DataError(file.string() + ": cannot write the file (" + reason + ")");
+  }
 }
 
 // Prepares DIR: new (or empty) without --resume; with --resume the recorded study must match.
@@ -79,18 +105,22 @@ void prepare_out_dir(const Plan& plan, const fs::path& dir, bool resume) {
     if (!resume)
       throw ConfigError(dir.string() +
                         ": the study folder already exists; pass --resume to continue it, or choose another --out");
-    if (fs::exists(resolved, ec)) {
-      const nlohmann::json before = read_json_file(resolved.string());
-      if (before.value("identity", nlohmann::json()) != plan.identity())
-        throw ConfigError(dir.string() +
-                          ": the study changed since this folder was started (items, variants, metrics, "
-                          "seeds or data differ from study.resolved.json); choose another --out to run the new study");
-      return;
-    }
+    // Only a folder of this study is continued: anything else (a folder of the user's files)
+    // would get the study written beside what it holds.
+    if (fs::is_directory(dir, ec) && !fs::exists(resolved, ec))
+      throw ConfigError(dir.string() +
+                        ": not a study folder (no study.resolved.json) and not empty; --resume continues a folder "
+                        "that `inklearn bench` wrote: choose another --out (a new or empty folder)");
+    const nlohmann::json before = read_study_folder_resolved(dir);
+    if (before.value("identity", nlohmann::json()) != plan.identity())
+      throw ConfigError(dir.string() +
+                        ": the study changed since this folder was started (items, variants, metrics, "
+                        "seeds or data differ from study.resolved.json); choose another --out to run the new study");
+    return;
   }
   fs::create_directories(dir, ec);
   if (ec) throw DataError(dir.string() + ": cannot create the folder (" + ec.message() + ")");
-  write_json(resolved, resolved_study(plan));
+  write_resolved(dir, resolved_study(plan));
 }
 
 }  // namespace
@@ -134,7 +164,37 @@ void apply_limits(const Plan& plan, const StudyOptions& options, RunnerOptions& 
   const nlohmann::json& limits = plan.study.at("limits");
   r.run_seconds = options.run_seconds.value_or(limits.at("run_seconds").get<double>());
   r.run_memory_mb = options.run_memory_mb.value_or(limits.at("run_memory_mb").get<std::uint64_t>());
-  if (r.run_seconds < 0) throw ConfigError("--run-timeout: must be 0 (no limit) or more seconds");
+  const std::string seconds_from =
+      options.run_seconds ? "--run-timeout" : plan.study_file.string() + ": /limits/run_seconds";
+  if (!std::isfinite(r.run_seconds) || r.run_seconds < 0)
+    throw ConfigError(seconds_from + ": " + std::to_string(r.run_seconds) +
+                      " is not a time limit: expected a finite number of seconds >= 0 (0 = no limit)");
+  const std::string memory_from =
+      options.run_memory_mb ? "--run-memory" : plan.study_file.string() + ": /limits/run_memory_mb";
+  if (r.run_memory_mb > 0 && r.run_memory_mb < kMinRunMemoryMb)
+    throw ConfigError(memory_from + ": " + std::to_string(r.run_memory_mb) +
+                      " MiB is too little for any run (a worker needs about 130 MiB of address space to map the "
+                      "image codecs, more to run: 160 MiB for a character of tests/data/hanzi); expected 0 (no "
+                      "limit) or at least " +
+                      std::to_string(kMinRunMemoryMb) + " MiB");
+  if (r.run_memory_mb > (std::uint64_t{1} << 40))
+    throw ConfigError(memory_from + ": " + std::to_string(r.run_memory_mb) +
+                      " MiB is beyond any address space; expected 0 (no limit) or a number of MiB up to 2^40");
+}
+
+// The study's inputs, which --out must not be or hold.
+std::vector<NamedInput> study_inputs(const Plan& plan) {
+  std::vector<NamedInput> inputs{{plan.study_file, "the study file"},
+                                 {plan.data_dir, "the study's data folder"},
+                                 {plan.images_dir, "the study's images folder"}};
+  for (const Item& item : plan.items) inputs.push_back({item.file, "the file of item " + item.key});
+  for (const auto& item_runs : plan.runs)
+    for (const PreparedRun& run : item_runs) {
+      if (!run.prepared) continue;
+      for (auto& input : config_inputs(run.config)) inputs.push_back(std::move(input));
+      break;  // the variants of one item share the base's files; the item's own are above
+    }
+  return inputs;
 }
 
 // The summary, the figures and the line that names them.
@@ -202,6 +262,10 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
   if (options.out.empty()) throw ConfigError("--out: the study folder must not be empty");
   if (options.retry_failed && !options.resume)
     throw ConfigError("--retry-failed: only with --resume (it runs the failed runs of an existing study folder again)");
+  if (!options.slurm && !options.slurm_options_given.empty())
+    throw ConfigError(options.slurm_options_given.front() +
+                      ": only with --slurm (it sets how the study is submitted to Slurm); add --slurm, or leave "
+                      "it out to run the study on this machine");
   RunnerOptions runner;
   runner.jobs = options.jobs;
   runner.stop_after = options.stop_after;
@@ -227,6 +291,7 @@ void run_study(const StudyOptions& options, std::ostream& out, std::ostream& err
   const SlurmCluster slurm_cluster = cluster.valid() ? cluster.get() : SlurmCluster{};
   apply_limits(plan, options, runner);
   const fs::path dir = fs::absolute(options.out).lexically_normal();
+  refuse_output_over_inputs(dir, study_inputs(plan));
   if (options.summary_only) return summary_only(plan, dir, out);
   prepare_out_dir(plan, dir, options.resume);
 

@@ -17,14 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json read_resolved(const fs::path& dir) {
-  const fs::path file = dir / "study.resolved.json";
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-    throw ConfigError(dir.string() + ": not a study folder (no study.resolved.json; `inklearn bench` writes it)");
-  return read_json_file(file.string());
-}
-
 // Every run of the study a study.resolved.json describes, as keys in plan order.
 std::vector<RunKey> recorded_runs(const nlohmann::json& resolved) {
   std::vector<RunKey> keys;
@@ -71,14 +63,31 @@ std::map<RunKey, std::pair<nlohmann::json, fs::path>> merged_rows(const std::vec
 
 }  // namespace
 
+nlohmann::json read_study_folder_resolved(const fs::path& dir) {
+  const fs::path file = dir / "study.resolved.json";
+  std::error_code ec;
+  if (!fs::exists(dir, ec))
+    throw ConfigError(dir.string() + ": no such folder (a study folder, written by `inklearn bench`)");
+  if (!fs::is_directory(dir, ec))
+    throw ConfigError(dir.string() + ": is a file, not a study folder (a folder written by `inklearn bench`)");
+  if (!fs::is_regular_file(file, ec))
+    throw ConfigError(dir.string() + ": not a study folder (no study.resolved.json; `inklearn bench` writes it)");
+  return read_json_file(file.string());
+}
+
 void merge_studies(const std::vector<fs::path>& dirs, const fs::path& out_dir, const std::vector<fs::path>& plugin_dirs,
-                   std::ostream& out) {
+                   std::ostream& out, bool force) {
   if (dirs.empty()) throw ConfigError("bench merge: name the study folders to merge");
   std::vector<fs::path> abs;
-  for (const auto& d : dirs) abs.push_back(fs::absolute(d).lexically_normal());
-  const nlohmann::json first = read_resolved(abs.front());
+  std::vector<NamedInput> inputs;
+  for (const auto& d : dirs) {
+    abs.push_back(fs::absolute(d).lexically_normal());
+    inputs.push_back({abs.back(), "the study folder " + d.string() + " being merged"});
+  }
+  refuse_output_over_inputs(out_dir, inputs);
+  const nlohmann::json first = read_study_folder_resolved(abs.front());
   for (std::size_t i = 1; i < abs.size(); ++i) {
-    const nlohmann::json other = read_resolved(abs[i]);
+    const nlohmann::json other = read_study_folder_resolved(abs[i]);
     if (other.at("identity") != first.at("identity"))
       throw ConfigError(abs[i].string() + " holds another study than " + abs.front().string() + " ('" +
                         other.value("name", "") + "' vs '" + first.value("name", "") +
@@ -89,9 +98,10 @@ void merge_studies(const std::vector<fs::path>& dirs, const fs::path& out_dir, c
   if (plan.identity() != first.at("identity"))
     throw ConfigError(plan.study_file.string() + ": the study file changed since " + abs.front().string() +
                       " was run; merge needs the study as it was");
+  refuse_output_over_inputs(out_dir, {{plan.study_file, "the study file"}, {plan.data_dir, "the study's data folder"}});
   const auto rows = merged_rows(abs);
 
-  ResultsDir results(fs::absolute(out_dir).lexically_normal(), false);
+  ResultsDir results(fs::absolute(out_dir).lexically_normal(), force);
   const fs::path stage = results.staging();
   std::string lines;
   std::size_t missing = 0;
@@ -131,7 +141,7 @@ void merge_studies(const std::vector<fs::path>& dirs, const fs::path& out_dir, c
 }
 
 void study_status(const fs::path& dir, std::ostream& out) {
-  const nlohmann::json resolved = read_resolved(dir);
+  const nlohmann::json resolved = read_study_folder_resolved(dir);
   const std::vector<RunKey> all = recorded_runs(resolved);
   std::map<RunKey, std::string> status;
   for (const auto& row : read_run_log(dir / "runs.jsonl").rows) status.emplace(run_key(row), row.value("status", ""));

@@ -336,6 +336,14 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
   LoadedConfig for_paths;
   for_paths.dir = base.dir;
   for_paths.resolved = {{"plugin_paths", first.value("plugin_paths", nlohmann::json::array())}};
+  const nlohmann::json& config_plugin_paths = for_paths.resolved["plugin_paths"];
+  for (std::size_t k = 0; k < config_plugin_paths.size() && config_plugin_paths.is_array(); ++k) {
+    if (!config_plugin_paths[k].is_string()) continue;
+    const fs::path folder = (base.dir / config_plugin_paths[k].get<std::string>()).lexically_normal();
+    if (!fs::is_directory(folder, ec))
+      check.fail("/base/plugin_paths/" + std::to_string(k),
+                 folder.string() + ": no such folder (plugin_paths lists folders of inklearn_plugin_*.so files)");
+  }
   plan.registry = make_registry(plugin_dirs(for_paths, cli_plugin_dirs));
   for (const auto& s : plan.study.at("seeds")) plan.seeds.push_back(s.get<std::uint64_t>());
   plan.metrics = make_metrics(plan.study, *plan.adapter, *plan.registry, check);

@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -138,6 +139,24 @@ nlohmann::json failed_row(const Plan& plan, const Task& t, const std::string& er
   return row;
 }
 
+// A run's error, with the per-run memory limit named when the error is one that running out of
+// address space causes: an allocation that failed, and also a library or file that could not be
+// mapped (the dynamic linker's "failed to map segment", mmap's "Cannot allocate memory").
+std::string with_memory_note(std::string error, std::uint64_t limit_mb) {
+  if (limit_mb == 0) return error;
+  std::string lower = error;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  bool memory = false;
+  for (const char* sign : {"memory", "bad_alloc", "allocat", "map ", "mmap", "failed to map"})
+    memory = memory || lower.find(sign) != std::string::npos;
+  if (!memory) return error;
+  const std::string mb = std::to_string(limit_mb);
+  if (lower.find("out of memory") != std::string::npos || lower.find("bad_alloc") != std::string::npos)
+    return error + " (the per-run memory limit is " + mb + " MiB: limits.run_memory_mb, --run-memory)";
+  return error + " (the run may have hit its memory limit: the per-run memory limit is " + mb +
+         " MiB: limits.run_memory_mb, --run-memory; raise it, or 0 for no limit)";
+}
+
 nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const Task& t, const fs::path& out_dir,
                        const RunnerOptions& options) {
   const auto start = Clock::now();
@@ -171,12 +190,7 @@ nlohmann::json run_one(const Plan& plan, Worker& worker, FitCache& fits, const T
     stages["study_metrics"] = since(metrics_start);
     row["status"] = "ok";
   } catch (const std::exception& e) {
-    std::string error = e.what();
-    if (options.run_memory_mb > 0 &&
-        (error.find("out of memory") != std::string::npos || error.find("bad_alloc") != std::string::npos))
-      error += " (the per-run memory limit is " + std::to_string(options.run_memory_mb) +
-               " MiB: limits.run_memory_mb, --run-memory)";
-    return failed_row(plan, t, error, since(start));
+    return failed_row(plan, t, with_memory_note(e.what(), options.run_memory_mb), since(start));
   } catch (...) {
     return failed_row(plan, t, "the run threw an exception that is not a std::exception", since(start));
   }

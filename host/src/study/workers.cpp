@@ -1,5 +1,6 @@
 // Worker processes of a study (see workers.hpp).
 #include "study/workers.hpp"
+#include "io/interrupt.hpp"
 #include "io/posix.hpp"
 
 #include <fcntl.h>
@@ -41,9 +42,10 @@ constexpr const char* kRetiringLine = "#retiring\n";
 // A running worker and what it has reported so far.
 struct Slot {
   pid_t pid = -1;
-  int fd = -1;            // a socket both ways: segments to the worker, its rows back
-  bool busy = false;      // running `seg` (rows before `next` have arrived)
-  bool retiring = false;  // takes no more segments: its end is awaited
+  int interrupt_slot = -1;  // pid's entry in the workers an interrupt stops
+  int fd = -1;              // a socket both ways: segments to the worker, its rows back
+  bool busy = false;        // running `seg` (rows before `next` have arrived)
+  bool retiring = false;    // takes no more segments: its end is awaited
   Segment seg{};
   std::uint64_t next = 0;  // index of the run in progress
   std::string buffer;      // bytes of a line not yet complete
@@ -82,6 +84,7 @@ bool read_segment(int fd, Segment& seg) {
 [[noreturn]] void child_main(int fd, const std::vector<std::vector<Task>>& groups, const WorkerLimits& limits,
                              const WorkerCalls& calls) {
   std::signal(SIGPIPE, SIG_DFL);
+  interrupt::forget_all();             // the parent's temporary folders and workers are not this worker's to remove
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed study takes its workers with it
   if (::getppid() == 1) ::_exit(5);    // ... also when it died before the line above
   const rlimit no_core{0, 0};
@@ -155,6 +158,7 @@ class Pool {
       ::kill(s.pid, SIGKILL);
       int status = 0;
       while (::waitpid(s.pid, &status, 0) < 0 && errno == EINTR) {}
+      interrupt::forget_child(s.interrupt_slot);
     }
   }
 
@@ -189,6 +193,7 @@ class Pool {
     ::close(fds[1]);
     Slot s;
     s.pid = pid;
+    s.interrupt_slot = interrupt::remember_child(pid);  // an interrupted study stops it first
     s.fd = fds[0];
     slots_.push_back(std::move(s));
   }
@@ -287,6 +292,7 @@ class Pool {
     s.fd = -1;
     int status = 0;
     while (::waitpid(s.pid, &status, 0) < 0 && errno == EINTR) {}
+    interrupt::forget_child(s.interrupt_slot);
     s.pid = -1;
     if (!s.busy || s.next >= s.seg.end) return;
     const std::vector<Task>& tasks = groups_[s.seg.group];

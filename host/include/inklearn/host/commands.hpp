@@ -15,6 +15,9 @@ namespace inklearn::host {
 
 using PathList = std::vector<std::filesystem::path>;
 
+/// Every folder of `dirs` must exist. \throws ConfigError naming `option` and the folder.
+void require_plugin_folders(const PathList& dirs, const std::string& option = "--plugin-path");
+
 /// `inklearn plugins`: every loaded plugin (id, kind, version, summary, file) and every rejected
 /// file with its reason; as JSON {"plugins": [...], "rejected": [...], "search_path": [...]}.
 void list_plugins(const PathList& plugin_dirs, bool json, std::ostream& out);

@@ -5,10 +5,39 @@
 /// results folder (the temporary one is removed when the object is destroyed uncommitted).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "inklearn/host/config.hpp"
+
 namespace inklearn::host {
+
+/// An input file or folder of a command, named for messages ("the config", "the data file").
+struct NamedInput {
+  std::filesystem::path path;
+  std::string what;
+};
+
+/// Refuses an output folder that is, or holds, one of `inputs` (compared after resolving
+/// symbolic links): with --force it would be deleted, and without it the results would land
+/// on the inputs. Inputs with an empty path are skipped.
+/// \throws ConfigError naming `option`, the folder and the input.
+void refuse_output_over_inputs(const std::filesystem::path& out, const std::vector<NamedInput>& inputs,
+                               const std::string& option = "--out");
+
+/// The files and folders a run config reads that are easy to know without running it: the
+/// config itself, every existing path named in its `data` (image, stroke_data, hanzi_dir,
+/// lasa_dir, font, ground truth; "@..." names are left out) and its plugin_paths.
+std::vector<NamedInput> config_inputs(const LoadedConfig& config);
+
+/// Installs handlers of SIGINT, SIGTERM and SIGHUP (the program's main() calls it) that remove
+/// every temporary folder of a ResultsDir not yet committed and every registered temporary file,
+/// stop the registered worker processes (SIGTERM, so that they remove theirs), then end the
+/// process with status 128 + the signal (130 for SIGINT, 143 for SIGTERM). The handlers only make
+/// async-signal-safe system calls; a signal that arrives while a folder is being moved into place
+/// (commit) waits until the move is done.
+void clean_up_on_interrupt();
 
 class ResultsDir {
  public:
@@ -35,6 +64,7 @@ class ResultsDir {
  private:
   std::filesystem::path final_;
   std::filesystem::path staging_;
+  int interrupt_slot_ = -1;  ///< staging_'s entry in the folders an interrupt removes
   bool force_ = false;
   bool committed_ = false;
 };

@@ -23,6 +23,12 @@ namespace inklearn::host::study {
 /// The only study schema_version this host reads.
 inline constexpr int kStudySchemaVersion = 1;
 
+/// The smallest per-run memory limit (limits.run_memory_mb, --run-memory) other than 0 (no
+/// limit): below it a worker cannot even map the image codecs (OpenCV's with their libraries:
+/// about 130 MiB of address space, measured), so every run would fail (docs/studies.md, "Worker
+/// processes and per-run limits").
+inline constexpr std::uint64_t kMinRunMemoryMb = 128;
+
 /// RFC 7386 JSON merge patch: an object patch merges into an object target key by key (a null
 /// value removes the key), recursively; any other patch replaces the target.
 nlohmann::json merge_patch(nlohmann::json target, const nlohmann::json& patch);
@@ -43,15 +49,17 @@ struct StudyOptions {
   bool summary_only = false;                   ///< write the summary of what DIR holds; run nothing
   std::string action = "run";                  ///< "run", "merge" (`bench merge`) or "status" (`bench status`)
   std::vector<std::filesystem::path> dirs;     ///< the folders of `bench merge` / `bench status`
+  bool force = false;                          ///< `bench merge --force`: replace an existing --out
   // --slurm: submit the study to Slurm as job arrays (docs/studies.md, "On a Slurm cluster").
   bool slurm = false;
-  std::size_t runs_per_task = 0;  ///< runs packed into one array task (0 = from the cluster's size)
-  std::size_t max_array = 0;      ///< array tasks per job array (0 = the cluster's MaxArraySize)
-  std::string partition;          ///< --partition
-  std::string time_limit;         ///< --time (per task)
-  int cpus_per_task = 0;          ///< --cpus-per-task (0 = --jobs)
-  bool no_wait = false;           ///< submit and return
-  std::string slurm_task;         ///< FILE:INDEX: run one task of a submission (the array's script)
+  std::size_t runs_per_task = 0;                 ///< runs packed into one array task (0 = from the cluster's size)
+  std::size_t max_array = 0;                     ///< array tasks per job array (0 = the cluster's MaxArraySize)
+  std::string partition;                         ///< --partition
+  std::string time_limit;                        ///< --time (per task)
+  int cpus_per_task = 0;                         ///< --cpus-per-task (0 = --jobs)
+  bool no_wait = false;                          ///< submit and return
+  std::vector<std::string> slurm_options_given;  ///< the --slurm-only options given (refused without --slurm)
+  std::string slurm_task;                        ///< FILE:INDEX: run one task of a submission (the array's script)
   std::vector<std::filesystem::path> plugin_dirs;
 };
 
@@ -65,9 +73,15 @@ Shard parse_shard(const std::string& spec);
 
 /// `inklearn bench merge DIR... --out OUT`: the runs of several folders of one study (shards)
 /// in one folder with its summary, as if it had run there. \throws ConfigError when the folders
-/// hold different studies, a run twice with different results, or OUT exists; nothing is written.
+/// hold different studies, a run twice with different results, OUT exists (without `force`: with
+/// it OUT is replaced) or OUT is or holds one of `dirs`; nothing is written then.
 void merge_studies(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out_dir,
-                   const std::vector<std::filesystem::path>& plugin_dirs, std::ostream& out);
+                   const std::vector<std::filesystem::path>& plugin_dirs, std::ostream& out, bool force = false);
+
+/// Refuses a folder that is not a study folder: \throws ConfigError when `dir` is missing, a
+/// file, or has no study.resolved.json (what `bench status`, `bench merge`, `report` and
+/// `bench --resume` on a non-empty folder check). \return the study.resolved.json document.
+nlohmann::json read_study_folder_resolved(const std::filesystem::path& dir);
 
 /// `inklearn bench status DIR`: how many runs are done, failed, pending and running.
 void study_status(const std::filesystem::path& dir, std::ostream& out);
