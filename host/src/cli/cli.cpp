@@ -5,6 +5,7 @@
 #include <iostream>
 #include <ostream>
 
+#include "cli/number_checks.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/commands.hpp"
 #include "inklearn/host/compare.hpp"
@@ -100,7 +101,7 @@ void add_run_commands(CLI::App& app, Args& a, Commands& c) {
       ->required();
   c.fit->add_option("--param", a.params, "Plugin parameter key=value (value as JSON, else a string); repeatable");
   c.fit->add_option("--out", a.fit.out, "Output folder")->required();
-  c.fit->add_option("--seed", a.fit.seed, "Run seed")->capture_default_str();
+  c.fit->add_option("--seed", a.fit.seed, "Run seed")->capture_default_str()->transform(cli::whole_number(0));
   c.fit->add_flag("--figures", a.fit.figures,
                   "Also write components.png (2-D points: samples coloured by component, "
                   "each axis with its 1- and 3-sigma bands) and em_trace.png (log-likelihood "
@@ -130,10 +131,14 @@ void add_study_commands(CLI::App& app, Args& a, Commands& c) {
   c.bench->add_option("study", a.bench.study_file, "Study file")->required();
   c.bench->add_option("--out", a.bench.out, "Study folder")->required();
   c.bench->add_option("--data", a.bench_data, "Run the study on the items of this folder instead");
-  c.bench->add_option("--jobs", a.bench.jobs, "Runs in parallel")->capture_default_str();
+  c.bench->add_option("--jobs", a.bench.jobs, "Runs in parallel")
+      ->capture_default_str()
+      ->transform(cli::whole_number(1));
   c.bench->add_flag("--resume", a.bench.resume, "Continue the study in --out: skip the runs already in runs.jsonl");
-  c.bench->add_option("--stop-after", a.bench.stop_after,
-                      "Stop after this many new runs, before the summary (0 = no limit)");
+  c.bench
+      ->add_option("--stop-after", a.bench.stop_after,
+                   "Stop after this many new runs, before the summary (0 = no limit)")
+      ->transform(cli::whole_number(0, " (0 = no limit)"));
   c.bench->add_flag("-q,--quiet", a.bench.quiet, "No progress on stderr");
   c.bench->add_flag("--report", a.bench_report,
                     "Also write DIR/report.html (inklearn report), even when stopped early");
@@ -149,12 +154,30 @@ void add_study_commands(CLI::App& app, Args& a, Commands& c) {
       ->add_option("--inline-units", a.report_options.inline_units,
                    "Units (item x seed) whose thumbnails and run details go into the page; the others' pictures "
                    "load from the run folders beside it")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->transform(cli::whole_number(0));
+}
+
+// The --param assignments of `fit` into `into`; a key given twice is an error (the later one
+// would silently win).
+void parse_params(const std::vector<std::string>& assignments, nlohmann::json& into) {
+  for (const auto& text : assignments) {
+    nlohmann::json one = nlohmann::json::object();
+    parse_param_assignment(text, one);
+    const std::string& key = one.begin().key();
+    if (into.contains(key))
+      throw ConfigError("--param " + key + ": the parameter is given twice ('" + key + "=" + into[key].dump() +
+                        "' and '" + text + "'); give each parameter once");
+    into[key] = one.begin().value();
+  }
 }
 
 // Runs the parsed subcommand. \throws what the command throws.
 void dispatch(const Commands& c, Args& a, std::ostream& out, std::ostream& err) {
   StreamProgress progress(err, a.quiet);
+  // A --plugin-path that is no folder would load nothing, silently; `plugins` lists it among the
+  // rejected files instead (it is the command that shows what the search path finds).
+  if (!c.plugins->parsed()) require_plugin_folders(a.plugin_paths);
   if (c.plugins->parsed())
     list_plugins(a.plugin_paths, a.json, out);
   else if (c.describe->parsed())
@@ -168,7 +191,7 @@ void dispatch(const Commands& c, Args& a, std::ostream& out, std::ostream& err) 
   else if (c.run->parsed())
     run_config(a.file, a.out, a.force, a.plugin_paths, progress, out);
   else if (c.fit->parsed()) {
-    for (const auto& p : a.params) parse_param_assignment(p, a.fit.params);
+    parse_params(a.params, a.fit.params);
     fit_points(a.fit, a.plugin_paths, progress, out);
   } else if (c.compare->parsed()) {
     compare_images(a.compare, a.plugin_paths, out, err);
@@ -201,7 +224,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e, out, err) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e, out, err);  // --help, --version
+    // A usage error (an unknown or missing option, a bad value): one error paragraph like every
+    // other error, then the hint.
+    err << "inklearn: error: " << one_paragraph(e.what()) << "\nRun with --help for more information." << std::endl;
+    return 2;
   }
   try {
     dispatch(c, a, out, err);
