@@ -273,16 +273,24 @@ template <class T>
     for (; len >= 4; len /= 4, stride *= 4) {
       const bool first = len == n, last = len == 4 && !transpose;
       const OutRows<T> y = last ? direct : buffers[next];
+      // Rows of exactly w values in and out (the scratch blocks, or a plane one block wide): the
+      // `stride` rows of w values a butterfly's q runs over are contiguous, so they are one row of
+      // stride * w values (the same operations on every value, in longer vector loops).
+      const bool rows_of_w = x.stride == static_cast<std::size_t>(w) && y.stride == static_cast<std::size_t>(w);
+      const int s = rows_of_w ? 1 : stride, sw = rows_of_w ? stride * w : w;
+      const std::size_t row = static_cast<std::size_t>(rows_of_w ? sw : 0);
+      const Rows<T> xs = rows_of_w ? Rows<T>{x.re, x.im, row} : x;
+      const OutRows<T> ys = rows_of_w ? OutRows<T>{y.re, y.im, row} : y;
       if (first && filter != nullptr) {
         if (last)
-          detail::radix4_pass<true, true>(len, stride, w, tw, sign, x, filter + c0, y, scale);
+          detail::radix4_pass<true, true>(len, s, sw, tw, sign, xs, filter + c0, ys, scale);
         else
-          detail::radix4_pass<true, false>(len, stride, w, tw, sign, x, filter + c0, y, scale);
+          detail::radix4_pass<true, false>(len, s, sw, tw, sign, xs, filter + c0, ys, scale);
       } else {
         if (last)
-          detail::radix4_pass<false, true>(len, stride, w, tw, sign, x, static_cast<const T*>(nullptr), y, scale);
+          detail::radix4_pass<false, true>(len, s, sw, tw, sign, xs, static_cast<const T*>(nullptr), ys, scale);
         else
-          detail::radix4_pass<false, false>(len, stride, w, tw, sign, x, static_cast<const T*>(nullptr), y, scale);
+          detail::radix4_pass<false, false>(len, s, sw, tw, sign, xs, static_cast<const T*>(nullptr), ys, scale);
       }
       tw += len / 4;
       x = {y.re, y.im, y.stride};
@@ -290,10 +298,15 @@ template <class T>
     }
     if (len == 2) {
       const OutRows<T> y = transpose ? buffers[next] : direct;
+      const bool rows_of_w = x.stride == static_cast<std::size_t>(w) && y.stride == static_cast<std::size_t>(w);
+      const std::size_t row = static_cast<std::size_t>(stride) * static_cast<std::size_t>(w);
+      const Rows<T> xs = rows_of_w ? Rows<T>{x.re, x.im, row} : x;
+      const OutRows<T> ys = rows_of_w ? OutRows<T>{y.re, y.im, row} : y;
+      const int s = rows_of_w ? 1 : stride, sw = rows_of_w ? stride * w : w;
       if (transpose)
-        detail::radix2_pass<false>(stride, w, x, y, scale);
+        detail::radix2_pass<false>(s, sw, xs, ys, scale);
       else
-        detail::radix2_pass<true>(stride, w, x, y, scale);
+        detail::radix2_pass<true>(s, sw, xs, ys, scale);
       x = {y.re, y.im, y.stride};
     }
     if (transpose) {
