@@ -48,12 +48,51 @@ constexpr std::ptrdiff_t kProductGroup = 16;
 
 }  // namespace
 
+/// The whitening of estep_block for D known at compile time: the same operations per sample in
+/// the same order (y_j = (x_j - mu_j) / L_jj, minus sub_ji y_i for i < j in order; |y|^2 summed
+/// from j = 0), in one pass over the block that keeps y and |y|^2 in registers.
+template <int D>
+[[gnu::always_inline]] inline void whiten_fixed(const Block& block, int k) {
+  const ComponentFactor& f = block.factors[k];
+  double* __restrict lp = block.lp + k * kBlock;
+  double* __restrict y[D];
+  const double* __restrict x[D];
+  double mean[D], inv[D], sub[D][D];
+  for (int j = 0; j < D; ++j) {
+    y[j] = block.y + (k * D + j) * kBlock;
+    x[j] = block.x + j * block.stride;
+    mean[j] = f.mean[j];
+    inv[j] = f.inv_diag[j];
+    for (int i = 0; i < j; ++i) sub[j][i] = f.sub[j + i * D];
+  }
+  const double log_norm = f.log_norm;
+  for (std::ptrdiff_t b = 0; b < block.len; ++b) {
+    double v[D];
+    double norm2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      v[j] = (x[j][b] - mean[j]) * inv[j];
+      for (int i = 0; i < j; ++i) v[j] -= sub[j][i] * v[i];
+      y[j][b] = v[j];
+      norm2 = j == 0 ? v[j] * v[j] : norm2 + v[j] * v[j];
+    }
+    lp[b] = log_norm - 0.5 * norm2;
+  }
+}
+
 INKLEARN_SIMD_CLONES
 double estep_block(const Block& block, double* per_sample) {
   const std::ptrdiff_t len = block.len, d = block.d;
   // lp = log w_k - |y|^2 / 2 with y = L^-1 (x - mu), by forward substitution, coordinate by
-  // coordinate over the whole block.
+  // coordinate over the whole block (in one pass per component for D = 2 and 3).
   for (int k = 0; k < block.k; ++k) {
+    if (d == 2) {
+      whiten_fixed<2>(block, k);
+      continue;
+    }
+    if (d == 3) {
+      whiten_fixed<3>(block, k);
+      continue;
+    }
     const ComponentFactor& f = block.factors[k];
     double* __restrict norm2 = block.lp + k * kBlock;
     for (std::ptrdiff_t j = 0; j < d; ++j) {
