@@ -190,15 +190,15 @@ TEST_CASE("robust: a --plugin-path or plugin_paths folder that does not exist is
   const Result cli_path = cli(
       {"run", "-q", (dir / "config.json").string(), "--out", (dir / "out").string(), "--plugin-path", "/nonexistent"});
   CHECK(cli_path.code == 1);
-  CHECK_THAT(cli_path.err, Contains("--plugin-path /nonexistent: no such folder"));
+  CHECK_THAT(cli_path.err, Contains("--plugin-path /nonexistent: the folder does not exist"));
   write(dir / "paths.json", R"({"schema_version": 1, "pipeline": "character", "plugin_paths": ["missing-plugins"],
                                "data": {"hanzi_dir": "x", "character": "水"}})");
   const Result config_path = cli({"run", "-q", (dir / "paths.json").string(), "--out", (dir / "out").string()});
   CHECK(config_path.code == 1);
-  CHECK_THAT(config_path.err, Contains("/plugin_paths/0") && Contains("missing-plugins: no such folder"));
+  CHECK_THAT(config_path.err, Contains("/plugin_paths/0") && Contains("missing-plugins: the folder does not exist"));
   const Result validate = cli({"validate", (dir / "paths.json").string()});
   CHECK(validate.code == 1);
-  CHECK_THAT(validate.err, Contains("missing-plugins: no such folder"));
+  CHECK_THAT(validate.err, Contains("missing-plugins: the folder does not exist"));
   CHECK_FALSE(fs::exists(dir / "out"));
 }
 

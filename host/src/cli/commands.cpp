@@ -52,7 +52,7 @@ void require_config_plugin_folders(const LoadedConfig& config) {
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec))
       throw ConfigError(config.file.string() + ": /plugin_paths/" + std::to_string(k) + ": " + dir.string() +
-                        (std::filesystem::exists(dir, ec) ? ": not a folder" : ": no such folder") +
+                        (std::filesystem::exists(dir, ec) ? ": not a folder" : ": the folder does not exist") +
                         " (plugin_paths lists folders of inklearn_plugin_*.so files)");
   }
 }
@@ -64,7 +64,7 @@ void require_plugin_folders(const PathList& dirs, const std::string& option) {
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec))
       throw ConfigError(option + " " + dir.string() +
-                        (std::filesystem::exists(dir, ec) ? ": not a folder" : ": no such folder") +
+                        (std::filesystem::exists(dir, ec) ? ": not a folder" : ": the folder does not exist") +
                         " (it names a folder of inklearn_plugin_*.so files)");
   }
 }

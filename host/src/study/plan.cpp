@@ -341,8 +341,9 @@ Plan make_plan(const fs::path& study_file, const std::optional<fs::path>& data_o
     if (!config_plugin_paths[k].is_string()) continue;
     const fs::path folder = (base.dir / config_plugin_paths[k].get<std::string>()).lexically_normal();
     if (!fs::is_directory(folder, ec))
-      check.fail("/base/plugin_paths/" + std::to_string(k),
-                 folder.string() + ": no such folder (plugin_paths lists folders of inklearn_plugin_*.so files)");
+      check.fail(
+          "/base/plugin_paths/" + std::to_string(k),
+          folder.string() + ": the folder does not exist (plugin_paths lists folders of inklearn_plugin_*.so files)");
   }
   plan.registry = make_registry(plugin_dirs(for_paths, cli_plugin_dirs));
   for (const auto& s : plan.study.at("seeds")) plan.seeds.push_back(s.get<std::uint64_t>());
