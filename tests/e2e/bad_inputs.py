@@ -155,6 +155,16 @@ def image_cases():
         ("directory", "a folder named img.png", lambda c: os.makedirs(c.path("img.png")), "/data/image"),
         ("one_by_one", "a 1 x 1 black image", lambda c: c.write("img.png", png(1, 1, fill=0)), "no ink"),
         ("all_ink", "a 256 x 256 image that is all ink", lambda c: c.write("img.png", png(256, 256, fill=0)), "all ink"),
+        ("too_large_to_learn", "a white 4100 x 4100 image (over the 4096 x 4096 the pipeline learns)",
+         lambda c: c.write("img.png", png(4100, 4100, fill=255)), "learns at most 16777216 pixels"),
+        ("inverted", "a negative: a white square on black, 128 x 128",
+         lambda c: c.write("img.png", png(128, 128, rows=[bytes([255 if 32 <= x < 96 and 32 <= y < 96 else 0
+                                                                 for x in range(128)]) for y in range(128)])),
+         "is the image inverted"),
+        ("stripes", "a texture of 200 thin vertical lines on white paper, 400 x 64 (not a character)",
+         lambda c: c.write("img.png", png(400, 64, rows=[bytes([255 if y in (0, 63) or x % 2 else 0
+                                                               for x in range(400)]) for y in range(64)])),
+         "a character has at most 128"),
     ]
     for name, what, make, needle in character:
         def setup(c, make=make):
@@ -222,6 +232,26 @@ def config_cases():
         patched("outputs_string", "\"outputs\": {\"figures\": \"yes\"}", "/outputs/figures",
                 set_at(["outputs", "figures"], "yes")),
         patched("unknown_key", "an unknown top-level key \"mixtures\"", "/mixtures", set_at(["mixtures"], {})),
+        patched("regression_step_tiny", "\"regression\": {\"step\": 1e-05} (millions of query times per stroke)",
+                "/character/regression/step", set_at(["character", "regression", "step"], 1e-5)),
+        patched("duration_tiny", "\"time_encoding\": {\"duration\": 1e-300}", "'duration' must be 0",
+                set_at(["character", "time_encoding", "duration"], 1e-300)),
+        patched("duration_huge", "\"time_encoding\": {\"duration\": 1e300}", "/character/time_encoding/duration",
+                set_at(["character", "time_encoding", "duration"], 1e300)),
+        patched("time_scale_tiny", "\"generalise\": {\"time_scale\": 1e-09} (a rollout of 2.5e-7 time units)",
+                "time scale 1e-09", set_at(["character", "generalise", "time_scale"], 1e-9)),
+        patched("character_surrogate", "\"character\": \"d800\" (a UTF-16 surrogate, not a character)",
+                "is not a character's code point", set_at(["data", "character"], "d800")),
+        patched("character_beyond_unicode", "\"character\": \"110000\" (beyond U+10FFFF)",
+                "is not a character's code point", set_at(["data", "character"], "110000")),
+        Case("config", "labels_white", "a white 256 x 256 PNG given as the ground-truth stroke labels",
+             "a white image is not a label image", lambda c: ["run", c.path("config.json"), "--out", c.out, "-q"],
+             lambda c: (c.write("white.png", png(256, 256, fill=255)),
+                        c.write_json("config.json", character_config(
+                            c, {"hanzi_dir": c.hanzi, "character": "6c34", "ground_truth": {"labels": "white.png"}},
+                            metrics=["psnr"])))),
+        patched("centre_off_canvas", "\"generalise\": {\"centre\": [1000, 1000]} (the half-size character off the 256 px canvas)",
+                "/character/generalise/centre", set_at(["character", "generalise", "centre"], [1000, 1000])),
         Case("config", "missing_file", "a config file that does not exist", "cannot open",
              lambda c: ["run", c.path("nope.json"), "--out", c.out, "-q"]),
         Case("config", "directory", "a folder given as the config", "is a folder",
@@ -301,9 +331,9 @@ def hanzi_cases():
 
 
 def csv_cases():
-    def fit(name, what, needle, content, extra=()):
+    def fit(name, what, needle, content, extra=(), plugin="gmm"):
         return Case("points", name, what, needle,
-                    lambda c: ["fit", "--plugin", "gmm", "--data", c.path("points.csv"), "--out", c.out, "-q",
+                    lambda c: ["fit", "--plugin", plugin, "--data", c.path("points.csv"), "--out", c.out, "-q",
                                "--param", "components=2"] + list(extra),
                     lambda c: c.write("points.csv", content) if content is not None else os.makedirs(c.path("points.csv")))
     return [
@@ -318,6 +348,10 @@ def csv_cases():
         fit("too_few_points", "3 points for 2 components... of a 5-component fit", "components", "1,2\n3,4\n5,6\n",
             ["--param", "components=5"]),
         fit("binary", "binary bytes (read as a header line)", "no data rows", b"\x00\x01\x02,\xff\xfe\n"),
+        fit("huge_coordinates_fgmm", "coordinates of 1e300 for fgmm (their squares overflow)",
+            "coordinates must lie within", "1e300,0\n0,1e300\n-1e300,5\n3,4\n", plugin="fgmm"),
+        fit("huge_coordinates_acagmm", "coordinates of 1e160 for acagmm", "coordinates must lie within",
+            "".join("%g,%g\n" % (1e160 * i, 2e159 * (i % 3)) for i in range(20)), plugin="acagmm"),
     ]
 
 

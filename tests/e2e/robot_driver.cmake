@@ -62,7 +62,7 @@ elseif(CASE STREQUAL "robot_bad_inputs")  # a clear error, non-zero exit, no res
   string(JSON base SET "${base}" metrics "[\"ssim\"]")
   file(WRITE ${WORK}/corrupt.xml "<mujoco><worldbody><body name='a'><geom size='1'/></worldbody>")
   foreach(item "far|character;execution;paper;centre_mm|[1300, 0]|cannot reach the paper"
-               "off_paper|character;generalise;centre|[-600, -600]|leaves the paper"
+               "off_paper|character;generalise;centre|[-100, -100]|leaves the paper"
                "corrupt_mjcf|executor;params|{\"model\": \"${WORK}/corrupt.xml\"}|MuJoCo cannot load"
                "param|executor;params|{\"spread_deg\": 100}|/executor/params/spread_deg")
     patched_case("${item}" "${base}" name doc needle)
