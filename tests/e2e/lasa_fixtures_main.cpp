@@ -7,7 +7,8 @@
 #include "lasa_fixtures.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
+  // An option (e.g. --help) is not a folder to write into.
+  if (argc != 2 || argv[1][0] == '-') {
     std::cerr << "usage: inklearn_lasa_fixtures DIR\n";
     return 2;
   }
