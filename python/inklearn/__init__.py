@@ -9,6 +9,7 @@ a plugin built outside the tree is usable without rebuilding this module.
 import csv as _csv
 import json as _json
 import math as _math
+import os as _os
 from pathlib import Path as _Path
 
 from . import _inklearn
@@ -34,9 +35,35 @@ def plugin_dirs():
     return _inklearn.plugin_dirs()
 
 
+def _path(value, name):
+    """A path argument as str: a str or os.PathLike only. str() of anything else would be a path
+    too (None gives a file or folder named 'None'), so anything else is a TypeError."""
+    if isinstance(value, (str, _os.PathLike)):
+        p = _os.fspath(value)
+        return _os.fsdecode(p) if isinstance(p, bytes) else p
+    raise TypeError(f"{name}: expected a path (str or os.PathLike), got {type(value).__name__} {value!r:.80}")
+
+
+def _paths(values, name):
+    """The plugin_path argument: a sequence of paths (a single path is refused, not split into characters)."""
+    if isinstance(values, (str, bytes, _os.PathLike)):
+        raise TypeError(f"{name}: expected a list of paths, got the single path {values!r:.80}; use [{values!r:.80}]")
+    return [_path(p, f"{name}[{i}]") for i, p in enumerate(values)]
+
+
+def _count(value, name, low):
+    """An integer argument >= low (not a bool, not a float), as int."""
+    if isinstance(value, bool) or not hasattr(value, "__index__"):
+        raise TypeError(f"{name}: expected an integer, got {type(value).__name__} {value!r:.80}")
+    n = int(value.__index__())
+    if n < low or n > 2**31 - 1:
+        raise ConfigError(f"{name}: {n} is out of range; expected an integer in [{low}, {2**31 - 1}]")
+    return n
+
+
 def add_plugin_dir(path):
     """Adds a plugin folder after the package's own ones; plugins are reloaded on next use."""
-    _inklearn.set_plugin_dirs(_inklearn.plugin_dirs() + [str(path)])
+    _inklearn.set_plugin_dirs(_inklearn.plugin_dirs() + [_path(path, "path")])
 
 
 def reload_plugins():
@@ -99,13 +126,15 @@ class StudyResult:
 
 def run(config, out, *, force=False, verbose=False, plugin_path=()):
     """``inklearn run CONFIG --out OUT``: validates and runs a config; returns a RunResult."""
-    return RunResult(_inklearn._run(str(config), str(out), force, verbose, [str(p) for p in plugin_path]))
+    return RunResult(_inklearn._run(_path(config, "config"), _path(out, "out"), bool(force), bool(verbose),
+                                    _paths(plugin_path, "plugin_path")))
 
 
 def bench(study, out, *, jobs=1, resume=False, data=None, stop_after=0, verbose=False, plugin_path=()):
     """``inklearn bench STUDY --out OUT --jobs N``: runs a comparison study; returns a StudyResult."""
-    path = _inklearn._bench(str(study), str(out), int(jobs), resume, None if data is None else str(data),
-                            int(stop_after), verbose, [str(p) for p in plugin_path])
+    path = _inklearn._bench(_path(study, "study"), _path(out, "out"), _count(jobs, "jobs", 1), bool(resume),
+                            None if data is None else _path(data, "data"), _count(stop_after, "stop_after", 0),
+                            bool(verbose), _paths(plugin_path, "plugin_path"))
     return StudyResult(path)
 
 
@@ -122,7 +151,8 @@ def compare(reference, test, *, metrics=None, full=False, plugin_path=()):
     images. Returns {metric id: value} (NaN when unavailable), or with ``full=True`` the whole
     ``inklearn compare --json`` document (names, directions, ideals, reasons, conversion notes)."""
     ids = None if metrics is None else [metrics] if isinstance(metrics, str) else list(metrics)
-    doc = _inklearn._compare(str(reference), str(test), ids, [str(p) for p in plugin_path])
+    doc = _inklearn._compare(_path(reference, "reference"), _path(test, "test"), ids,
+                             _paths(plugin_path, "plugin_path"))
     if full:
         return doc
     return {row["id"]: _metric_value(row["value"]) for row in doc["metrics"]}

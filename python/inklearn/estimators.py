@@ -90,6 +90,19 @@ def _samples(X, name="X"):
     return a
 
 
+def _init_array(value, name, shape, meaning):
+    """A start array of GaussianMixture (means_init, ...) as floats of the expected shape."""
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"{name}: expected an array of numbers of shape {shape} {meaning}: {e}") from None
+    if a.shape != tuple(shape):
+        raise ConfigError(f"{name}: expected shape {tuple(shape)} {meaning}, got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ConfigError(f"{name}: contains NaN or infinity")
+    return a
+
+
 class GaussianMixture(_Estimator):
     """A mixture model fitted by an inklearn mixture plugin, with scikit-learn's GaussianMixture
     interface.
@@ -132,13 +145,19 @@ class GaussianMixture(_Estimator):
 
     def _start_file(self, X):
         """The given start as a mixture document in a temporary file (the gmm plugin's init_mixture)."""
-        means = np.asarray(self.means_init, dtype=float)
-        k = means.shape[0]
-        weights = np.full(k, 1.0 / k) if self.weights_init is None else np.asarray(self.weights_init, dtype=float)
+        k, d = self.n_components, X.shape[1]
+        means = _init_array(self.means_init, "means_init", (k, d), "(n_components, n_features)")
+        weights = (np.full(k, 1.0 / k) if self.weights_init is None
+                   else _init_array(self.weights_init, "weights_init", (k,), "(n_components,)"))
         if self.precisions_init is None:
             covariances = np.repeat(np.atleast_2d(np.cov(X, rowvar=False))[None], k, axis=0)
         else:
-            covariances = np.linalg.inv(np.asarray(self.precisions_init, dtype=float))
+            precisions = _init_array(self.precisions_init, "precisions_init", (k, d, d),
+                                     "(n_components, n_features, n_features)")
+            try:
+                covariances = np.linalg.inv(precisions)
+            except np.linalg.LinAlgError:
+                raise ConfigError("precisions_init: a precision matrix is singular") from None
         doc = Mixture(weights / weights.sum(), means, covariances).to_json()
         fd, path = tempfile.mkstemp(prefix="inklearn-start-", suffix=".json")
         with os.fdopen(fd, "w") as f:

@@ -2,6 +2,7 @@
 /// \file common.hpp
 /// Shared pieces of the Python module `_inklearn` (docs/python.md): JSON <-> Python conversion,
 /// the module's plugin registry and the per-file binding functions.
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -24,6 +25,14 @@ py::object to_python(const nlohmann::json& j);
 nlohmann::json to_json(const py::handle& value, const std::string& where);
 /// The keyword arguments of a call as a JSON object (every key a plugin parameter).
 nlohmann::json kwargs_json(const py::kwargs& kwargs);
+
+/// An integer argument `name` of a call (a Python int or numpy integer) within [lo, hi].
+/// \throws py::type_error for a non-integer, ConfigError naming `name`, the value and the range.
+long long int_arg(const py::handle& value, const char* name, long long lo, long long hi);
+/// A run seed argument (an integer in [0, 2^64 - 1]). \throws as int_arg.
+std::uint64_t seed_arg(const py::handle& value, const char* name);
+/// `value` when it is finite. \throws ConfigError naming `name` and the value for NaN or infinity.
+double finite_arg(double value, const char* name);
 
 /// The folders the module loads plugins from, in order: those set by set_plugin_dirs (the
 /// package's own plugin folder, then any folder the user added), then each folder of

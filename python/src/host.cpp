@@ -158,6 +158,11 @@ void bind_host(py::module_& m) {
         const Paths dirs = dirs_with(plugin_path);
         std::ostringstream out;
         const py::gil_scoped_release release;
+        // A folder, refused up front with read_json_file's sentence: is_study_file used to read it
+        // as a stream and fail with a bare std::ios_base::failure (a RuntimeError in Python).
+        std::error_code ec;
+        if (std::filesystem::is_directory(file, ec))
+          throw ConfigError(file.string() + ": is a folder, not a JSON file");
         if (host::study::is_study_file(file))
           host::study::validate_study(file, dirs, out);
         else

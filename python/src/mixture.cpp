@@ -18,6 +18,9 @@
 namespace inklearn::python {
 namespace {
 
+/// The most numbers sample() returns in one call (n_samples x D).
+constexpr long long kMaxSampleValues = 100'000'000;
+
 template <class F>
 Eigen::VectorXd per_component(const Mixture& m, F&& field) {
   Eigen::VectorXd out(m.size());
@@ -76,6 +79,8 @@ std::pair<Eigen::MatrixXd, Eigen::VectorXi> sample(const Mixture& m, Eigen::Inde
 PyMixture from_gaussians(const Eigen::VectorXd& weights, const Eigen::MatrixXd& means,
                          const py::array_t<double, py::array::forcecast>& covariances) {
   const auto k = weights.size(), d = means.cols();
+  if (d < 1)
+    throw DataError("Mixture: means has 0 columns; a mixture needs at least 1 dimension (means (K, D) with D >= 1)");
   if (means.rows() != k || covariances.ndim() != 3 || covariances.shape(0) != k || covariances.shape(1) != d ||
       covariances.shape(2) != d)
     throw DataError("Mixture: expected weights (K,), means (K, D) and covariances (K, D, D), got K = " +
@@ -95,12 +100,23 @@ PyMixture from_gaussians(const Eigen::VectorXd& weights, const Eigen::MatrixXd& 
 }
 
 PyMixture from_document(const py::object& doc) {
+  if (!py::isinstance<py::dict>(doc) && !py::isinstance<py::str>(doc))
+    throw py::type_error("Mixture.from_json: document must be a dict (a mixture or fit-result document) or a str "
+                         "(its JSON text), got " +
+                         py::str(doc.get_type().attr("__name__")).cast<std::string>());
   nlohmann::json j = py::isinstance<py::str>(doc) ? nlohmann::json::parse(doc.cast<std::string>(), nullptr, false)
                                                   : to_json(doc, "mixture");
   if (j.is_discarded()) throw DataError("Mixture.from_json: the text is not JSON");
-  if (j.is_object() && j.contains("mixture") && j.value("format", "") == "inklearn.fit-result") j = j["mixture"];
+  if (!j.is_object())
+    throw DataError(std::string("Mixture.from_json: expected a JSON object (a mixture document), got ") +
+                    j.type_name());
+  const auto format = j.find("format");
+  if (j.contains("mixture") && format != j.end() && *format == "inklearn.fit-result") j = j["mixture"];
+  if (!j.is_object())
+    throw DataError(std::string("Mixture.from_json: expected the mixture to be a JSON object, got ") + j.type_name());
   PyMixture out;
   out.mixture = Mixture::from_json(j);
+  if (out.mixture.dim() < 1) throw DataError("Mixture.from_json: the mixture has 0 dimensions; it needs at least 1");
   out.mixture.validate();
   return out;
 }
@@ -121,8 +137,9 @@ auto evaluate(const PyMixture& self, const py::handle& x, F&& f) {
   return f(self.mixture, samples.matrix());
 }
 
-PyMixture fit_mixture(const std::string& plugin, const py::handle& x, std::uint64_t seed, const py::object& params,
-                      const py::kwargs& kwargs) {
+PyMixture fit_mixture(const std::string& plugin, const py::handle& x, const py::handle& seed_value,
+                      const py::object& params, const py::kwargs& kwargs) {
+  const std::uint64_t seed = seed_arg(seed_value, "seed");
   nlohmann::json values = params.is_none() ? nlohmann::json::object() : to_json(params, "params");
   if (!values.is_object()) throw ConfigError("params: expected a dict of plugin parameters");
   values.update(kwargs_json(kwargs));
@@ -255,7 +272,12 @@ void bind_evaluation(py::class_<PyMixture>& c) {
           py::arg("X"), "(component, L1, L2) of each row: its component, position along and distance to that axis.")
       .def(
           "sample",
-          [](const PyMixture& s, Eigen::Index n, std::uint64_t seed) {
+          [](const PyMixture& s, const py::handle& n_value, const py::handle& seed_value) {
+            // At most kMaxSampleValues numbers (800 MB) at once: far beyond that sample() would
+            // run for hours before failing to allocate.
+            const long long d = std::max(1, s.mixture.dim());
+            const Eigen::Index n = int_arg(n_value, "sample: n_samples", 1, kMaxSampleValues / d);
+            const std::uint64_t seed = seed_arg(seed_value, "sample: seed");
             const py::gil_scoped_release release;
             return sample(s.mixture, n, seed);
           },

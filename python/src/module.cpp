@@ -1,6 +1,7 @@
 /// \file module.cpp
 /// The module `_inklearn`: exceptions, JSON conversion and the plugin registry. The bindings
 /// themselves are in mixture.cpp, regression.cpp, primitive.cpp and host.cpp.
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
 #include <sstream>
@@ -95,12 +96,96 @@ py::object to_python(const nlohmann::json& j) {
   }
 }
 
+namespace {
+
+// The decimal text of a Python int, shortened when long (Python refuses str() of a number of more
+// than 4300 digits).
+std::string int_text(const py::handle& i) {
+  std::string text;
+  try {
+    text = py::str(i).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    return "an integer of more than 4300 digits";
+  }
+  return text.size() > 40 ? text.substr(0, 20) + "..." + " (an integer of " + std::to_string(text.size()) + " digits)"
+                          : text;
+}
+
+// A Python int as JSON: int64, else uint64, else (beyond both) the nearest double, so that the
+// plugin's parameter table names its own range for it ("Expected number less than or equal to
+// 1000"); an int beyond any double is refused here.
+nlohmann::json int_json(const py::handle& value, const std::string& where) {
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (v == -1 && PyErr_Occurred() != nullptr) throw py::error_already_set();
+  if (overflow == 0) return static_cast<std::int64_t>(v);
+  if (overflow > 0) {
+    const unsigned long long u = PyLong_AsUnsignedLongLong(value.ptr());
+    if (!(u == static_cast<unsigned long long>(-1) && PyErr_Occurred() != nullptr))
+      return static_cast<std::uint64_t>(u);
+    PyErr_Clear();
+  }
+  const double d = PyLong_AsDouble(value.ptr());
+  if (d == -1.0 && PyErr_Occurred() != nullptr) {
+    PyErr_Clear();
+    throw ConfigError(where + ": " + int_text(value) + " is too large for any parameter");
+  }
+  return d;
+}
+
+}  // namespace
+
+long long int_arg(const py::handle& value, const char* name, long long lo, long long hi) {
+  if (py::isinstance<py::float_>(value) || PyIndex_Check(value.ptr()) == 0)
+    throw py::type_error(std::string(name) + ": expected an integer, got " +
+                         py::str(value.get_type().attr("__name__")).cast<std::string>() + " " +
+                         py::repr(value).cast<std::string>().substr(0, 80));
+  const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!i) throw py::error_already_set();
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (v == -1 && PyErr_Occurred() != nullptr) throw py::error_already_set();
+  if (overflow != 0 || v < lo || v > hi)
+    throw ConfigError(std::string(name) + ": " + int_text(i) + " is out of range; expected an integer in [" +
+                      std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+std::uint64_t seed_arg(const py::handle& value, const char* name) {
+  if (py::isinstance<py::float_>(value) || PyIndex_Check(value.ptr()) == 0)
+    throw py::type_error(std::string(name) + ": expected an integer, got " +
+                         py::str(value.get_type().attr("__name__")).cast<std::string>() + " " +
+                         py::repr(value).cast<std::string>().substr(0, 80));
+  const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!i) throw py::error_already_set();
+  const unsigned long long u = PyLong_AsUnsignedLongLong(i.ptr());
+  if (u == static_cast<unsigned long long>(-1) && PyErr_Occurred() != nullptr) {
+    PyErr_Clear();
+    throw ConfigError(std::string(name) + ": " + int_text(i) +
+                      " is out of range; expected an integer in [0, 18446744073709551615]");
+  }
+  return static_cast<std::uint64_t>(u);
+}
+
+double finite_arg(double value, const char* name) {
+  if (!std::isfinite(value))
+    throw ConfigError(std::string(name) + ": " + (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") +
+                      " is not a finite number");
+  return value;
+}
+
 nlohmann::json to_json(const py::handle& value, const std::string& where) {
   if (value.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (py::isinstance<py::int_>(value)) return value.cast<std::int64_t>();
-  if (py::isinstance<py::float_>(value)) return value.cast<double>();
+  if (py::isinstance<py::int_>(value)) return int_json(value, where);
+  if (py::isinstance<py::float_>(value)) {
+    const double d = value.cast<double>();
+    if (!std::isfinite(d))
+      throw ConfigError(where + ": " + (std::isnan(d) ? "nan" : d > 0 ? "inf" : "-inf") +
+                        " is not a finite number (a parameter must be finite)");
+    return d;
+  }
   if (py::isinstance<py::dict>(value)) {
     nlohmann::json out = nlohmann::json::object();
     for (const auto& [k, v] : value.cast<py::dict>()) {

@@ -23,7 +23,8 @@ struct PyPrimitive {
 
 PyPrimitive learn(const py::array_t<double, py::array::forcecast>& time,
                   const py::array_t<double, py::array::forcecast>& position, const std::string& plugin,
-                  std::uint64_t seed, const py::kwargs& kwargs) {
+                  const py::handle& seed_value, const py::kwargs& kwargs) {
+  const std::uint64_t seed = seed_arg(seed_value, "seed");
   Trajectory demo;
   const Eigen::MatrixXd t = matrix_from(time, "time");
   if (t.cols() != 1) throw DataError("time: expected a 1-D array of T time stamps");
@@ -32,6 +33,9 @@ PyPrimitive learn(const py::array_t<double, py::array::forcecast>& time,
   if (demo.position.rows() != demo.time.size())
     throw DataError("position has " + std::to_string(demo.position.rows()) + " rows but time has " +
                     std::to_string(demo.time.size()) + " stamps");
+  if (demo.position.cols() < 1)
+    throw DataError("position: expected a (T, D) array with D >= 1, got " + std::to_string(demo.position.rows()) +
+                    " x 0 (no dimensions)");
   const nlohmann::json params = kwargs_json(kwargs);
   const auto reg = registry();
   PyPrimitive out;
@@ -57,7 +61,8 @@ Eigen::VectorXd point(const std::optional<Eigen::VectorXd>& v, Eigen::Index dim,
 
 py::tuple rollout(const PyPrimitive& p, const std::optional<Eigen::VectorXd>& start,
                   const std::optional<Eigen::VectorXd>& goal, double time_scale, double dt) {
-  RolloutSpec spec{point(start, p.dim, "start"), point(goal, p.dim, "goal"), time_scale, dt};
+  RolloutSpec spec{point(start, p.dim, "start"), point(goal, p.dim, "goal"), time_scale,
+                   finite_arg(dt, "rollout: dt")};
   Trajectory t;
   {
     const py::gil_scoped_release release;
