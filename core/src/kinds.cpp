@@ -23,8 +23,8 @@ void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::strin
     for (Eigen::Index r = 0; r < m.rows(); ++r)
       for (Eigen::Index c = 0; c < m.cols(); ++c)
         if (!std::isfinite(m(r, c)))
-          throw DataError(what + detail + " has a non-finite value (NaN or inf) at row " + std::to_string(r) + ", column " +
-                          std::to_string(c));
+          throw DataError(what + detail + " has a non-finite value (NaN or inf) at row " + std::to_string(r) +
+                          ", column " + std::to_string(c));
   }
 }
 
@@ -99,6 +99,8 @@ void MovementPrimitive::learn(const Trajectory& demo, const RunContext& ctx) {
   if (demo.time.size() != demo.steps())
     throw DataError("movement primitive: " + std::to_string(demo.time.size()) + " time stamps for " +
                     std::to_string(demo.steps()) + " positions");
+  if (demo.dim() < 1)
+    throw DataError("movement primitive: the demonstration's positions have 0 columns; at least 1 dimension is needed");
   require_finite(demo.position, "movement primitive: the demonstration");
   require_finite(demo.time, "movement primitive: the demonstration's time");
   for (Eigen::Index i = 1; i < demo.time.size(); ++i)

@@ -79,7 +79,9 @@ nlohmann::json mat_to_json(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-Mixture::Mixture(int dim, std::vector<Component> components) : dim_(dim), components_(std::move(components)) {}
+Mixture::Mixture(int dim, std::vector<Component> components) : dim_(dim), components_(std::move(components)) {
+  if (dim < 1) throw DataError("mixture: " + std::to_string(dim) + " dimensions; a mixture needs at least 1");
+}
 
 Component Mixture::linear_component(double weight, const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance) {
   Component k;
@@ -88,6 +90,11 @@ Component Mixture::linear_component(double weight, const Eigen::VectorXd& mean, 
   k.mean = mean;
   k.covariance = covariance;
   const Eigen::Index d = mean.size();
+  if (d == 0) throw DataError("mixture component: the mean has 0 values; a component needs at least 1 dimension");
+  if (covariance.rows() != d || covariance.cols() != d)
+    throw DataError("mixture component: a mean of " + std::to_string(d) + " values needs a " + std::to_string(d) +
+                    " x " + std::to_string(d) + " covariance, got " + std::to_string(covariance.rows()) + " x " +
+                    std::to_string(covariance.cols()));
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(covariance);
   const Eigen::VectorXd& ev = es.eigenvalues();
   k.sigma1 = ev[d - 1];

@@ -67,3 +67,15 @@ TEST_CASE("validate names the broken invariant") {
   CHECK_THROWS_WITH(Mixture(2, {k}).validate(), Catch::Matchers::Contains("non-finite"));
   CHECK_THROWS_AS(Mixture::from_json({{"format", "x"}}), inklearn::DataError);
 }
+
+TEST_CASE("a mixture or component of 0 dimensions, and a covariance of the wrong size, are DataErrors") {
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(Mixture(0, {}), Contains("0 dimensions"));
+  CHECK_THROWS_AS(Mixture(-1, {}), inklearn::DataError);
+  CHECK_THROWS_WITH(Mixture::linear_component(1.0, Eigen::VectorXd(0), Eigen::MatrixXd(0, 0)),
+                    Contains("at least 1 dimension"));
+  CHECK_THROWS_WITH(Mixture::linear_component(1.0, Eigen::Vector2d(0, 0), Eigen::Matrix3d::Identity()),
+                    Contains("needs a 2 x 2 covariance, got 3 x 3"));
+  CHECK_NOTHROW(
+      Mixture(1, {Mixture::linear_component(1.0, Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Identity(1, 1))}));
+}

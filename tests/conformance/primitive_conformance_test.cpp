@@ -96,5 +96,8 @@ TEST_CASE("every movement primitive: deterministic, and clear errors for misuse"
     Trajectory nan = demo();
     nan.position(10, 1) = std::nan("");
     CHECK_THROWS_AS(fresh->learn(nan, {}), inklearn::DataError);
+    Trajectory flat = demo();  // positions of 0 columns: refused by core before any plugin sees them
+    flat.position = Eigen::MatrixXd(flat.steps(), 0);
+    CHECK_THROWS_WITH(fresh->learn(flat, {}), Catch::Matchers::Contains("0 columns"));
   }
 }
