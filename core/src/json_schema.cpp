@@ -1,8 +1,10 @@
 #include "inklearn/core/json_schema.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -135,6 +137,13 @@ SchemaViolation with_allowed_values(SchemaViolation v, const nlohmann::json& sch
   return v;
 }
 
+// Whether the value is an integer above 2^63 - 1: valijson reads those as signed 64-bit numbers,
+// so they fail "minimum" checks as if negative.
+bool huge_integer(const nlohmann::json& value) {
+  return value.is_number_unsigned() &&
+         value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+}
+
 }  // namespace
 
 CompiledSchema::CompiledSchema(const nlohmann::json& schema)
@@ -172,6 +181,11 @@ std::vector<SchemaViolation> CompiledSchema::validate(const nlohmann::json& docu
                        [&](const SchemaViolation& u) { return u.pointer == v.pointer && u.message == v.message; }))
         unique.push_back(std::move(v));
     out = std::move(unique);
+    for (SchemaViolation& v : out) {
+      const nlohmann::json::json_pointer at(v.pointer);
+      if (document.contains(at) && huge_integer(document.at(at)))
+        v.message = "the integer " + document.at(at).dump() + " is too large (at most 9223372036854775807)";
+    }
   }
   // Most specific (deepest pointer) first.
   std::stable_sort(out.begin(), out.end(), [](const SchemaViolation& a, const SchemaViolation& b) {
