@@ -182,10 +182,10 @@ def main():
     with open(tiny, "w") as f:
         json.dump(dict(study, limits={"run_memory_mb": 1}), f)
     rc, _, err = run(["bench", "-q", tiny, "--out", os.path.join(w, "tiny")])
-    check(rc == 1 and "/limits/run_memory_mb" in err and "at least 128 MiB" in err,
+    check(rc == 1 and "/limits/run_memory_mb" in err and "at least 256 MiB" in err,
           "limits.run_memory_mb 1: rc %d, %s" % (rc, err))
     rc, _, err = run(["bench", "-q", good, "--out", os.path.join(w, "tiny2"), "--run-memory", "8"])
-    check(rc == 1 and "--run-memory" in err and "at least 128 MiB" in err, "--run-memory 8: rc %d, %s" % (rc, err))
+    check(rc == 1 and "--run-memory" in err and "at least 256 MiB" in err, "--run-memory 8: rc %d, %s" % (rc, err))
     check(not os.path.exists(os.path.join(w, "tiny")) and not os.path.exists(os.path.join(w, "tiny2")),
           "a refused memory limit left a study folder")
 

@@ -148,8 +148,16 @@ LasaShape read_lasa_shape(const fs::path& mat_file) {
   return shape;
 }
 
+namespace {
+// Why a path is not a folder: "does not exist", or "is a file, not a folder".
+std::string missing_or_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec) ? "is a file, not a folder" : "does not exist";
+}
+}  // namespace
+
 std::vector<std::string> list_lasa_shapes(const fs::path& dir) {
-  if (!fs::is_directory(dir)) throw DataError(dir.string() + ": the LASA data folder does not exist");
+  if (!fs::is_directory(dir)) throw DataError(dir.string() + ": the LASA data folder " + missing_or_file(dir));
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.is_regular_file() && entry.path().extension() == ".mat") names.push_back(entry.path().stem().string());
@@ -161,12 +169,13 @@ fs::path resolve_lasa_dir(const std::optional<std::string>& configured, const fs
   if (configured) {
     const fs::path p = fs::path(*configured).is_absolute() ? fs::path(*configured) : config_dir / *configured;
     if (!fs::is_directory(p))
-      throw DataError("/data/lasa_dir: the LASA data folder " + p.lexically_normal().string() + " does not exist");
+      throw DataError("/data/lasa_dir: the LASA data folder " + p.lexically_normal().string() + " " +
+                      missing_or_file(p));
     return p.lexically_normal();
   }
   if (const char* env = std::getenv("INKLEARN_LASA_DIR"); env != nullptr && *env != '\0') {
     if (!fs::is_directory(env))
-      throw DataError(std::string("$INKLEARN_LASA_DIR: the LASA data folder ") + env + " does not exist");
+      throw DataError(std::string("$INKLEARN_LASA_DIR: the LASA data folder ") + env + " " + missing_or_file(env));
     return fs::path(env);
   }
   std::string looked;

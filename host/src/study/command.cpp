@@ -126,13 +126,21 @@ void prepare_out_dir(const Plan& plan, const fs::path& dir, bool resume) {
 }  // namespace
 
 bool is_study_file(const fs::path& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) return false;  // read as a config, which says it is a folder
   std::ifstream in(file);
   const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
   return !doc.is_discarded() && doc.is_object() && doc.contains("variants") && doc.contains("base");
 }
 
+namespace {
+void apply_limits(const Plan& plan, const StudyOptions& options, RunnerOptions& r);
+}  // namespace
+
 void validate_study(const fs::path& file, const std::vector<fs::path>& plugin_dirs, std::ostream& out) {
   const Plan plan = make_plan(file, std::nullopt, plugin_dirs);
+  RunnerOptions limits;
+  apply_limits(plan, StudyOptions{}, limits);  // the study's own limits, as bench checks them
   out << file.string() << ": valid study of the " << plan.pipeline->name() << " pipeline; " << plan.items.size()
       << " items x " << plan.variants.size() << " variants x " << plan.seeds.size()
       << " seeds = " << plan.items.size() * plan.variants.size() * plan.seeds.size() << " runs; metrics";
@@ -174,8 +182,8 @@ void apply_limits(const Plan& plan, const StudyOptions& options, RunnerOptions& 
   if (r.run_memory_mb > 0 && r.run_memory_mb < kMinRunMemoryMb)
     throw ConfigError(memory_from + ": " + std::to_string(r.run_memory_mb) +
                       " MiB is too little for any run (a worker needs about 130 MiB of address space to map the "
-                      "image codecs, more to run: 160 MiB for a character of tests/data/hanzi); expected 0 (no "
-                      "limit) or at least " +
+                      "image codecs, more to run: at 160 MiB a character of tests/data/hanzi runs, at 128 none "
+                      "does); expected 0 (no limit) or at least " +
                       std::to_string(kMinRunMemoryMb) + " MiB");
   if (r.run_memory_mb > (std::uint64_t{1} << 40))
     throw ConfigError(memory_from + ": " + std::to_string(r.run_memory_mb) +

@@ -23,6 +23,9 @@ RunKey run_key(const nlohmann::json& row) {
 
 RunLogContents read_run_log(const std::filesystem::path& file) {
   RunLogContents c;
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw DataError(file.string() + ": is a folder, not the study's run log (a file of JSON lines)");
   std::ifstream in(file, std::ios::binary);
   if (!in) return c;
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

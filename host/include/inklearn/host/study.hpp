@@ -27,7 +27,7 @@ inline constexpr int kStudySchemaVersion = 1;
 /// limit): below it a worker cannot even map the image codecs (OpenCV's with their libraries:
 /// about 130 MiB of address space, measured), so every run would fail (docs/studies.md, "Worker
 /// processes and per-run limits").
-inline constexpr std::uint64_t kMinRunMemoryMb = 128;
+inline constexpr std::uint64_t kMinRunMemoryMb = 256;
 
 /// RFC 7386 JSON merge patch: an object patch merges into an object target key by key (a null
 /// value removes the key), recursively; any other patch replaces the target.
