@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "inklearn/core/errors.hpp"
 #include "inklearn/host/commands.hpp"
 #include "inklearn/host/config.hpp"
@@ -20,18 +21,8 @@ using Catch::Matchers::Contains;
 // A namespace of its own: the unity build joins this file with cli_test.cpp, whose helpers have
 // the same names.
 namespace robust_test {
-struct Result {
-  int code;
-  std::string out, err;
-};
-Result cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "inklearn");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = inklearn::host::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using inklearn::test::cli;
+using Result = inklearn::test::CliResult;
 
 fs::path fresh(const std::string& name) {
   const fs::path p = inklearn::test::scratch("robust") / name;

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "inklearn/host/commands.hpp"
 #include "scratch.hpp"
 
@@ -12,18 +13,8 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
 namespace {
-struct Result {
-  int code;
-  std::string out, err;
-};
-Result cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "inklearn");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = inklearn::host::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using inklearn::test::cli;
+using Result = inklearn::test::CliResult;
 }  // namespace
 
 TEST_CASE("cli: usage errors exit 2, help and version exit 0") {

@@ -135,13 +135,23 @@ nlohmann::json int_json(const py::handle& value, const std::string& where) {
 
 }  // namespace
 
-long long int_arg(const py::handle& value, const char* name, long long lo, long long hi) {
+namespace {
+
+// `value` as a Python int (floats and non-integers are a TypeError naming the argument).
+py::object integer_of(const py::handle& value, const char* name) {
   if (py::isinstance<py::float_>(value) || PyIndex_Check(value.ptr()) == 0)
     throw py::type_error(std::string(name) + ": expected an integer, got " +
                          py::str(value.get_type().attr("__name__")).cast<std::string>() + " " +
                          py::repr(value).cast<std::string>().substr(0, 80));
-  const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  auto i = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
   if (!i) throw py::error_already_set();
+  return i;
+}
+
+}  // namespace
+
+long long int_arg(const py::handle& value, const char* name, long long lo, long long hi) {
+  const py::object i = integer_of(value, name);
   int overflow = 0;
   const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
   if (v == -1 && PyErr_Occurred() != nullptr) throw py::error_already_set();
@@ -152,12 +162,7 @@ long long int_arg(const py::handle& value, const char* name, long long lo, long 
 }
 
 std::uint64_t seed_arg(const py::handle& value, const char* name) {
-  if (py::isinstance<py::float_>(value) || PyIndex_Check(value.ptr()) == 0)
-    throw py::type_error(std::string(name) + ": expected an integer, got " +
-                         py::str(value.get_type().attr("__name__")).cast<std::string>() + " " +
-                         py::repr(value).cast<std::string>().substr(0, 80));
-  const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
-  if (!i) throw py::error_already_set();
+  const py::object i = integer_of(value, name);
   const unsigned long long u = PyLong_AsUnsignedLongLong(i.ptr());
   if (u == static_cast<unsigned long long>(-1) && PyErr_Occurred() != nullptr) {
     PyErr_Clear();
@@ -169,7 +174,10 @@ std::uint64_t seed_arg(const py::handle& value, const char* name) {
 
 double finite_arg(double value, const char* name) {
   if (!std::isfinite(value))
-    throw ConfigError(std::string(name) + ": " + (std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf") +
+    throw ConfigError(std::string(name) + ": " +
+                      (std::isnan(value) ? "nan"
+                       : value > 0       ? "inf"
+                                         : "-inf") +
                       " is not a finite number");
   return value;
 }
@@ -182,7 +190,10 @@ nlohmann::json to_json(const py::handle& value, const std::string& where) {
   if (py::isinstance<py::float_>(value)) {
     const double d = value.cast<double>();
     if (!std::isfinite(d))
-      throw ConfigError(where + ": " + (std::isnan(d) ? "nan" : d > 0 ? "inf" : "-inf") +
+      throw ConfigError(where + ": " +
+                        (std::isnan(d) ? "nan"
+                         : d > 0       ? "inf"
+                                       : "-inf") +
                         " is not a finite number (a parameter must be finite)");
     return d;
   }
