@@ -81,6 +81,14 @@ TEST_CASE("study: a complete last line without its newline is still a partial wr
   CHECK(c.partial_tail);
 }
 
+TEST_CASE("study: a whole last line that is not a run record is damage, not a cut-off write") {
+  const fs::path file = inklearn::test::scratch("runs-bad-last.jsonl");
+  std::ofstream(file, std::ios::binary) << row("a", "X", 1).dump() << "\n"
+                                        << R"({"item": null, "variant": "X", "seed": "x"})"
+                                        << "\n";
+  CHECK_THROWS_WITH(read_run_log(file), Catch::Matchers::Contains("runs-bad-last.jsonl:2: not a run record"));
+}
+
 TEST_CASE("study: an absent runs.jsonl is an empty study; a damaged middle line is refused") {
   const RunLogContents none = read_run_log(inklearn::test::scratch("no-such-runs.jsonl"));
   CHECK(none.rows.empty());

@@ -36,7 +36,6 @@ RunLogContents read_run_log(const std::filesystem::path& file) {
     const bool complete = end != std::string::npos;
     const std::string line = text.substr(start, complete ? end - start : std::string::npos);
     const std::size_t next = complete ? end + 1 : text.size();
-    const bool last = next >= text.size();
     if (line.find_first_not_of(" \t\r") == std::string::npos) {  // blank line
       if (complete) c.valid_bytes = next;
       start = next;
@@ -45,14 +44,15 @@ RunLogContents read_run_log(const std::filesystem::path& file) {
     nlohmann::json row = nlohmann::json::parse(line, nullptr, false);
     const bool good = !row.is_discarded() && row.is_object() && row.contains("item") && row.contains("variant") &&
                       row.contains("seed") && row["seed"].is_number_unsigned();
-    if (!good || !complete) {
-      if (last) {
-        c.partial_tail = true;
-        break;
-      }
+    // A line is written whole, its newline last: only a last line without one can be a write cut
+    // short. A line that has its newline but is not a run record is damage, wherever it is.
+    if (!complete) {
+      c.partial_tail = true;
+      break;
+    }
+    if (!good)
       throw DataError(file.string() + ":" + std::to_string(line_no) +
                       ": not a run record (a JSON object with item, variant and seed); the file is damaged");
-    }
     c.rows.push_back(std::move(row));
     c.valid_bytes = next;
     start = next;
