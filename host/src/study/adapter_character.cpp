@@ -111,7 +111,7 @@ class CharacterAdapter final : public PipelineAdapter {
       throw DataError("unknown item '" + spec +
                       "': name a character (\"水\"), its code point (\"6c34\", \"U+6C34\") or an image file");
     const long code = std::stol(hex, nullptr, 16);
-    if (code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+    if (!glyph::is_scalar_value(code))
       throw DataError("unknown item '" + spec + "': U+" + hex +
                       " is not a character's code point (a UTF-16 surrogate or beyond U+10FFFF)");
     if (document_of(dir, hex).empty()) {

@@ -44,6 +44,8 @@ bool is_hex_code(const std::string& s) {
          std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
 }
 
+bool is_scalar_value(long cp) { return cp >= 0 && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF); }
+
 std::string hex_of(const std::string& spec) {
   std::string s = spec;
   if (s.size() > 2 && (s[0] == 'U' || s[0] == 'u') && s[1] == '+') s = s.substr(2);

@@ -27,20 +27,13 @@ double wall_now() { return std::chrono::duration<double>(std::chrono::steady_clo
 // some ink on the canvas: otherwise both generalised images are blank, their ink IoU is the
 // vacuous 1 and the generalisation measures nothing.
 void check_generalisation_on_canvas(const GrayImage& demo, const Eigen::Vector2d& centre, double k) {
-  int lo_x = demo.width, hi_x = -1, lo_y = demo.height, hi_y = -1;
-  for (int y = 0; y < demo.height; ++y)
-    for (int x = 0; x < demo.width; ++x)
-      if (demo.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(demo.width) +
-                      static_cast<std::size_t>(x)] < 128) {
-        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
-        lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
-      }
-  if (hi_x < 0) return;  // no ink: the extraction has already said so
+  const Eigen::AlignedBox2d ink = ink_box(demo);
+  if (ink.isEmpty()) return;  // no ink: the extraction has already said so
   // The ink's box after p' = C + k (p - C), pixel centres at integers; the canvas spans
   // [-1/2, side - 1/2].
   const auto mapped = [k](double p, double c) { return c + k * (p - c); };
-  const double x0 = mapped(lo_x - 0.5, centre.x()), x1 = mapped(hi_x + 0.5, centre.x());
-  const double y0 = mapped(lo_y - 0.5, centre.y()), y1 = mapped(hi_y + 0.5, centre.y());
+  const double x0 = mapped(ink.min().x() - 0.5, centre.x()), x1 = mapped(ink.max().x() + 0.5, centre.x());
+  const double y0 = mapped(ink.min().y() - 0.5, centre.y()), y1 = mapped(ink.max().y() + 0.5, centre.y());
   if (x1 > -0.5 && x0 < demo.width - 0.5 && y1 > -0.5 && y0 < demo.height - 0.5) return;
   std::ostringstream msg;
   msg << "/character/generalise/centre: the character scaled by " << k << " about (" << centre.x() << ", " << centre.y()

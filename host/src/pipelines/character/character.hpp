@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "inklearn/core/loader.hpp"
@@ -123,6 +124,8 @@ void write_image(const GrayImage& image, const std::filesystem::path& file);
 /// The image scaled by `k` about `centre` (sample frame: pixel (col, row) at (col, row)), on a
 /// canvas of the same size, white outside; area-averaged (4 x 4 supersampling).
 GrayImage scale_about(const GrayImage& image, const Eigen::Vector2d& centre, double k);
+/// The box of the pixel centres (col, row) of the image's ink (darker than 128); empty when none.
+Eigen::AlignedBox2d ink_box(const GrayImage& image);
 
 /// One plugin slot as the pipeline creates it (fresh instances per stroke where state matters).
 struct SlotPlugin {

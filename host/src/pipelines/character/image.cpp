@@ -172,6 +172,14 @@ void write_image(const GrayImage& image, const std::filesystem::path& file) {
   if (!ok) throw DataError(file.string() + ": cannot write the PNG");
 }
 
+Eigen::AlignedBox2d ink_box(const GrayImage& image) {
+  Eigen::AlignedBox2d box;
+  for (int r = 0; r < image.height; ++r)
+    for (int c = 0; c < image.width; ++c)
+      if (image.pixels[static_cast<std::size_t>(r) * image.width + c] < 128) box.extend(Eigen::Vector2d(c, r));
+  return box;
+}
+
 GrayImage scale_about(const GrayImage& image, const Eigen::Vector2d& centre, double k) {
   // A study's variants of one character scale one demonstration about one centre, one run after
   // another: the last scaling is kept per thread and reused for the same image (size and every

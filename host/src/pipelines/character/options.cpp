@@ -27,7 +27,7 @@ std::pair<std::string, std::string> character_names(const std::string& spec) {
         "/data/character: '" + spec +
         "' is neither a hexadecimal code point (4 to 6 hex digits, e.g. \"6c34\") nor a single character");
   const long code = std::stol(hex, nullptr, 16);
-  if (code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+  if (!glyph::is_scalar_value(code))
     throw ConfigError("/data/character: '" + spec + "' is not a character's code point (U+" + hex +
                       " is a UTF-16 surrogate or beyond U+10FFFF)");
   return {hex, glyph::utf8_of(code)};

@@ -55,14 +55,6 @@ Prior prior_of(const nlohmann::json& stroke_data, int width, int height) {
   return p;
 }
 
-Eigen::AlignedBox2d ink_box(const GrayImage& image) {
-  Eigen::AlignedBox2d box;
-  for (int r = 0; r < image.height; ++r)
-    for (int c = 0; c < image.width; ++c)
-      if (image.pixels[static_cast<std::size_t>(r) * image.width + c] < 128) box.extend(Eigen::Vector2d(c, r));
-  return box;
-}
-
 // True medians: {"medians": [[[u, v], ...], ...]} in the image frame (docs/formats.md).
 std::vector<Eigen::MatrixXd> read_true_medians(const std::filesystem::path& file) {
   const nlohmann::json doc = read_json_file(file.string());

@@ -15,6 +15,10 @@ long single_code_point(const std::string& s);
 /// The UTF-8 encoding of code point `cp` (0 <= cp <= 0x10FFFF).
 std::string utf8_of(long cp);
 
+/// True for a code point that can be a character: 0 to 0x10FFFF, not a UTF-16 surrogate
+/// (0xD800 to 0xDFFF).
+bool is_scalar_value(long cp);
+
 /// True for 4 to 6 hexadecimal digits (either case).
 bool is_hex_code(const std::string& s);
 
